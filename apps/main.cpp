@@ -1,0 +1,22 @@
+// `ommpc`: the command line of ommpc.
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+#include "ommpc/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ommpc — on-manifold model predictive control"};
+  app.set_version_flag("--version", ommpc::kVersionString);
+  app.require_subcommand(1);
+  ommpc::app::CheckOptions check;
+  ommpc::app::addCheckCommand(app, check);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (app.got_subcommand("check")) return ommpc::app::runCheck(check);
+  } catch (const std::exception& e) {
+    std::cerr << "ommpc: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,12 @@
+find_package(benchmark REQUIRED)
+
+# One benchmark program per file bench/bench_<name>.cpp.
+file(GLOB OMMPC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src IN LISTS OMMPC_BENCH_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ommpc::ommpc benchmark::benchmark benchmark::benchmark_main
+                                        $<TARGET_NAME_IF_EXISTS:ommpc_benchcases>
+                                        ommpc_build_flags)
+endforeach()

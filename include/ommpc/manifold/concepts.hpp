@@ -1,0 +1,41 @@
+#pragma once
+/// \file concepts.hpp
+/// What a manifold type must provide (paper Sec. II–III, eq. 12). See docs/adding-a-manifold.md.
+#include <Eigen/Core>
+#include <concepts>
+#include <cstddef>
+#include <random>
+
+namespace ommpc {
+
+/// A manifold M with chart dimension n = kDim and flow dimension l = kFlowDim (Eigen::Dynamic
+/// when known only at run time, then dim()/flowDim() tell). Points are values of M::Point;
+/// tangent vectors δ ∈ Rⁿ, flow vectors v ∈ Rˡ. The manifold object itself may carry data (a
+/// surface's height function, a dynamic dimension) and is passed wherever points are combined.
+template <class M>
+concept Manifold = requires(const M& m, const typename M::Point& x, const typename M::Tangent& d,
+                            const typename M::Flow& v, std::mt19937_64& rng) {
+  typename M::Point;
+  typename M::Tangent;
+  typename M::Flow;
+  typename M::Ambient;
+  { M::kDim } -> std::convertible_to<int>;
+  { M::kFlowDim } -> std::convertible_to<int>;
+  { M::kAmbientDim } -> std::convertible_to<int>;
+  { m.dim() } -> std::convertible_to<int>;
+  { m.flowDim() } -> std::convertible_to<int>;
+  { m.chartRadius() } -> std::convertible_to<double>;
+  { m.identity() } -> std::same_as<typename M::Point>;
+  { m.random(rng) } -> std::same_as<typename M::Point>;
+  { m.boxplus(x, d) } -> std::same_as<typename M::Point>;
+  { m.boxminus(x, x) } -> std::same_as<typename M::Tangent>;
+  { m.oplus(x, v) } -> std::same_as<typename M::Point>;
+  // G_x (n×n) and G_f (n×l) of eq. (12), in closed form.
+  { m.Gx(x, v) } -> std::convertible_to<Eigen::Matrix<double, M::kDim, M::kDim>>;
+  { m.Gf(x, v) } -> std::convertible_to<Eigen::Matrix<double, M::kDim, M::kFlowDim>>;
+  // An embedding of the point in a vector space, used to compare points independently of ⊟.
+  { m.ambient(x) } -> std::convertible_to<typename M::Ambient>;
+  m.validate(x);  // throws ommpc::Error when x is not a valid point
+};
+
+}  // namespace ommpc

@@ -1,0 +1,24 @@
+#!/bin/sh
+# Installs, from Debian packages, whatever ommpc needs that is missing. Idempotent:
+# packages already present are left alone and nothing is downloaded when all are there.
+# Run as root on Debian bookworm (or with sudo available).
+set -eu
+PKGS="build-essential cmake pkg-config libeigen3-dev googletest libgtest-dev libgmock-dev \
+libbenchmark-dev libyaml-cpp-dev libcli11-dev"
+missing=""
+for p in $PKGS; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing="$missing $p"
+  fi
+done
+if [ -z "$missing" ]; then
+  echo "setup: all packages present"
+  exit 0
+fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "setup: installing$missing"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+# shellcheck disable=SC2086
+$SUDO apt-get install -y -qq --no-install-recommends $missing

@@ -1,0 +1,140 @@
+#include "ommpc/manifold/so3.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace ommpc {
+namespace so3 {
+
+Eigen::Matrix3d hat(const Eigen::Vector3d& w) {
+  Eigen::Matrix3d W;
+  W << 0.0, -w.z(), w.y(), w.z(), 0.0, -w.x(), -w.y(), w.x(), 0.0;
+  return W;
+}
+
+Eigen::Vector3d vee(const Eigen::Matrix3d& W) {
+  return 0.5 * Eigen::Vector3d(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
+}
+
+Eigen::Quaterniond expQuaternion(const Eigen::Vector3d& w) {
+  const double t2 = w.squaredNorm();
+  double c, s;  // c = cos(θ/2), s = sin(θ/2)/θ
+  if (t2 < 1e-12) {
+    c = 1.0 - t2 / 8.0;
+    s = 0.5 - t2 / 48.0;
+  } else {
+    const double t = std::sqrt(t2);
+    c = std::cos(0.5 * t);
+    s = std::sin(0.5 * t) / t;
+  }
+  return Eigen::Quaterniond(c, s * w.x(), s * w.y(), s * w.z());
+}
+
+namespace {
+// a = sin θ / θ, b = (1 − cos θ) / θ², d = (θ − sin θ) / θ³, each with a Taylor branch.
+struct Coefficients {
+  double a, b, d;
+};
+Coefficients coefficients(double t2) {
+  if (t2 < 1e-6) {  // θ < 1e-3: truncation error below 1e-19
+    return {1.0 - t2 / 6.0 + t2 * t2 / 120.0, 0.5 - t2 / 24.0 + t2 * t2 / 720.0,
+            1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0};
+  }
+  const double t = std::sqrt(t2);
+  const double s = std::sin(t);
+  const double h = std::sin(0.5 * t);
+  return {s / t, 2.0 * h * h / t2, (t - s) / (t2 * t)};
+}
+}  // namespace
+
+Eigen::Matrix3d expMatrix(const Eigen::Vector3d& w) {
+  const Coefficients k = coefficients(w.squaredNorm());
+  const Eigen::Matrix3d W = hat(w);
+  return Eigen::Matrix3d::Identity() + k.a * W + k.b * W * W;
+}
+
+Eigen::Vector3d logQuaternion(const Eigen::Quaterniond& q) {
+  // Representative with w >= 0 so that the angle lies in [0, π].
+  const double sign = q.w() < 0.0 ? -1.0 : 1.0;
+  const double w = sign * q.w();
+  const Eigen::Vector3d v = sign * q.vec();
+  const double n2 = v.squaredNorm();
+  double scale;  // θ / |v|
+  if (n2 < 1e-16) {
+    // θ = 2 atan(n / w) = 2 n / w (1 − n² / (3 w²) + ...), w ≈ 1 here.
+    scale = 2.0 / w * (1.0 - n2 / (3.0 * w * w));
+  } else {
+    const double n = std::sqrt(n2);
+    scale = 2.0 * std::atan2(n, w) / n;
+  }
+  return scale * v;
+}
+
+Eigen::Vector3d logMatrix(const Eigen::Matrix3d& R) {
+  return logQuaternion(Eigen::Quaterniond(R).normalized());
+}
+
+Eigen::Matrix3d rightJacobian(const Eigen::Vector3d& w) {
+  const Coefficients k = coefficients(w.squaredNorm());
+  const Eigen::Matrix3d W = hat(w);
+  return Eigen::Matrix3d::Identity() - k.b * W + k.d * W * W;
+}
+
+Eigen::Matrix3d leftJacobian(const Eigen::Vector3d& w) { return rightJacobian(-w); }
+
+Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& w) {
+  const double t2 = w.squaredNorm();
+  double e;  // 1/θ² − cot(θ/2) / (2θ)
+  if (t2 < 1e-6) {
+    e = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0;
+  } else {
+    const double t = std::sqrt(t2);
+    e = 1.0 / t2 - std::cos(0.5 * t) / (2.0 * t * std::sin(0.5 * t));
+  }
+  const Eigen::Matrix3d W = hat(w);
+  return Eigen::Matrix3d::Identity() + 0.5 * W + e * W * W;
+}
+
+Eigen::Matrix3d leftJacobianInverse(const Eigen::Vector3d& w) { return rightJacobianInverse(-w); }
+
+}  // namespace so3
+
+Rotation Rotation::fromQuaternion(const Eigen::Quaterniond& q, double tol) {
+  detail::requireFinite(q.coeffs(), "Rotation::fromQuaternion: quaternion");
+  const double n = q.norm();
+  if (!(std::abs(n - 1.0) <= tol)) {
+    throw NotOnManifoldError("Rotation::fromQuaternion: quaternion norm is " + std::to_string(n) +
+                             ", not 1 (tolerance " + std::to_string(tol) + ")");
+  }
+  return fromUnitQuaternionUnchecked(q);
+}
+
+Rotation Rotation::fromMatrix(const Eigen::Matrix3d& R, double tol) {
+  detail::requireFinite(R, "Rotation::fromMatrix: matrix");
+  const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(err <= tol)) {
+    throw NotOnManifoldError("Rotation::fromMatrix: matrix is not orthonormal (max |RᵀR − I| = " +
+                             std::to_string(err) + ", tolerance " + std::to_string(tol) + ")");
+  }
+  const double det = R.determinant();
+  if (!(det > 0.0)) {
+    throw NotOnManifoldError("Rotation::fromMatrix: det R = " + std::to_string(det) +
+                             " (a reflection, not a rotation)");
+  }
+  return fromUnitQuaternionUnchecked(Eigen::Quaterniond(R));
+}
+
+Rotation Rotation::exp(const Eigen::Vector3d& w) {
+  detail::requireFinite(w, "Rotation::exp: rotation vector");
+  return fromUnitQuaternionUnchecked(so3::expQuaternion(w));
+}
+
+void SO3::validate(const Point& x) const {
+  detail::requireFinite(x.quaternion().coeffs(), "SO3 point");
+  const double n = x.quaternion().norm();
+  if (!(std::abs(n - 1.0) <= 1e-9)) {
+    throw NotOnManifoldError("SO3 point: quaternion norm " + std::to_string(n) + " is not 1");
+  }
+}
+
+}  // namespace ommpc
