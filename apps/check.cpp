@@ -33,8 +33,8 @@ Row check(const std::string& name, const M& m, int samples, std::mt19937_64& rng
     const auto d = (0.9 * m.boxminus(y, x)).eval();
     const auto z = m.boxplus(x, d);
     r.axiom = std::max(r.axiom, (m.boxminus(z, x) - d).template lpNorm<Eigen::Infinity>());
-    r.axiom = std::max(r.axiom,
-                       (m.ambient(m.boxplus(x, m.boxminus(z, x))) - m.ambient(z)).template lpNorm<Eigen::Infinity>());
+    r.axiom = std::max(r.axiom, (m.ambient(m.boxplus(x, m.boxminus(z, x))) - m.ambient(z))
+                                    .template lpNorm<Eigen::Infinity>());
     typename M::Flow v(m.flowDim());
     for (int j = 0; j < m.flowDim(); ++j) v[j] = n(rng);
     r.gx = std::max(r.gx, (m.Gx(x, v) - numeric::Gx(m, x, v)).template lpNorm<Eigen::Infinity>());
@@ -62,8 +62,9 @@ int runCheck(const CheckOptions& opt) {
   const double kAxiomTol = 1e-9, kJacTol = 1e-6;
   std::printf("ommpc %s — manifold layer check, %d random points each (seed %llu)\n",
               kVersionString, opt.samples, opt.seed);
-  std::printf("  axioms: max |(x ⊞ δ) ⊟ x − δ| and |x ⊞ (y ⊟ x) − y|;  G_x, G_f: max |analytic − "
-              "central difference of eq. (12)|\n\n");
+  std::printf(
+      "  axioms: max |(x ⊞ δ) ⊟ x − δ| and |x ⊞ (y ⊟ x) − y|;  G_x, G_f: max |analytic − "
+      "central difference of eq. (12)|\n\n");
   std::printf("  %-30s %12s %12s %12s  %s\n", "manifold", "axioms", "G_x", "G_f", "result");
   bool ok = true;
   for (const Row& r : rows) {
@@ -72,8 +73,8 @@ int runCheck(const CheckOptions& opt) {
     std::printf("  %-30s %12.2e %12.2e %12.2e  %s\n", r.name.c_str(), r.axiom, r.gx, r.gf,
                 pass ? "ok" : "FAIL");
   }
-  std::printf("\n%s (tolerances: axioms %.0e, Jacobians %.0e)\n", ok ? "all checks passed" : "CHECKS FAILED",
-              kAxiomTol, kJacTol);
+  std::printf("\n%s (tolerances: axioms %.0e, Jacobians %.0e)\n",
+              ok ? "all checks passed" : "CHECKS FAILED", kAxiomTol, kJacTol);
   return ok ? 0 : 1;
 }
 

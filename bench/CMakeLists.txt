@@ -10,3 +10,8 @@ foreach(src IN LISTS OMMPC_BENCH_SOURCES)
                                         $<TARGET_NAME_IF_EXISTS:ommpc_benchcases>
                                         ommpc_build_flags)
 endforeach()
+
+# A short smoke run of the manifold benchmarks as part of the tests (not a measurement).
+if(OMMPC_BUILD_TESTS AND TARGET bench_manifold)
+  add_test(NAME bench.manifold_smoke COMMAND bench_manifold --benchmark_min_time=0.001)
+endif()

@@ -54,8 +54,8 @@ S2::Tangent S2::boxminus(const Point& y, const Point& x) const {
   const double s2 = u.squaredNorm();
   const Basis Bx = tangentBasis(xv);
   if (s2 < 1e-30) {
-    if (c > 0.0) return Bx.transpose() * u;              // φ/|u| → 1
-    return Tangent(std::numbers::pi, 0.0);               // antipode: any geodesic
+    if (c > 0.0) return Bx.transpose() * u;  // φ/|u| → 1
+    return Tangent(std::numbers::pi, 0.0);   // antipode: any geodesic
   }
   const double s = std::sqrt(s2);
   return (std::atan2(s, c) / s) * (Bx.transpose() * u);

@@ -80,7 +80,9 @@ Eigen::Matrix3d rightJacobian(const Eigen::Vector3d& w) {
   return Eigen::Matrix3d::Identity() - k.b * W + k.d * W * W;
 }
 
-Eigen::Matrix3d leftJacobian(const Eigen::Vector3d& w) { return rightJacobian(-w); }
+Eigen::Matrix3d leftJacobian(const Eigen::Vector3d& w) {
+  return rightJacobian(-w);
+}
 
 Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& w) {
   const double t2 = w.squaredNorm();
@@ -95,7 +97,9 @@ Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& w) {
   return Eigen::Matrix3d::Identity() + 0.5 * W + e * W * W;
 }
 
-Eigen::Matrix3d leftJacobianInverse(const Eigen::Vector3d& w) { return rightJacobianInverse(-w); }
+Eigen::Matrix3d leftJacobianInverse(const Eigen::Vector3d& w) {
+  return rightJacobianInverse(-w);
+}
 
 }  // namespace so3
 

@@ -30,7 +30,8 @@ FunctionSurface::FunctionSurface(Height F, Gradient dF, Hessian ddF, Eigen::Alig
       domain_(domain),
       name_(std::move(name)) {
   if (!F_ || !dF_ || !ddF_) {
-    throw ConfigError("FunctionSurface '" + name_ + "': F, its gradient and its Hessian are all required");
+    throw ConfigError("FunctionSurface '" + name_ +
+                      "': F, its gradient and its Hessian are all required");
   }
   if (domain_.isEmpty()) throw ConfigError("FunctionSurface '" + name_ + "': empty domain box");
 }
@@ -81,7 +82,9 @@ Surface::Point Surface::lift(const Eigen::Vector2d& xy, const char* what) const 
   return SurfacePoint::fromPositionUnchecked(Eigen::Vector3d(xy.x(), xy.y(), z));
 }
 
-Surface::Point Surface::point(const Eigen::Vector2d& xy) const { return lift(xy, "Surface::point"); }
+Surface::Point Surface::point(const Eigen::Vector2d& xy) const {
+  return lift(xy, "Surface::point");
+}
 
 Surface::Point Surface::identity() const {
   const Eigen::AlignedBox2d b = f_->domainBox();

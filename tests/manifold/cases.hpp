@@ -15,7 +15,9 @@ inline Eigen::AlignedBox2d box(double lo, double hi) {
 // z = 3 sin(x) cos(1.5 y) + 0.2 x y: slopes up to ~5 (79°).
 inline std::shared_ptr<const SurfaceFunction> steepSurface() {
   return std::make_shared<FunctionSurface>(
-      [](const Eigen::Vector2d& p) { return 3 * std::sin(p.x()) * std::cos(1.5 * p.y()) + 0.2 * p.x() * p.y(); },
+      [](const Eigen::Vector2d& p) {
+        return 3 * std::sin(p.x()) * std::cos(1.5 * p.y()) + 0.2 * p.x() * p.y();
+      },
       [](const Eigen::Vector2d& p) {
         return Eigen::Vector2d(3 * std::cos(p.x()) * std::cos(1.5 * p.y()) + 0.2 * p.y(),
                                -4.5 * std::sin(p.x()) * std::sin(1.5 * p.y()) + 0.2 * p.x());
@@ -33,14 +35,18 @@ inline std::shared_ptr<const SurfaceFunction> steepSurface() {
 struct R3Case {
   using M = R3;
   static M make() { return M(); }
-  static auto boundary(const M& m, std::mt19937_64& rng) { return shellTangents(m, rng, 100.0, 50); }
+  static auto boundary(const M& m, std::mt19937_64& rng) {
+    return shellTangents(m, rng, 100.0, 50);
+  }
   static constexpr double kBoundaryTol = 1e-12;
 };
 
 struct RXCase {
   using M = RX;
   static M make() { return M(5); }
-  static auto boundary(const M& m, std::mt19937_64& rng) { return shellTangents(m, rng, 100.0, 50); }
+  static auto boundary(const M& m, std::mt19937_64& rng) {
+    return shellTangents(m, rng, 100.0, 50);
+  }
   static constexpr double kBoundaryTol = 1e-12;
 };
 
@@ -77,7 +83,7 @@ struct S2Case {
     auto more = shellTangents(m, rng, kPi - 1e-3, 100);
     out.insert(out.end(), more.begin(), more.end());
     for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1),
-                                    Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.6, 0.8, 0)}) {
+                                     Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.6, 0.8, 0)}) {
       for (const auto& [x, d] : shellTangents(m, rng, kPi - 1e-6, 20)) {
         (void)x;
         out.emplace_back(UnitVector3::fromVector(p), d);
@@ -92,13 +98,15 @@ struct S2Case {
 
 // Steps that end within 1e-9 of the domain's edge, on the steep surface.
 template <class M>
-std::vector<std::pair<Surface::Point, Surface::Tangent>> surfaceEdge(const M& m, std::mt19937_64& rng) {
+std::vector<std::pair<Surface::Point, Surface::Tangent>> surfaceEdge(const M& m,
+                                                                     std::mt19937_64& rng) {
   std::vector<std::pair<Surface::Point, Surface::Tangent>> out;
   const Eigen::AlignedBox2d b = m.function().domainBox();
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < 100; ++i) {
     const auto x = m.random(rng);
-    Eigen::Vector2d target(b.min().x() + u(rng) * b.sizes().x(), b.min().y() + u(rng) * b.sizes().y());
+    Eigen::Vector2d target(b.min().x() + u(rng) * b.sizes().x(),
+                           b.min().y() + u(rng) * b.sizes().y());
     if (i % 4 == 0) target.x() = b.max().x() - 1e-9;
     if (i % 4 == 1) target.x() = b.min().x() + 1e-9;
     if (i % 4 == 2) target.y() = b.max().y() - 1e-9;

@@ -87,8 +87,11 @@ class ManifoldSuite : public ::testing::Test {
     ASSERT_EQ(Gx.cols(), m.dim());
     ASSERT_EQ(Gf.rows(), m.dim());
     ASSERT_EQ(Gf.cols(), m.flowDim());
-    EXPECT_LE((Gx - numeric::Gx(m, x, v)).template lpNorm<Eigen::Infinity>(), kJacobianTol);
-    EXPECT_LE((Gf - numeric::Gf(m, x, v)).template lpNorm<Eigen::Infinity>(), kJacobianTol);
+    // Relative to the size of the Jacobian (finite differences err in proportion to it).
+    const double sx = 1.0 + Gx.template lpNorm<Eigen::Infinity>();
+    const double sf = 1.0 + Gf.template lpNorm<Eigen::Infinity>();
+    EXPECT_LE((Gx - numeric::Gx(m, x, v)).template lpNorm<Eigen::Infinity>(), kJacobianTol * sx);
+    EXPECT_LE((Gf - numeric::Gf(m, x, v)).template lpNorm<Eigen::Infinity>(), kJacobianTol * sf);
   }
 };
 

@@ -85,9 +85,10 @@ TEST(Product, ComponentsReachableByNameAndIndex) {
   EXPECT_EQ(d.segment<3>(3), Eigen::Vector3d(7, 8, 9));
   const QuadState::Point y = m.boxplus(x, d);
   EXPECT_LT((y.get<"v">() - Eigen::Vector3d(7, 8, 9)).norm(), 1e-15);
-  EXPECT_LT((m.component<"R">().boxminus(y.get<"R">(), x.get<"R">()) - Eigen::Vector3d(0.4, 0.5, 0.6))
-                .norm(),
-            1e-14);
+  EXPECT_LT(
+      (m.component<"R">().boxminus(y.get<"R">(), x.get<"R">()) - Eigen::Vector3d(0.4, 0.5, 0.6))
+          .norm(),
+      1e-14);
 }
 
 TEST(Product, JacobiansAreBlockDiagonalOfComponents) {

@@ -9,7 +9,7 @@ namespace ommpc::numeric {
 /// ∂/∂δ [((x ⊞ δ) ⊕ v) ⊟ (x ⊕ v)] at δ = 0, by central differences with step h.
 template <Manifold M>
 Eigen::Matrix<double, M::kDim, M::kDim> Gx(const M& m, const typename M::Point& x,
-                                            const typename M::Flow& v, double h = 1e-6) {
+                                           const typename M::Flow& v, double h = 1e-6) {
   const int n = m.dim();
   const typename M::Point y = m.oplus(x, v);
   Eigen::Matrix<double, M::kDim, M::kDim> G(n, n);
@@ -26,16 +26,16 @@ Eigen::Matrix<double, M::kDim, M::kDim> Gx(const M& m, const typename M::Point& 
 /// ∂/∂δ [(x ⊕ (v + δ)) ⊟ (x ⊕ v)] at δ = 0, by central differences with step h.
 template <Manifold M>
 Eigen::Matrix<double, M::kDim, M::kFlowDim> Gf(const M& m, const typename M::Point& x,
-                                                const typename M::Flow& v, double h = 1e-6) {
+                                               const typename M::Flow& v, double h = 1e-6) {
   const int n = m.dim(), l = m.flowDim();
   const typename M::Point y = m.oplus(x, v);
   Eigen::Matrix<double, M::kDim, M::kFlowDim> G(n, l);
   for (int j = 0; j < l; ++j) {
     typename M::Flow e = M::Flow::Zero(l);
     e[j] = h;
-    G.col(j) = (m.boxminus(m.oplus(x, (v + e).eval()), y) -
-                m.boxminus(m.oplus(x, (v - e).eval()), y)) /
-               (2.0 * h);
+    G.col(j) =
+        (m.boxminus(m.oplus(x, (v + e).eval()), y) - m.boxminus(m.oplus(x, (v - e).eval()), y)) /
+        (2.0 * h);
   }
   return G;
 }
@@ -43,8 +43,8 @@ Eigen::Matrix<double, M::kDim, M::kFlowDim> Gf(const M& m, const typename M::Poi
 /// ∂/∂ε [(x ⊞ (δ + ε)) ⊟ (x ⊞ δ)] at ε = 0: the Jacobian of ⊞ in the chart at x ⊞ δ.
 template <Manifold M>
 Eigen::Matrix<double, M::kDim, M::kDim> boxplusJacobian(const M& m, const typename M::Point& x,
-                                                         const typename M::Tangent& d,
-                                                         double h = 1e-6) {
+                                                        const typename M::Tangent& d,
+                                                        double h = 1e-6) {
   const int n = m.dim();
   const typename M::Point z = m.boxplus(x, d);
   Eigen::Matrix<double, M::kDim, M::kDim> J(n, n);

@@ -78,7 +78,8 @@ template <std::size_t K, class F>
 constexpr void forIndex(F&& f) {
   [&]<std::size_t... I>(std::index_sequence<I...>) {
     (f(std::integral_constant<std::size_t, I>{}), ...);
-  }(std::make_index_sequence<K>{});
+  }
+  (std::make_index_sequence<K>{});
 }
 }  // namespace detail
 
@@ -129,8 +130,8 @@ class Product {
   static constexpr int kDim = detail::sumDims({Ms::kDim...});
   static constexpr int kFlowDim = detail::sumDims({Ms::kFlowDim...});
   static constexpr int kAmbientDim = detail::sumDims({Ms::kAmbientDim...});
-  static constexpr bool kFixed = kDim != Eigen::Dynamic && kFlowDim != Eigen::Dynamic &&
-                                 kAmbientDim != Eigen::Dynamic;
+  static constexpr bool kFixed =
+      kDim != Eigen::Dynamic && kFlowDim != Eigen::Dynamic && kAmbientDim != Eigen::Dynamic;
   using Point = ProductPoint<Ms...>;
   using Tangent = Eigen::Matrix<double, kDim, 1>;
   using Flow = Eigen::Matrix<double, kFlowDim, 1>;
@@ -140,11 +141,7 @@ class Product {
   template <std::size_t I>
   using Component = std::tuple_element_t<I, std::tuple<Ms...>>;
 
-  Product()
-    requires(std::default_initializable<Ms> && ...)
-  {
-    computeOffsets();
-  }
+  Product() requires(std::default_initializable<Ms>&&...) { computeOffsets(); }
   explicit Product(Ms... ms) : parts_(std::move(ms)...) { computeOffsets(); }
 
   /// Index of the component called Name (compile-time error if there is none).
@@ -233,7 +230,8 @@ class Product {
   template <class Rng>
   Point random(Rng& rng) const {
     Point x;
-    detail::forIndex<kCount>([&](auto I) { x.template get<I>() = std::get<I>(parts_).random(rng); });
+    detail::forIndex<kCount>(
+        [&](auto I) { x.template get<I>() = std::get<I>(parts_).random(rng); });
     return x;
   }
 

@@ -26,12 +26,8 @@ class Rn {
   using Jacobian = Eigen::Matrix<double, N, N>;
   static constexpr double kChartRadius = std::numeric_limits<double>::infinity();
 
-  Rn()
-    requires(N != Eigen::Dynamic)
-  = default;
-  explicit Rn(int n)
-    requires(N == Eigen::Dynamic)
-      : n_(n) {
+  Rn() requires(N != Eigen::Dynamic) = default;
+  explicit Rn(int n) requires(N == Eigen::Dynamic) : n_(n) {
     if (n < 1) throw ConfigError("Rn: dimension must be >= 1, got " + std::to_string(n));
   }
 

@@ -75,7 +75,9 @@ struct SO2 {
   }
   Jacobian Gx(const Point&, const Flow&) const { return Jacobian::Ones(); }
   Jacobian Gf(const Point&, const Flow&) const { return Jacobian::Ones(); }
-  Ambient ambient(const Point& x) const { return Ambient(std::cos(x.radians()), std::sin(x.radians())); }
+  Ambient ambient(const Point& x) const {
+    return Ambient(std::cos(x.radians()), std::sin(x.radians()));
+  }
   void validate(const Point& x) const {
     if (!std::isfinite(x.radians())) throw NonFiniteError("SO2 point: angle is not finite");
   }

@@ -157,7 +157,8 @@ Surface::Point Surface::random(Rng& rng) const {
     return u(rng);
   };
   for (int attempt = 0; attempt < 10000; ++attempt) {
-    const Eigen::Vector2d xy(draw(box.min().x(), box.max().x()), draw(box.min().y(), box.max().y()));
+    const Eigen::Vector2d xy(draw(box.min().x(), box.max().x()),
+                             draw(box.min().y(), box.max().y()));
     if (f_->contains(xy)) return point(xy);
   }
   throw DomainError("Surface::random: could not sample a point inside the domain of " + f_->name());

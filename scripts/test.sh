@@ -1,0 +1,20 @@
+#!/bin/sh
+# Builds ommpc and runs every test.
+#   scripts/test.sh             Release build in build/, all tests (the README's test command)
+#   scripts/test.sh --sanitize  the same tests in build-asan/ under AddressSanitizer + UBSan
+# Installs missing Debian packages first (scripts/setup.sh). Exits non-zero on any failure.
+set -eu
+cd "$(dirname "$0")/.."
+./scripts/setup.sh
+jobs=$(nproc 2>/dev/null || echo 2)
+if [ "${1:-}" = "--sanitize" ]; then
+  dir=build-asan
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOMMPC_SANITIZE=ON -DOMMPC_BUILD_BENCH=OFF
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+else
+  dir=build
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release
+fi
+cmake --build "$dir" -j "$jobs"
+ctest --test-dir "$dir" --output-on-failure -j "$jobs"
