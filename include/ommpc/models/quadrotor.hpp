@@ -1,0 +1,113 @@
+#pragma once
+/// \file quadrotor.hpp
+/// The quadrotor of paper Sec. VI-A: state R³ × R³ × SO(3) = (p, v, R), input u = (a_T, ω).
+///
+/// Frames. p and v are in the world frame, R maps body to world, ω is the body rate, a_T ≥ 0
+/// the collective thrust per unit mass along the thrust axis.
+/// * Library default, `FrameConvention::EnuFlu` (ROS REP-103): world east-north-up, body
+///   forward-left-up, gravity g = (0, 0, −9.81), thrust along +z_body:
+///       ṗ = v,  v̇ = g + a_T R e₃,  Ṙ = R⌊ω⌋.
+/// * The paper's convention, `FrameConvention::NedFrd`: world north-east-down, body
+///   forward-right-down, g = (0, 0, +9.81), thrust along −z_body: v̇ = g − a_T R e₃ (eq. 14).
+/// Both are `v̇ = g + s a_T R e₃` with s = +1 (ENU/FLU) or −1 (NED/FRD); `toNedFrd`/`toEnuFlu`
+/// convert states and inputs between them.
+///
+/// f(x, u) = [v; g + s a_T R e₃; ω] (eq. 15c) and the Jacobians of eq. (16):
+///   ∂f/∂δx = [[0, I, 0], [0, 0, −s a_T R⌊e₃⌋], [0, 0, 0]],
+///   ∂f/∂δu = [[0, 0], [s R e₃, 0], [0, I]].
+#include <Eigen/Core>
+
+#include "ommpc/manifold/product.hpp"
+#include "ommpc/manifold/rn.hpp"
+#include "ommpc/manifold/so3.hpp"
+#include "ommpc/manifold/so3_generic.hpp"
+
+namespace ommpc::models {
+
+enum class FrameConvention { EnuFlu, NedFrd };
+
+struct QuadrotorParams {
+  double gravity = 9.81;             ///< |g|, m/s²
+  FrameConvention frame = FrameConvention::EnuFlu;
+  double thrustMin = 0.5;            ///< a_T lower bound, m/s²
+  double thrustMax = 39.0;           ///< a_T upper bound, m/s² (≈ 4 g)
+  double rateMax = 14.0;             ///< |ω_i| bound, rad/s (≈ 800°/s)
+  double hoverThrottle = 0.5;        ///< normalized throttle at hover: throttle = k_T a_T, k_T = thr_h/|g|
+  void validate() const;             ///< throws ConfigError
+};
+
+class Quadrotor {
+ public:
+  using State = Product<Named<"p", R3>, Named<"v", R3>, Named<"R", SO3>>;
+  using Point = State::Point;
+  static constexpr int kInputDim = 4;
+  using Input = Eigen::Matrix<double, 4, 1>;
+  using Flow = State::Flow;
+
+  Quadrotor() = default;
+  explicit Quadrotor(const QuadrotorParams& params);
+
+  const State& manifold() const { return state_; }
+  const QuadrotorParams& params() const { return params_; }
+  /// The gravity vector in the world frame and the thrust-axis sign s.
+  Eigen::Vector3d gravityVector() const { return g_; }
+  double thrustSign() const { return s_; }
+
+  Flow flow(const Point& x, const Input& u) const {
+    Flow f;
+    f.segment<3>(0) = x.get<"v">();
+    f.segment<3>(3) = g_ + (s_ * u[0]) * (x.get<"R">() * Eigen::Vector3d::UnitZ());
+    f.segment<3>(6) = u.tail<3>();
+    return f;
+  }
+
+  void flowJacobians(const Point& x, const Input& u, Eigen::Matrix<double, 9, 9>& Jx,
+                     Eigen::Matrix<double, 9, 4>& Ju) const {
+    const Eigen::Matrix3d R = x.get<"R">().matrix();
+    Jx.setZero();
+    Jx.block<3, 3>(0, 3).setIdentity();
+    // −s a_T R ⌊e₃⌋: columns (−s a_T)(R e₂, −R e₁, 0)
+    Jx.block<3, 1>(3, 6) = (-s_ * u[0]) * R.col(1);
+    Jx.block<3, 1>(3, 7) = (s_ * u[0]) * R.col(0);
+    Ju.setZero();
+    Ju.block<3, 1>(3, 0) = s_ * R.col(2);
+    Ju.block<3, 3>(6, 1).setIdentity();
+  }
+
+  /// f(x ⊞ δx, u) for a generic scalar (automatic differentiation).
+  template <class T>
+  Eigen::Matrix<T, 9, 1> flowLocal(const Point& x, const Eigen::Matrix<T, 9, 1>& dx,
+                                   const Eigen::Matrix<T, 4, 1>& u) const {
+    const Eigen::Matrix<T, 3, 3> R =
+        x.get<"R">().matrix().cast<T>() * so3::expMatrixT<T>(dx.template segment<3>(6));
+    Eigen::Matrix<T, 9, 1> f;
+    f.template segment<3>(0) = x.get<"v">().cast<T>() + dx.template segment<3>(3);
+    f.template segment<3>(3) = g_.cast<T>() + (T(s_) * u[0]) * R.col(2);
+    f.template segment<3>(6) = u.template tail<3>();
+    return f;
+  }
+
+  /// Hover input (a_T = |g|, ω = 0).
+  Input hoverInput() const { return Input(params_.gravity, 0.0, 0.0, 0.0); }
+  Input inputLowerBound() const;
+  Input inputUpperBound() const;
+  /// Normalized throttle for a thrust acceleration (paper Sec. VI-A-4: thr = k_T a_T).
+  double throttle(double thrustAcceleration) const {
+    return params_.hoverThrottle * thrustAcceleration / params_.gravity;
+  }
+  /// A state from position, velocity and rotation, validated (throws on NaN).
+  Point makeState(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Rotation& R) const;
+
+ private:
+  QuadrotorParams params_{};
+  State state_{};
+  Eigen::Vector3d g_ = Eigen::Vector3d(0.0, 0.0, -9.81);
+  double s_ = 1.0;
+};
+
+/// Converts a state or an input between the ENU/FLU and NED/FRD conventions (an involution:
+/// the same map goes both ways). World: (x, y, z) ↦ (y, x, −z); body: (x, y, z) ↦ (x, −y, −z).
+Quadrotor::Point convertFrames(const Quadrotor::Point& x);
+Quadrotor::Input convertFrames(const Quadrotor::Input& u);
+
+}  // namespace ommpc::models
