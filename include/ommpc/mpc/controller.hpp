@@ -1,0 +1,254 @@
+#pragma once
+/// \file controller.hpp
+/// `OnManifoldMpc<System>`: the on-manifold MPC of paper Secs. III–IV.
+///
+/// Each step: linearize the error system along the reference window (linearize.hpp), load the
+/// OCP-QP of eq. (13) — δx_0 = x ⊟ x^d_0, cost Σ δxᵀQδx + δuᵀRδu + δx_NᵀPδx_N, bounds
+/// u_min − u^d_k ≤ δu_k ≤ u_max − u^d_k — solve it with the structured solver (warm-started from
+/// the previous step's solution shifted by one stage), and return u_0 = u^d_0 + δu_0 together
+/// with the predicted states x^d_k ⊞ δx_k, the solver status and per-phase timing.
+///
+/// Errors. Settings are validated at construction (ConfigError). A measured state or reference
+/// that is not finite or not on the manifold throws (NonFiniteError / NotOnManifoldError /
+/// DomainError): it is an error, not a command.
+///
+/// Safe command. When the QP is not solved (status other than Solved) the result has
+/// `fallback = true` and the command is the previous successful plan's next input, u_1 of the
+/// last solved step (the plan shifted by one step, as a receding-horizon controller would apply
+/// it), clipped to [u_min, u_max]; when there is no previous plan, u^d_0 clipped to the bounds.
+/// The command is always finite.
+///
+/// Real time. All buffers are allocated at construction; `step` does not touch the heap (a test
+/// counts allocations).
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ommpc/errors.hpp"
+#include "ommpc/mpc/linearize.hpp"
+#include "ommpc/qp/solver.hpp"
+
+namespace ommpc {
+
+template <System S>
+class OnManifoldMpc {
+ public:
+  using State = typename S::State;
+  using Point = typename State::Point;
+  using Input = typename S::Input;
+  static constexpr int n = State::kDim;
+  static constexpr int m = S::kInputDim;
+  static_assert(n != Eigen::Dynamic && m != Eigen::Dynamic,
+                "OnManifoldMpc needs compile-time state and input dimensions");
+  using MatXX = Eigen::Matrix<double, n, n>;
+  using MatUU = Eigen::Matrix<double, m, m>;
+  using VecX = Eigen::Matrix<double, n, 1>;
+  using Qp = qp::OcpQp<n, m>;
+  using QpSolution = qp::Solution<n, m>;
+
+  struct Settings {
+    int horizon = 8;    ///< N
+    double dt = 0.01;   ///< Δt, s
+    MatXX Q = MatXX::Identity();  ///< stage weight on δx (positive definite)
+    MatUU R = MatUU::Identity();  ///< stage weight on δu (positive definite)
+    MatXX P = MatXX::Identity();  ///< terminal weight (positive definite)
+    Input uMin = Input::Constant(-qp::kInf);
+    Input uMax = Input::Constant(qp::kInf);
+    DefectHandling defect = DefectHandling::Exact;
+    JacobianMethod jacobians = JacobianMethod::Best;
+    qp::SolverSettings solver{};
+    bool warmStart = true;
+    void validate() const;  ///< throws ConfigError
+  };
+
+  struct Timing {
+    std::int64_t linearizeNs = 0, buildNs = 0, solveNs = 0, totalNs = 0;
+  };
+
+  struct Result {
+    Input u = Input::Zero();          ///< the command u_0 = u^d_0 + δu_0 (or the safe command)
+    qp::Status status = qp::Status::InvalidInput;
+    const char* message = "no step yet";
+    bool fallback = false;            ///< true when u is the safe command
+    int iterations = 0;
+    Timing timing;
+    std::vector<Point> predicted;     ///< x^d_k ⊞ δx_k, k = 0..N
+    std::vector<Input> plan;          ///< u^d_k + δu_k, k = 0..N−1
+  };
+
+  OnManifoldMpc(S system, const Settings& settings) : sys_(std::move(system)), set_(settings) {
+    set_.validate();
+    const int N = set_.horizon;
+    qp_.setup(N, 0);
+    sol_.setup(N, 0);
+    solver_.setSettings(set_.solver);
+    solver_.setup(N, 0);
+    lin_.resize(N);
+    xdBuf_.assign(N + 1, sys_.manifold().identity());
+    udBuf_.assign(N + 1, Input::Zero());
+    res_.predicted.assign(N + 1, sys_.manifold().identity());
+    res_.plan.assign(N, Input::Zero());
+    for (int k = 0; k < N; ++k) setStageWeights(k, set_.Q, set_.R);
+    setTerminalWeight(set_.P);
+  }
+
+  const S& system() const { return sys_; }
+  const Settings& settings() const { return set_; }
+  int horizon() const { return set_.horizon; }
+
+  /// Time-varying weights: stage k (0 ≤ k < N).
+  void setStageWeights(int k, const MatXX& Q, const MatUU& R) {
+    if (k < 0 || k >= set_.horizon) throw ConfigError("setStageWeights: stage index out of range");
+    requirePositiveDefinite(Q, "Q");
+    requirePositiveDefinite(R, "R");
+    qp_.Q[k] = 2.0 * Q;  // the QP layer's cost is ½ xᵀQx
+    qp_.R[k] = 2.0 * R;
+    updateStructure();
+  }
+  void setTerminalWeight(const MatXX& P) {
+    requirePositiveDefinite(P, "P");
+    qp_.Q[set_.horizon] = 2.0 * P;
+    updateStructure();
+  }
+  /// Forget the warm start and the previous plan.
+  void reset() {
+    solver_.coldStart();
+    havePlan_ = false;
+  }
+
+  /// One control step with a reference window: N + 1 states and at least N inputs.
+  const Result& step(const Point& x, std::span<const Point> xd, std::span<const Input> ud) {
+    const int N = set_.horizon;
+    if (static_cast<int>(xd.size()) < N + 1 || static_cast<int>(ud.size()) < N) {
+      throw ConfigError("OnManifoldMpc::step: the reference window needs N + 1 = " +
+                        std::to_string(N + 1) + " states and N = " + std::to_string(N) + " inputs");
+    }
+    return solveWindow(x, xd.data(), ud.data());
+  }
+
+  /// One control step with a reference given as a callable ref(t, Point& xd, Input& ud),
+  /// sampled at t0 + kΔt, k = 0..N.
+  template <class F>
+    requires std::invocable<F&, double, Point&, Input&>
+  const Result& step(const Point& x, double t0, F&& ref) {
+    for (int k = 0; k <= set_.horizon; ++k) ref(t0 + k * set_.dt, xdBuf_[k], udBuf_[k]);
+    return solveWindow(x, xdBuf_.data(), udBuf_.data());
+  }
+
+  const Qp& lastQp() const { return qp_; }
+  const QpSolution& lastSolution() const { return sol_; }
+  const Result& lastResult() const { return res_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static std::int64_t ns(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(b - a).count();
+  }
+
+  template <class Mat>
+  static void requirePositiveDefinite(const Mat& W, const char* name) {
+    if (!W.allFinite()) throw ConfigError(std::string("weight ") + name + " is not finite");
+    if ((W - W.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + W.cwiseAbs().maxCoeff())) {
+      throw ConfigError(std::string("weight ") + name + " is not symmetric");
+    }
+    Eigen::LLT<Mat> llt(W);
+    if (llt.info() != Eigen::Success) {
+      throw ConfigError(std::string("weight ") + name + " is not positive definite");
+    }
+  }
+
+  void updateStructure() {
+    qp_.detectStructure();
+    qp_.structure.hasAffine = set_.defect != DefectHandling::Off;
+    qp_.structure.hasCrossTerm = false;
+    qp_.structure.hasStateBounds = false;
+    qp_.structure.hasGeneralConstraints = false;
+  }
+
+  const Result& solveWindow(const Point& x, const Point* xd, const Input* ud) {
+    const auto t0 = Clock::now();
+    const auto& M = sys_.manifold();
+    const int N = set_.horizon;
+    M.validate(x);
+    for (int k = 0; k <= N; ++k) M.validate(xd[k]);
+    for (int k = 0; k < N; ++k) detail::requireFinite(ud[k], "OnManifoldMpc::step: reference input");
+
+    for (int k = 0; k < N; ++k) {
+      linearizeStage(sys_, xd[k], ud[k], xd[k + 1], set_.dt, set_.defect, lin_[k], set_.jacobians);
+    }
+    const auto t1 = Clock::now();
+
+    qp_.x0 = M.boxminus(x, xd[0]);
+    for (int k = 0; k < N; ++k) {
+      qp_.A[k] = lin_[k].A;
+      qp_.B[k] = lin_[k].B;
+      qp_.c[k] = lin_[k].c;
+      qp_.lbu[k] = set_.uMin - ud[k];
+      qp_.ubu[k] = set_.uMax - ud[k];
+    }
+    const auto t2 = Clock::now();
+
+    if (set_.warmStart && havePlan_) {
+      solver_.warmStart(sol_, 1);
+    } else {
+      solver_.coldStart();
+    }
+    const qp::Status st = solver_.solve(qp_, sol_);
+    const auto t3 = Clock::now();
+
+    res_.status = st;
+    res_.message = sol_.info.message;
+    res_.iterations = sol_.info.iterations;
+    const bool ok = st == qp::Status::Solved && sol_.u[0].allFinite();
+    if (ok) {
+      res_.fallback = false;
+      for (int k = 0; k < N; ++k) res_.plan[k] = ud[k] + sol_.u[k];
+      for (int k = 0; k <= N; ++k) res_.predicted[k] = M.boxplus(xd[k], sol_.x[k]);
+      res_.u = res_.plan[0].cwiseMax(set_.uMin).cwiseMin(set_.uMax);
+      havePlan_ = true;
+    } else {
+      res_.fallback = true;
+      if (st == qp::Status::Solved) res_.status = qp::Status::NumericalFailure;
+      const Input safe = havePlan_ && N > 1 ? res_.plan[1] : ud[0];
+      res_.u = safe.cwiseMax(set_.uMin).cwiseMin(set_.uMax);
+      for (int k = 0; k <= N; ++k) res_.predicted[k] = xd[k];
+      havePlan_ = false;
+    }
+    const auto t4 = Clock::now();
+    res_.timing = Timing{ns(t0, t1), ns(t1, t2), ns(t2, t3), ns(t0, t4)};
+    return res_;
+  }
+
+  S sys_;
+  Settings set_;
+  Qp qp_;
+  QpSolution sol_;
+  qp::Solver<n, m> solver_;
+  std::vector<StageLinearization<S>> lin_;
+  std::vector<Point> xdBuf_;
+  std::vector<Input> udBuf_;
+  Result res_;
+  bool havePlan_ = false;
+};
+
+template <System S>
+void OnManifoldMpc<S>::Settings::validate() const {
+  if (horizon < 1) throw ConfigError("MPC settings: horizon N must be >= 1, got " + std::to_string(horizon));
+  if (!(std::isfinite(dt) && dt > 0.0)) throw ConfigError("MPC settings: dt must be positive and finite");
+  requirePositiveDefinite(Q, "Q");
+  requirePositiveDefinite(R, "R");
+  requirePositiveDefinite(P, "P");
+  for (int i = 0; i < m; ++i) {
+    if (std::isnan(uMin[i]) || std::isnan(uMax[i])) throw ConfigError("MPC settings: NaN input bound");
+    if (!(uMin[i] <= uMax[i])) {
+      throw ConfigError("MPC settings: u_min > u_max for input " + std::to_string(i));
+    }
+  }
+  if (solver.maxIterations < 1) throw ConfigError("MPC settings: solver.maxIterations must be >= 1");
+}
+
+}  // namespace ommpc
