@@ -101,6 +101,30 @@ Eigen::Matrix3d leftJacobianInverse(const Eigen::Vector3d& w) {
   return rightJacobianInverse(-w);
 }
 
+void expWithRightJacobian(const Eigen::Vector3d& w, Eigen::Quaterniond& q, Eigen::Matrix3d& R,
+                          Eigen::Matrix3d& Jr) {
+  const double t2 = w.squaredNorm();
+  double c, s;  // quaternion: cos(θ/2), sin(θ/2)/θ
+  Coefficients k;
+  if (t2 < 1e-6) {
+    c = 1.0 - t2 / 8.0 + t2 * t2 / 384.0;
+    s = 0.5 - t2 / 48.0 + t2 * t2 / 3840.0;
+    k = coefficients(t2);
+  } else {
+    const double t = std::sqrt(t2);
+    const double sh = std::sin(0.5 * t), ch = std::cos(0.5 * t);
+    const double st = 2.0 * sh * ch;  // sin θ
+    c = ch;
+    s = sh / t;
+    k = {st / t, 2.0 * sh * sh / t2, (t - st) / (t2 * t)};
+  }
+  q = Eigen::Quaterniond(c, s * w.x(), s * w.y(), s * w.z());
+  const Eigen::Matrix3d W = hat(w);
+  const Eigen::Matrix3d W2 = W * W;
+  R = Eigen::Matrix3d::Identity() + k.a * W + k.b * W2;
+  Jr = Eigen::Matrix3d::Identity() - k.b * W + k.d * W2;
+}
+
 }  // namespace so3
 
 Rotation Rotation::fromQuaternion(const Eigen::Quaterniond& q, double tol) {

@@ -152,3 +152,29 @@ TEST(SO3, BadInputIsRejectedWithClearErrors) {
 
 }  // namespace
 }  // namespace ommpc
+
+namespace ommpc {
+namespace {
+TEST(SO3, FusedFlowAndJacobiansEqualSeparateCalls) {
+  std::mt19937_64 rng(5);
+  const SO3 m;
+  for (double scale : {0.0, 1e-9, 1e-4, 1e-2, 0.5, 2.0, 3.1}) {
+    for (int i = 0; i < 50; ++i) {
+      const Rotation x = Rotation::random(rng);
+      const Eigen::Vector3d v = scale * randomUnit(rng);
+      Eigen::Matrix3d Gx, Gf;
+      const Rotation y = m.oplusWithJacobians(x, v, Gx, Gf);
+      EXPECT_LT((y.matrix() - m.oplus(x, v).matrix()).cwiseAbs().maxCoeff(), 1e-15);
+      EXPECT_LT((Gx - m.Gx(x, v)).cwiseAbs().maxCoeff(), 1e-15);
+      EXPECT_LT((Gf - m.Gf(x, v)).cwiseAbs().maxCoeff(), 1e-15);
+      const Eigen::Vector3d d = std::min(scale, 3.0) * randomUnit(rng);
+      Eigen::Matrix3d J;
+      (void)m.boxplus(x, d, &J);
+      EXPECT_LT(
+          (m.boxplusJacobianInverse(x, d) * J - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(),
+          1e-9);
+    }
+  }
+}
+}  // namespace
+}  // namespace ommpc

@@ -14,17 +14,21 @@ static_assert(System<GroundVehicle>);
 static_assert(HasAnalyticJacobians<GroundVehicle>);
 static_assert(HasLocalFlow<GroundVehicle>);
 
-Eigen::AlignedBox2d box(double r) { return Eigen::AlignedBox2d(Eigen::Vector2d(-r, -r), Eigen::Vector2d(r, r)); }
+Eigen::AlignedBox2d box(double r) {
+  return Eigen::AlignedBox2d(Eigen::Vector2d(-r, -r), Eigen::Vector2d(r, r));
+}
 
 std::vector<Surface> surfaces() {
   // z = 2 sin(0.7 x) cos(0.5 y) + 0.3 x y − 0.1 x²: slopes up to ~5 on the box.
   auto steep = std::make_shared<FunctionSurface>(
       [](const Eigen::Vector2d& p) {
-        return 2 * std::sin(0.7 * p.x()) * std::cos(0.5 * p.y()) + 0.3 * p.x() * p.y() - 0.1 * p.x() * p.x();
+        return 2 * std::sin(0.7 * p.x()) * std::cos(0.5 * p.y()) + 0.3 * p.x() * p.y() -
+               0.1 * p.x() * p.x();
       },
       [](const Eigen::Vector2d& p) {
-        return Eigen::Vector2d(1.4 * std::cos(0.7 * p.x()) * std::cos(0.5 * p.y()) + 0.3 * p.y() - 0.2 * p.x(),
-                               -std::sin(0.7 * p.x()) * std::sin(0.5 * p.y()) + 0.3 * p.x());
+        return Eigen::Vector2d(
+            1.4 * std::cos(0.7 * p.x()) * std::cos(0.5 * p.y()) + 0.3 * p.y() - 0.2 * p.x(),
+            -std::sin(0.7 * p.x()) * std::sin(0.5 * p.y()) + 0.3 * p.x());
       },
       [](const Eigen::Vector2d& p) {
         Eigen::Matrix2d H;
@@ -34,7 +38,8 @@ std::vector<Surface> surfaces() {
         return H;
       },
       box(8), "steep");
-  return {Surface(makePlaneSurface(0.0, 0.0, 0.0, box(50))), Surface(makePlaneSurface(1.0, 0.4, -0.3, box(50))),
+  return {Surface(makePlaneSurface(0.0, 0.0, 0.0, box(50))),
+          Surface(makePlaneSurface(1.0, 0.4, -0.3, box(50))),
           Surface(makeHillsSurface(2.0, 15.0, 11.0, box(50))), Surface(steep)};
 }
 
@@ -48,7 +53,10 @@ TEST(GroundVehicle, AnalyticJacobiansEqualAutoDiffAndFiniteDifferences) {
       auto x = g.manifold().random(rng);
       // stay 1e-3 inside the domain so that finite differences can step
       const auto b = s.function().domainBox();
-      const Eigen::Vector2d xy = x.get<"p">().xy().cwiseMax((b.min().array() + 1e-3).matrix()).cwiseMin((b.max().array() - 1e-3).matrix());
+      const Eigen::Vector2d xy = x.get<"p">()
+                                     .xy()
+                                     .cwiseMax((b.min().array() + 1e-3).matrix())
+                                     .cwiseMin((b.max().array() - 1e-3).matrix());
       x.get<"p">() = s.point(xy);
       const GroundVehicle::Input u(v(rng), w(rng));
       FlowJacobianX<GroundVehicle> Ja, Jd, Jn;

@@ -38,7 +38,9 @@ TEST_P(QuadrotorJacobians, AnalyticEqualsAutoDiffAndFiniteDifferences) {
     EXPECT_LT((Ja - Jn).cwiseAbs().maxCoeff(), 1e-6 * 40);
     EXPECT_LT((Ua - Un).cwiseAbs().maxCoeff(), 1e-6);
     // flowLocal at δx = 0 is the flow itself
-    EXPECT_LT((q.flowLocal<double>(x, Eigen::Matrix<double, 9, 1>::Zero(), u) - q.flow(x, u)).norm(), 1e-12);
+    EXPECT_LT(
+        (q.flowLocal<double>(x, Eigen::Matrix<double, 9, 1>::Zero(), u) - q.flow(x, u)).norm(),
+        1e-12);
   }
 }
 
@@ -59,7 +61,10 @@ TEST(Quadrotor, PaperConventionIsEq14) {
   FlowJacobianX<Quadrotor> J;
   FlowJacobianU<Quadrotor> Ju;
   q.flowJacobians(x, u, J, Ju);
-  EXPECT_LT((J.block<3, 3>(3, 6) - u[0] * x.get<"R">().matrix() * so3::hat(Eigen::Vector3d::UnitZ())).norm(), 1e-12);
+  EXPECT_LT(
+      (J.block<3, 3>(3, 6) - u[0] * x.get<"R">().matrix() * so3::hat(Eigen::Vector3d::UnitZ()))
+          .norm(),
+      1e-12);
   EXPECT_LT((Ju.block<3, 1>(3, 0) + x.get<"R">().matrix().col(2)).norm(), 1e-15);
 }
 
@@ -86,7 +91,9 @@ TEST(Quadrotor, FrameConversionCommutesWithTheFlow) {
     EXPECT_LT((enu.manifold().ambient(a) - enu.manifold().ambient(b)).cwiseAbs().maxCoeff(), 1e-12);
     // an involution
     EXPECT_LT((enu.manifold().ambient(convertFrames(convertFrames(x))) - enu.manifold().ambient(x))
-                  .cwiseAbs().maxCoeff(), 1e-14);
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-14);
   }
 }
 
@@ -101,8 +108,9 @@ TEST(Quadrotor, InvalidParametersAreConfigErrors) {
   p.hoverThrottle = 1.5;
   EXPECT_THROW(Quadrotor{p}, ConfigError);
   const Quadrotor q;
-  EXPECT_THROW(q.makeState(Eigen::Vector3d(std::nan(""), 0, 0), Eigen::Vector3d::Zero(), Rotation()),
-               NonFiniteError);
+  EXPECT_THROW(
+      q.makeState(Eigen::Vector3d(std::nan(""), 0, 0), Eigen::Vector3d::Zero(), Rotation()),
+      NonFiniteError);
   EXPECT_NEAR(q.throttle(9.81), 0.5, 1e-15);
 }
 

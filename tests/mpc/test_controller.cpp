@@ -19,11 +19,21 @@ static std::atomic<long> g_allocations{0};
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-[[gnu::noinline]] void* operator new[](std::size_t n) { return operator new(n); }
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+[[gnu::noinline]] void operator delete(void* p) noexcept {
+  std::free(p);
+}
+[[gnu::noinline]] void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace ommpc {
 namespace {
@@ -91,7 +101,8 @@ TEST(Controller, SettingsAreValidated) {
     Mpc mpc(q, s);
     FAIL() << "no exception";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("P is not positive definite"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("P is not positive definite"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -103,7 +114,8 @@ TEST(Controller, ConvergesAlongAFlippingReferenceAndCommandsAreQpOptimal) {
   const Reference ref = flipReference(q, steps + N, dt);
   // Start 0.3 m, 0.5 m/s and ~17° off.
   Quadrotor::Point x = q.manifold().boxplus(
-      ref.x[0], (Eigen::Matrix<double, 9, 1>() << 0.3, -0.2, 0.1, 0.5, 0, 0, 0.2, -0.2, 0.1).finished());
+      ref.x[0],
+      (Eigen::Matrix<double, 9, 1>() << 0.3, -0.2, 0.1, 0.5, 0, 0, 0.2, -0.2, 0.1).finished());
   double maxLateErr = 0.0, maxLateAtt = 0.0;
   for (int k = 0; k < steps; ++k) {
     const auto& r = mpc.step(x, std::span(ref.x).subspan(k, N + 1), std::span(ref.u).subspan(k, N));
@@ -149,11 +161,14 @@ TEST(Controller, StepDoesNotAllocate) {
     const Reference ref = flipReference(q, 200 + N, 0.01);
     Quadrotor::Point x = q.manifold().boxplus(ref.x[0], Eigen::Matrix<double, 9, 1>::Constant(0.2));
     for (int k = 0; k < 5; ++k) {  // warm up
-      x = discreteStep(q, x, mpc.step(x, std::span(ref.x).subspan(k, N + 1), std::span(ref.u).subspan(k, N)).u, 0.01);
+      x = discreteStep(
+          q, x, mpc.step(x, std::span(ref.x).subspan(k, N + 1), std::span(ref.u).subspan(k, N)).u,
+          0.01);
     }
     const long before = g_allocations.load();
     for (int k = 5; k < 200; ++k) {
-      const auto& r = mpc.step(x, std::span(ref.x).subspan(k, N + 1), std::span(ref.u).subspan(k, N));
+      const auto& r =
+          mpc.step(x, std::span(ref.x).subspan(k, N + 1), std::span(ref.u).subspan(k, N));
       x = discreteStep(q, x, r.u, 0.01);
     }
     EXPECT_EQ(g_allocations.load() - before, 0) << "N = " << N;
@@ -186,7 +201,8 @@ TEST(Controller, FailedSolveGivesTheDocumentedSafeCommand) {
   ASSERT_NE(r.status, qp::Status::Solved);
   EXPECT_TRUE(r.fallback);
   EXPECT_TRUE(r.u.allFinite());
-  const Quadrotor::Input expected = ref.u[0].cwiseMax(q.inputLowerBound()).cwiseMin(q.inputUpperBound());
+  const Quadrotor::Input expected =
+      ref.u[0].cwiseMax(q.inputLowerBound()).cwiseMin(q.inputUpperBound());
   EXPECT_LT((r.u - expected).norm(), 1e-15);
 }
 

@@ -39,17 +39,19 @@ struct Residuals {
 };
 
 template <class Sys>
-Residuals<Sys> residuals(const Sys& sys, const typename Sys::State::Point& xd, const typename Sys::Input& ud,
-                         const typename Sys::State::Point& xdNext, double dt, DefectHandling defect,
-                         const typename Sys::State::Tangent& dxDir, const typename Sys::Input& duDir,
-                         double s) {
+Residuals<Sys> residuals(const Sys& sys, const typename Sys::State::Point& xd,
+                         const typename Sys::Input& ud, const typename Sys::State::Point& xdNext,
+                         double dt, DefectHandling defect,
+                         const typename Sys::State::Tangent& dxDir,
+                         const typename Sys::Input& duDir, double s) {
   StageLinearization<Sys> L;
   linearizeStage(sys, xd, ud, xdNext, dt, defect, L);
   const auto& M = sys.manifold();
   auto r = [&](double h) {
     const typename Sys::State::Tangent dx = h * dxDir;
     const typename Sys::Input du = h * duDir;
-    const auto truth = M.boxminus(discreteStep(sys, M.boxplus(xd, dx), (ud + du).eval(), dt), xdNext);
+    const auto truth =
+        M.boxminus(discreteStep(sys, M.boxplus(xd, dx), (ud + du).eval(), dt), xdNext);
     return (truth - (L.A * dx + L.B * du + L.c)).norm();
   };
   return {r(s), r(s / 2), r(s / 4)};
@@ -74,11 +76,12 @@ void expectSecondOrder(const Sys& sys, std::mt19937_64& rng, double dt, int samp
       for (int j = 0; j < duDir.size(); ++j) duDir[j] = n(rng);
       const auto consistent = discreteStep(sys, xd, ud, dt);
       const auto defective = M.boxplus(consistent, off);  // a reference that misses the model
-      for (const auto& [next, defect] :
-           {std::pair{consistent, DefectHandling::Off}, std::pair{consistent, DefectHandling::Exact},
-            std::pair{defective, DefectHandling::Exact}}) {
+      for (const auto& [next, defect] : {std::pair{consistent, DefectHandling::Off},
+                                         std::pair{consistent, DefectHandling::Exact},
+                                         std::pair{defective, DefectHandling::Exact}}) {
         const auto r = residuals(sys, xd, ud, next, dt, defect, dxDir, duDir, 0.02);
-        SCOPED_TRACE(::testing::Message() << "sample " << i << " residuals " << r.r1 << " " << r.r2 << " " << r.r4);
+        SCOPED_TRACE(::testing::Message()
+                     << "sample " << i << " residuals " << r.r1 << " " << r.r2 << " " << r.r4);
         if (r.r1 < 1e-11) continue;  // locally linear: nothing to compare
         EXPECT_GT(r.r1 / r.r2, 3.0);
         EXPECT_LT(r.r1 / r.r2, 5.0);
@@ -96,7 +99,9 @@ void expectSecondOrder(const Sys& sys, std::mt19937_64& rng, double dt, int samp
   EXPECT_GT(checked, samples);  // most samples exercised all three cases
 }
 
-Eigen::AlignedBox2d box(double r) { return Eigen::AlignedBox2d(Eigen::Vector2d(-r, -r), Eigen::Vector2d(r, r)); }
+Eigen::AlignedBox2d box(double r) {
+  return Eigen::AlignedBox2d(Eigen::Vector2d(-r, -r), Eigen::Vector2d(r, r));
+}
 
 TEST(Linearization, SecondOrderOnEveryPrimitive) {
   std::mt19937_64 rng(21);
@@ -104,15 +109,16 @@ TEST(Linearization, SecondOrderOnEveryPrimitive) {
   expectSecondOrder(AmbientSystem<SO2>(SO2(), rng), rng, 0.05, 100);
   expectSecondOrder(AmbientSystem<SO3>(SO3(), rng), rng, 0.05, 100);
   expectSecondOrder(AmbientSystem<S2>(S2(), rng), rng, 0.05, 100);
-  expectSecondOrder(AmbientSystem<Surface>(Surface(makeHillsSurface(1.5, 6.0, 9.0, box(30))), rng), rng,
-                    0.05, 100);
+  expectSecondOrder(AmbientSystem<Surface>(Surface(makeHillsSurface(1.5, 6.0, 9.0, box(30))), rng),
+                    rng, 0.05, 100);
 }
 
 TEST(Linearization, SecondOrderOnProducts) {
   std::mt19937_64 rng(22);
   using Ugv = Product<Named<"p", Surface>, Named<"yaw", SO2>>;
-  expectSecondOrder(AmbientSystem<Ugv>(Ugv(Surface(makeHillsSurface(1.0, 8.0, 8.0, box(30))), SO2()), rng),
-                    rng, 0.05, 100);
+  expectSecondOrder(
+      AmbientSystem<Ugv>(Ugv(Surface(makeHillsSurface(1.0, 8.0, 8.0, box(30))), SO2()), rng), rng,
+      0.05, 100);
   using Pendulum = Product<Named<"q", S2>, Named<"w", R3>>;
   expectSecondOrder(AmbientSystem<Pendulum, 3>(Pendulum(), rng), rng, 0.05, 100);
 }

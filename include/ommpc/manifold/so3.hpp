@@ -37,6 +37,9 @@ Eigen::Vector3d logMatrix(const Eigen::Matrix3d& R);
 Eigen::Matrix3d rightJacobian(const Eigen::Vector3d& w);
 /// Inverse of the right Jacobian: Log(Exp(w) Exp(δ)) ≈ w + J_r⁻¹(w) δ. Valid for |w| < 2π.
 Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& w);
+/// Exp(w) as quaternion and matrix together with J_r(w), from one sin/cos of θ/2.
+void expWithRightJacobian(const Eigen::Vector3d& w, Eigen::Quaterniond& q, Eigen::Matrix3d& R,
+                          Eigen::Matrix3d& Jr);
 /// Left Jacobian J_l(w) = J_r(−w) = J_r(w)ᵀ = A(w) of the paper's eq. (24).
 Eigen::Matrix3d leftJacobian(const Eigen::Vector3d& w);
 /// Inverse of the left Jacobian.
@@ -135,6 +138,21 @@ struct SO3 {
   Eigen::Matrix3d Gx(const Point& /*x*/, const Flow& v) const { return so3::expMatrix(-v); }
   /// G_f = J_r(v) = A(v)ᵀ (eq. 23b); independent of x.
   Eigen::Matrix3d Gf(const Point& /*x*/, const Flow& v) const { return so3::rightJacobian(v); }
+
+  /// x ⊕ v with G_x and G_f, sharing one sin/cos evaluation (used by the linearization).
+  Point oplusWithJacobians(const Point& x, const Flow& v, Eigen::Matrix3d& Gx,
+                           Eigen::Matrix3d& Gf) const {
+    detail::requireFinite(v, "SO3::oplus: v");
+    Eigen::Quaterniond q;
+    Eigen::Matrix3d R;
+    so3::expWithRightJacobian(v, q, R, Gf);
+    Gx = R.transpose();
+    return Rotation::fromUnitQuaternionUnchecked(x.quaternion() * q);
+  }
+  /// ∂((y ⊞ ε) ⊟ x)/∂ε at y = x ⊞ δ: the inverse of the ⊞ Jacobian, J_r⁻¹(δ).
+  Eigen::Matrix3d boxplusJacobianInverse(const Point& /*x*/, const Tangent& delta) const {
+    return so3::rightJacobianInverse(delta);
+  }
 
   /// Rotation matrix, column-major.
   Ambient ambient(const Point& x) const {

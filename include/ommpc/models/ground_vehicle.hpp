@@ -41,26 +41,35 @@ class GroundVehicle {
 
   void flowJacobians(const Point& x, const Input& u, Eigen::Matrix3d& Jx,
                      Eigen::Matrix<double, 3, 2>& Ju) const {
+    Flow f;
+    flowAndJacobians(x, u, f, Jx, Ju);
+  }
+
+  /// f and its Jacobians from one evaluation of the surface.
+  void flowAndJacobians(const Point& x, const Input& u, Flow& f, Eigen::Matrix3d& Jx,
+                        Eigen::Matrix<double, 3, 2>& Ju) const {
     const SurfaceLocal L = surface().local(x.get<"p">());
     const Eigen::Vector2d& h = L.gradient;
     const Eigen::Matrix2d& H = L.hessian;
-    const Eigen::Vector2d d = heading(x);                       // R e₁
-    const Eigen::Vector2d dp(-d.y(), d.x());                    // R e₂
+    const Eigen::Vector2d d = heading(x);     // R e₁
+    const Eigen::Vector2d dp(-d.y(), d.x());  // R e₂
     const double s = h.dot(d);
     const double a = 1.0 / std::sqrt(1.0 + s * s);
     const double b2 = 1.0 + h.squaredNorm();
     const double b = 1.0 / std::sqrt(b2);
     const double a3 = a * a * a;
-    const Eigen::RowVector2d da_dp = -s * a3 * (d.transpose() * H);   // eq. (21a)
-    const double da_dR = -s * a3 * h.dot(dp);                          // eq. (21b)
+    const Eigen::RowVector2d da_dp = -s * a3 * (d.transpose() * H);                // eq. (21a)
+    const double da_dR = -s * a3 * h.dot(dp);                                      // eq. (21b)
     const Eigen::RowVector2d db_dp = -(h.transpose() * H) / (b2 * std::sqrt(b2));  // eq. (21c)
-    Jx.block<2, 2>(0, 0) = (u[0] * d) * da_dp;                          // eq. (20a)
+    Jx.block<2, 2>(0, 0) = (u[0] * d) * da_dp;                                     // eq. (20a)
     Jx.block<2, 1>(0, 2) = u[0] * (da_dR * d + a * dp);
     Jx.block<1, 2>(2, 0) = u[1] * db_dp;
     Jx(2, 2) = 0.0;
     Ju.setZero();
-    Ju.block<2, 1>(0, 0) = a * d;                                       // eq. (20b)
+    Ju.block<2, 1>(0, 0) = a * d;  // eq. (20b)
     Ju(2, 1) = b;
+    f.head<2>() = a * u[0] * d;  // eq. (18c)
+    f[2] = b * u[1];
   }
 
   /// f(x ⊞ δx, u) for a generic scalar. ∇F(p + δp) enters through its first-order expansion
@@ -72,7 +81,8 @@ class GroundVehicle {
     using std::sin;
     using std::sqrt;
     const SurfaceLocal L = surface().local(x.get<"p">());
-    const Eigen::Matrix<T, 2, 1> h = L.gradient.cast<T>() + L.hessian.cast<T>() * dx.template head<2>();
+    const Eigen::Matrix<T, 2, 1> h =
+        L.gradient.cast<T>() + L.hessian.cast<T>() * dx.template head<2>();
     const T psi = T(x.get<"R">().radians()) + dx[2];
     const Eigen::Matrix<T, 2, 1> d(cos(psi), sin(psi));
     const T s = h.dot(d);

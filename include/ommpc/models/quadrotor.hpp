@@ -27,13 +27,14 @@ namespace ommpc::models {
 enum class FrameConvention { EnuFlu, NedFrd };
 
 struct QuadrotorParams {
-  double gravity = 9.81;             ///< |g|, m/s²
+  double gravity = 9.81;  ///< |g|, m/s²
   FrameConvention frame = FrameConvention::EnuFlu;
-  double thrustMin = 0.5;            ///< a_T lower bound, m/s²
-  double thrustMax = 39.0;           ///< a_T upper bound, m/s² (≈ 4 g)
-  double rateMax = 14.0;             ///< |ω_i| bound, rad/s (≈ 800°/s)
-  double hoverThrottle = 0.5;        ///< normalized throttle at hover: throttle = k_T a_T, k_T = thr_h/|g|
-  void validate() const;             ///< throws ConfigError
+  double thrustMin = 0.5;   ///< a_T lower bound, m/s²
+  double thrustMax = 39.0;  ///< a_T upper bound, m/s² (≈ 4 g)
+  double rateMax = 14.0;    ///< |ω_i| bound, rad/s (≈ 800°/s)
+  double hoverThrottle =
+      0.5;                ///< normalized throttle at hover: throttle = k_T a_T, k_T = thr_h/|g|
+  void validate() const;  ///< throws ConfigError
 };
 
 class Quadrotor {
@@ -72,6 +73,13 @@ class Quadrotor {
     Ju.setZero();
     Ju.block<3, 1>(3, 0) = s_ * R.col(2);
     Ju.block<3, 3>(6, 1).setIdentity();
+  }
+
+  /// f and its Jacobians in one pass (what the linearization calls).
+  void flowAndJacobians(const Point& x, const Input& u, Flow& f, Eigen::Matrix<double, 9, 9>& Jx,
+                        Eigen::Matrix<double, 9, 4>& Ju) const {
+    f = flow(x, u);
+    flowJacobians(x, u, Jx, Ju);
   }
 
   /// f(x ⊞ δx, u) for a generic scalar (automatic differentiation).

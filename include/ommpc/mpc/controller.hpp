@@ -51,8 +51,8 @@ class OnManifoldMpc {
   using QpSolution = qp::Solution<n, m>;
 
   struct Settings {
-    int horizon = 8;    ///< N
-    double dt = 0.01;   ///< Δt, s
+    int horizon = 8;              ///< N
+    double dt = 0.01;             ///< Δt, s
     MatXX Q = MatXX::Identity();  ///< stage weight on δx (positive definite)
     MatUU R = MatUU::Identity();  ///< stage weight on δu (positive definite)
     MatXX P = MatXX::Identity();  ///< terminal weight (positive definite)
@@ -70,14 +70,14 @@ class OnManifoldMpc {
   };
 
   struct Result {
-    Input u = Input::Zero();          ///< the command u_0 = u^d_0 + δu_0 (or the safe command)
+    Input u = Input::Zero();  ///< the command u_0 = u^d_0 + δu_0 (or the safe command)
     qp::Status status = qp::Status::InvalidInput;
     const char* message = "no step yet";
-    bool fallback = false;            ///< true when u is the safe command
+    bool fallback = false;  ///< true when u is the safe command
     int iterations = 0;
     Timing timing;
-    std::vector<Point> predicted;     ///< x^d_k ⊞ δx_k, k = 0..N
-    std::vector<Input> plan;          ///< u^d_k + δu_k, k = 0..N−1
+    std::vector<Point> predicted;  ///< x^d_k ⊞ δx_k, k = 0..N
+    std::vector<Input> plan;       ///< u^d_k + δu_k, k = 0..N−1
   };
 
   OnManifoldMpc(S system, const Settings& settings) : sys_(std::move(system)), set_(settings) {
@@ -133,7 +133,7 @@ class OnManifoldMpc {
   /// One control step with a reference given as a callable ref(t, Point& xd, Input& ud),
   /// sampled at t0 + kΔt, k = 0..N.
   template <class F>
-    requires std::invocable<F&, double, Point&, Input&>
+  requires std::invocable<F&, double, Point&, Input&>
   const Result& step(const Point& x, double t0, F&& ref) {
     for (int k = 0; k <= set_.horizon; ++k) ref(t0 + k * set_.dt, xdBuf_[k], udBuf_[k]);
     return solveWindow(x, xdBuf_.data(), udBuf_.data());
@@ -175,7 +175,8 @@ class OnManifoldMpc {
     const int N = set_.horizon;
     M.validate(x);
     for (int k = 0; k <= N; ++k) M.validate(xd[k]);
-    for (int k = 0; k < N; ++k) detail::requireFinite(ud[k], "OnManifoldMpc::step: reference input");
+    for (int k = 0; k < N; ++k)
+      detail::requireFinite(ud[k], "OnManifoldMpc::step: reference input");
 
     for (int k = 0; k < N; ++k) {
       linearizeStage(sys_, xd[k], ud[k], xd[k + 1], set_.dt, set_.defect, lin_[k], set_.jacobians);
@@ -237,18 +238,22 @@ class OnManifoldMpc {
 
 template <System S>
 void OnManifoldMpc<S>::Settings::validate() const {
-  if (horizon < 1) throw ConfigError("MPC settings: horizon N must be >= 1, got " + std::to_string(horizon));
-  if (!(std::isfinite(dt) && dt > 0.0)) throw ConfigError("MPC settings: dt must be positive and finite");
+  if (horizon < 1)
+    throw ConfigError("MPC settings: horizon N must be >= 1, got " + std::to_string(horizon));
+  if (!(std::isfinite(dt) && dt > 0.0))
+    throw ConfigError("MPC settings: dt must be positive and finite");
   requirePositiveDefinite(Q, "Q");
   requirePositiveDefinite(R, "R");
   requirePositiveDefinite(P, "P");
   for (int i = 0; i < m; ++i) {
-    if (std::isnan(uMin[i]) || std::isnan(uMax[i])) throw ConfigError("MPC settings: NaN input bound");
+    if (std::isnan(uMin[i]) || std::isnan(uMax[i]))
+      throw ConfigError("MPC settings: NaN input bound");
     if (!(uMin[i] <= uMax[i])) {
       throw ConfigError("MPC settings: u_min > u_max for input " + std::to_string(i));
     }
   }
-  if (solver.maxIterations < 1) throw ConfigError("MPC settings: solver.maxIterations must be >= 1");
+  if (solver.maxIterations < 1)
+    throw ConfigError("MPC settings: solver.maxIterations must be >= 1");
 }
 
 }  // namespace ommpc

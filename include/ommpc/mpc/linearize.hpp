@@ -49,80 +49,69 @@ struct IsProduct : std::false_type {};
 template <class... Ms>
 struct IsProduct<Product<Ms...>> : std::true_type {};
 
-/// out = G_x + dt G_f J (n×n), exploiting the block-diagonal G's of products and G = I of R^n.
-template <Manifold M, class JX, class Out>
-void assembleFx(const M& m, const typename M::Point& x, const typename M::Flow& v, double dt,
-                const JX& J, Out& out) {
-  if constexpr (IsProduct<M>::value) {
-    out.setZero();
-    forIndex<M::kCount>([&](auto I) {
-      using Mi = typename M::template Component<I>;
-      constexpr int ni = Mi::kDim, li = Mi::kFlowDim;
-      const int r = m.template tangentOffset<I>(), fr = m.template flowOffset<I>();
-      const auto& mi = m.template component<I>();
-      const auto& xi = x.template get<I>();
-      const auto vi = m.template flowSegment<I>(v);
-      auto rows = out.template middleRows<ni>(r);
-      if constexpr (IsRn<Mi>::value) {
-        rows = dt * J.template middleRows<li>(fr);
-        rows.template middleCols<ni>(r) += Eigen::Matrix<double, ni, ni>::Identity();
-      } else {
-        const typename Mi::Flow vin = vi;
-        rows = dt * (mi.Gf(xi, vin) * J.template middleRows<li>(fr));
-        rows.template middleCols<ni>(r) += mi.Gx(xi, vin);
-      }
-    });
+/// x ⊕ v with G_x and G_f; uses the manifold's fused `oplusWithJacobians` when it has one.
+template <Manifold M>
+typename M::Point oplusWithJacobians(const M& m, const typename M::Point& x,
+                                     const typename M::Flow& v,
+                                     Eigen::Matrix<double, M::kDim, M::kDim>& Gx,
+                                     Eigen::Matrix<double, M::kDim, M::kFlowDim>& Gf) {
+  if constexpr (requires { m.oplusWithJacobians(x, v, Gx, Gf); }) {
+    return m.oplusWithJacobians(x, v, Gx, Gf);
   } else {
-    out = m.Gx(x, v) + dt * (m.Gf(x, v) * J);
+    Gx = m.Gx(x, v);
+    Gf = m.Gf(x, v);
+    return m.oplus(x, v);
   }
 }
 
-/// out = dt G_f J (n×cols).
-template <Manifold M, class JU, class Out>
-void assembleFu(const M& m, const typename M::Point& x, const typename M::Flow& v, double dt,
-                const JU& J, Out& out) {
-  if constexpr (IsProduct<M>::value) {
-    forIndex<M::kCount>([&](auto I) {
-      using Mi = typename M::template Component<I>;
-      constexpr int ni = Mi::kDim, li = Mi::kFlowDim;
-      const int r = m.template tangentOffset<I>(), fr = m.template flowOffset<I>();
-      auto rows = out.template middleRows<ni>(r);
-      if constexpr (IsRn<Mi>::value) {
-        rows = dt * J.template middleRows<li>(fr);
-      } else {
-        const typename Mi::Flow vin = m.template flowSegment<I>(v);
-        rows = dt * (m.template component<I>().Gf(x.template get<I>(), vin) * J.template middleRows<li>(fr));
-      }
-    });
+/// T = ∂((y ⊞ ε) ⊟ x)/∂ε at y = x ⊞ δ, the inverse of the ⊞ Jacobian.
+template <Manifold M>
+Eigen::Matrix<double, M::kDim, M::kDim> boxplusJacobianInverse(const M& m,
+                                                               const typename M::Point& x,
+                                                               const typename M::Tangent& d) {
+  if constexpr (requires { m.boxplusJacobianInverse(x, d); }) {
+    return m.boxplusJacobianInverse(x, d);
   } else {
-    out = dt * (m.Gf(x, v) * J);
+    Eigen::Matrix<double, M::kDim, M::kDim> J(m.dim(), m.dim());
+    (void)m.boxplus(x, d, &J);
+    return J.inverse();
   }
 }
 
-/// Left-multiplies A and B by T = [∂⊞ at (base, c)]⁻¹ (identity blocks for R^n are skipped).
-template <Manifold M, class MA, class MB>
-void applyChartTransport(const M& m, const typename M::Point& base, const typename M::Tangent& c,
-                         MA& A, MB& B) {
-  if constexpr (IsProduct<M>::value) {
-    forIndex<M::kCount>([&](auto I) {
-      using Mi = typename M::template Component<I>;
-      if constexpr (!IsRn<Mi>::value) {
-        constexpr int ni = Mi::kDim;
-        const int r = m.template tangentOffset<I>();
-        const typename Mi::Tangent ci = m.template segment<I>(c);
-        Eigen::Matrix<double, ni, ni> J;
-        (void)m.template component<I>().boxplus(base.template get<I>(), ci, &J);
-        const Eigen::Matrix<double, ni, ni> T = J.inverse();
-        A.template middleRows<ni>(r) = (T * A.template middleRows<ni>(r)).eval();
-        B.template middleRows<ni>(r) = (T * B.template middleRows<ni>(r)).eval();
-      }
-    });
-  } else if constexpr (!IsRn<M>::value) {
-    Eigen::Matrix<double, M::kDim, M::kDim> J;
-    (void)m.boxplus(base, c, &J);
-    const Eigen::Matrix<double, M::kDim, M::kDim> T = J.inverse();
-    A = (T * A).eval();
-    B = (T * B).eval();
+/// Rows of A = G_x + dt G_f J_x and B = dt G_f J_u belonging to one primitive (rows r.., flow
+/// rows fr..), and that primitive's part of y = x ⊕ v. R^n blocks need no G's at all.
+template <Manifold Mi, class MX, class MU, class JX, class JU>
+typename Mi::Point linearizeBlock(const Mi& mi, const typename Mi::Point& xi,
+                                  const typename Mi::Flow& vi, double dt, const JX& Jx,
+                                  const JU& Ju, int r, int fr, MX& A, MU& B) {
+  constexpr int ni = Mi::kDim, li = Mi::kFlowDim;
+  auto Ar = A.template middleRows<ni>(r);
+  auto Br = B.template middleRows<ni>(r);
+  if constexpr (IsRn<Mi>::value) {
+    Ar = dt * Jx.template middleRows<li>(fr);
+    Ar.template middleCols<ni>(r) += Eigen::Matrix<double, ni, ni>::Identity();
+    Br = dt * Ju.template middleRows<li>(fr);
+    return xi + vi;
+  } else {
+    Eigen::Matrix<double, ni, ni> Gx;
+    Eigen::Matrix<double, ni, li> Gf;
+    typename Mi::Point yi = oplusWithJacobians(mi, xi, vi, Gx, Gf);
+    Ar.noalias() = dt * (Gf * Jx.template middleRows<li>(fr));
+    Ar.template middleCols<ni>(r) += Gx;
+    Br.noalias() = dt * (Gf * Ju.template middleRows<li>(fr));
+    return yi;
+  }
+}
+
+/// Left-multiplies rows of A and B by the chart transport T (identity for R^n: skipped).
+template <Manifold Mi, class MX, class MU>
+void transportBlock(const Mi& mi, const typename Mi::Point& base, const typename Mi::Tangent& ci,
+                    int r, MX& A, MU& B) {
+  if constexpr (!IsRn<Mi>::value) {
+    constexpr int ni = Mi::kDim;
+    const Eigen::Matrix<double, ni, ni> T = boxplusJacobianInverse(mi, base, ci);
+    A.template middleRows<ni>(r) = (T * A.template middleRows<ni>(r)).eval();
+    B.template middleRows<ni>(r) = (T * B.template middleRows<ni>(r)).eval();
   }
 }
 
@@ -133,16 +122,47 @@ template <System S>
 void linearizeStage(const S& sys, const typename S::State::Point& xd, const typename S::Input& ud,
                     const typename S::State::Point& xdNext, double dt, DefectHandling defect,
                     StageLinearization<S>& out, JacobianMethod method = JacobianMethod::Best) {
-  const auto& M = sys.manifold();
-  const typename S::State::Flow v = dt * sys.flow(xd, ud);
+  using M = typename S::State;
+  const M& man = sys.manifold();
+  typename M::Flow f;
   FlowJacobianX<S> Jx;
   FlowJacobianU<S> Ju;
-  flowJacobians(sys, xd, ud, Jx, Ju, method);
-  detail::assembleFx(M, xd, v, dt, Jx, out.A);
-  detail::assembleFu(M, xd, v, dt, Ju, out.B);
+  if constexpr (requires { sys.flowAndJacobians(xd, ud, f, Jx, Ju); }) {
+    if (method == JacobianMethod::Best || method == JacobianMethod::Analytic) {
+      sys.flowAndJacobians(xd, ud, f, Jx, Ju);
+    } else {
+      f = sys.flow(xd, ud);
+      flowJacobians(sys, xd, ud, Jx, Ju, method);
+    }
+  } else {
+    f = sys.flow(xd, ud);
+    flowJacobians(sys, xd, ud, Jx, Ju, method);
+  }
+  const typename M::Flow v = dt * f;
+  typename M::Point y;
+  if constexpr (detail::IsProduct<M>::value) {
+    out.A.setZero();
+    detail::forIndex<M::kCount>([&](auto I) {
+      const typename M::template Component<I>::Flow vi = man.template flowSegment<I>(v);
+      y.template get<I>() = detail::linearizeBlock(
+          man.template component<I>(), xd.template get<I>(), vi, dt, Jx, Ju,
+          man.template tangentOffset<I>(), man.template flowOffset<I>(), out.A, out.B);
+    });
+  } else {
+    out.A.setZero();
+    y = detail::linearizeBlock(man, xd, v, dt, Jx, Ju, 0, 0, out.A, out.B);
+  }
   if (defect == DefectHandling::Exact) {
-    out.c = M.boxminus(M.oplus(xd, v), xdNext);
-    detail::applyChartTransport(M, xdNext, out.c, out.A, out.B);
+    out.c = man.boxminus(y, xdNext);
+    if constexpr (detail::IsProduct<M>::value) {
+      detail::forIndex<M::kCount>([&](auto I) {
+        const typename M::template Component<I>::Tangent ci = man.template segment<I>(out.c);
+        detail::transportBlock(man.template component<I>(), xdNext.template get<I>(), ci,
+                               man.template tangentOffset<I>(), out.A, out.B);
+      });
+    } else {
+      detail::transportBlock(man, xdNext, out.c, 0, out.A, out.B);
+    }
   } else {
     out.c.setZero();
   }

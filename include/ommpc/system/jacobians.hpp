@@ -64,7 +64,8 @@ void numericJacobians(const S& s, const typename S::State::Point& x, const typen
 /// Computes J_x and J_u by `method`; a method the system cannot support is a compile error.
 template <System S>
 void flowJacobians(const S& s, const typename S::State::Point& x, const typename S::Input& u,
-                   FlowJacobianX<S>& Jx, FlowJacobianU<S>& Ju, JacobianMethod method = JacobianMethod::Best) {
+                   FlowJacobianX<S>& Jx, FlowJacobianU<S>& Ju,
+                   JacobianMethod method = JacobianMethod::Best) {
   switch (method) {
     case JacobianMethod::Analytic:
       if constexpr (HasAnalyticJacobians<S>) {

@@ -17,7 +17,8 @@
 namespace ommpc {
 
 template <class S>
-concept System = requires(const S& s, const typename S::State::Point& x, const typename S::Input& u) {
+concept System = requires(const S& s, const typename S::State::Point& x,
+                          const typename S::Input& u) {
   typename S::State;
   requires Manifold<typename S::State>;
   typename S::Input;
@@ -32,16 +33,18 @@ template <System S>
 using FlowJacobianU = Eigen::Matrix<double, S::State::kFlowDim, S::kInputDim>;
 
 template <class S>
-concept HasAnalyticJacobians =
-    System<S> && requires(const S& s, const typename S::State::Point& x, const typename S::Input& u,
-                          FlowJacobianX<S>& Jx, FlowJacobianU<S>& Ju) { s.flowJacobians(x, u, Jx, Ju); };
+concept HasAnalyticJacobians = System<S> &&
+    requires(const S& s, const typename S::State::Point& x, const typename S::Input& u,
+             FlowJacobianX<S>& Jx, FlowJacobianU<S>& Ju) {
+  s.flowJacobians(x, u, Jx, Ju);
+};
 
 template <class S>
-concept HasLocalFlow =
-    System<S> && requires(const S& s, const typename S::State::Point& x,
-                          const Eigen::Matrix<double, S::State::kDim, 1>& dx, const typename S::Input& u) {
-      { s.template flowLocal<double>(x, dx, u) } -> std::convertible_to<typename S::State::Flow>;
-    };
+concept HasLocalFlow = System<S> &&
+    requires(const S& s, const typename S::State::Point& x,
+             const Eigen::Matrix<double, S::State::kDim, 1>& dx, const typename S::Input& u) {
+  { s.template flowLocal<double>(x, dx, u) } -> std::convertible_to<typename S::State::Flow>;
+};
 
 /// One step of the canonical discrete model (eq. 4): x ⊕ Δt f(x, u).
 template <System S>

@@ -1,0 +1,68 @@
+// Google Benchmark cases for the OCP-QP solvers on the standard quadrotor family
+// (benchcases/qp_family.hpp).  Each benchmark iteration runs a whole family case (2000 QPs,
+// or fewer for the scaling sweep) and reports per-QP median/p99/max times (us) and iterations
+// as counters.
+#include <benchmark/benchmark.h>
+
+#include "ommpc/qp/solver.hpp"
+#include "qp_family.hpp"
+
+namespace {
+
+using ommpc::qp::SolverKind;
+
+void reportCase(benchmark::State& state, int N, bool warm, SolverKind kind, int count) {
+  ommpc::bench::QpFamilyStats s;
+  for (auto _ : state) {
+    s = ommpc::bench::runQpFamilyCase(N, warm, kind, count);
+    state.SetIterationTime(s.mean_us * 1e-6);  // manual time = mean per-QP time
+  }
+  state.counters["median_us"] = s.median_us;
+  state.counters["p99_us"] = s.p99_us;
+  state.counters["max_us"] = s.max_us;
+  state.counters["iters"] = s.iters_mean;
+  state.counters["solved"] = s.solved;
+  state.counters["active"] = s.active_fraction;
+}
+
+void BM_QpFamily(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  const bool warm = state.range(1) != 0;
+  const auto kind = static_cast<SolverKind>(state.range(2));
+  reportCase(state, N, warm, kind, 2000);
+}
+
+void BM_QpScaling(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  const bool warm = state.range(1) != 0;
+  const auto kind = static_cast<SolverKind>(state.range(2));
+  reportCase(state, N, warm, kind, N >= 64 ? 200 : 500);
+}
+
+void familyArgs(benchmark::internal::Benchmark* b) {
+  for (int kind :
+       {static_cast<int>(SolverKind::ActiveSet), static_cast<int>(SolverKind::InteriorPoint)})
+    for (int N : {8, 20, 40})
+      for (int warm : {0, 1}) b->Args({N, warm, kind});
+  b->ArgNames({"N", "warm", "solver(0=ipm,1=as)"});
+}
+
+void scalingArgs(benchmark::internal::Benchmark* b) {
+  for (int kind :
+       {static_cast<int>(SolverKind::ActiveSet), static_cast<int>(SolverKind::InteriorPoint)})
+    for (int N : {8, 16, 32, 64, 128, 200}) b->Args({N, 1, kind});
+  b->ArgNames({"N", "warm", "solver(0=ipm,1=as)"});
+}
+
+}  // namespace
+
+BENCHMARK(BM_QpFamily)
+    ->Apply(familyArgs)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QpScaling)
+    ->Apply(scalingArgs)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kMicrosecond);

@@ -1,0 +1,81 @@
+#pragma once
+/// \file
+/// One interface over the OCP-QP solvers: `Solver<NX, NU>` dispatches on settings.kind.
+///
+///   ommpc::qp::OcpQp<9, 4> qp(N);          // fill A, B, Q, R, bounds, x0, structure flags
+///   ommpc::qp::Solver<9, 4> solver(N);      // setup: all allocation happens here
+///   ommpc::qp::Solution<9, 4> sol(N);
+///   solver.solve(qp, sol);                  // allocation free
+///   solver.warmStart(sol);                  // next solve starts from sol shifted by 1 stage
+#include "ommpc/qp/active_set_solver.hpp"
+#include "ommpc/qp/ipm_solver.hpp"
+#include "ommpc/qp/ocp_qp.hpp"
+
+namespace ommpc::qp {
+
+template <int NX, int NU>
+class Solver {
+ public:
+  using Qp = OcpQp<NX, NU>;
+  using Sol = Solution<NX, NU>;
+
+  Solver() = default;
+  explicit Solver(int N, int ngMax = 0, const SolverSettings& s = {}) : settings_(s) {
+    setup(N, ngMax);
+  }
+
+  void setup(int N, int ngMax = 0) {
+    N_ = N;
+    ngMax_ = ngMax;
+    ipm_.setup(N, ngMax);
+    as_.setup(N, ngMax);
+    applySettings();
+  }
+  void setSettings(const SolverSettings& s) {
+    settings_ = s;
+    applySettings();
+  }
+  const SolverSettings& settings() const { return settings_; }
+  int N() const { return N_; }
+
+  /// Solves `qp` into `sol` (set `sol` up with the same N beforehand to avoid allocation).
+  /// ActiveSet (or Auto) on a QP with state bounds or general rows runs the interior point.
+  Status solve(const Qp& qp, Sol& sol) {
+    const bool useAs = settings_.kind != SolverKind::InteriorPoint &&
+                       !(qp.N() == N_ && detail::hasNonInputConstraints(qp));
+    return useAs ? as_.solve(qp, sol) : ipm_.solve(qp, sol);
+  }
+  /// Next solve() starts from `prev` shifted by `shift` stages (receding horizon).
+  void warmStart(const Sol& prev, int shift = 1) {
+    ipm_.warmStart(prev, shift);
+    as_.warmStart(prev, shift);
+  }
+  void coldStart() {
+    ipm_.coldStart();
+    as_.coldStart();
+  }
+
+  InteriorPointSolver<NX, NU>& interiorPoint() { return ipm_; }
+  ActiveSetSolver<NX, NU>& activeSet() { return as_; }
+
+ private:
+  void applySettings() {
+    ipm_.settings = settings_;
+    as_.settings = settings_;
+  }
+  SolverSettings settings_;
+  int N_ = 0, ngMax_ = 0;
+  InteriorPointSolver<NX, NU> ipm_;
+  ActiveSetSolver<NX, NU> as_;
+};
+
+}  // namespace ommpc::qp
+
+namespace ommpc::qp {
+extern template class InteriorPointSolver<9, 4>;
+extern template class ActiveSetSolver<9, 4>;
+extern template class Solver<9, 4>;
+extern template class InteriorPointSolver<3, 2>;
+extern template class ActiveSetSolver<3, 2>;
+extern template class Solver<3, 2>;
+}  // namespace ommpc::qp
