@@ -11,4 +11,12 @@ struct CheckOptions {
 void addCheckCommand(CLI::App& app, CheckOptions& opt);
 int runCheck(const CheckOptions& opt);
 
+struct BenchOptions {
+  bool json = false;
+  int qps = 2000;
+  int steps = 10000;
+};
+void addBenchCommand(CLI::App& app, BenchOptions& opt);
+int runBench(const BenchOptions& opt);
+
 }  // namespace ommpc::app

@@ -11,9 +11,12 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   ommpc::app::CheckOptions check;
   ommpc::app::addCheckCommand(app, check);
+  ommpc::app::BenchOptions bench;
+  ommpc::app::addBenchCommand(app, bench);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("check")) return ommpc::app::runCheck(check);
+    if (app.got_subcommand("bench")) return ommpc::app::runBench(bench);
   } catch (const std::exception& e) {
     std::cerr << "ommpc: error: " << e.what() << "\n";
     return 1;

@@ -36,7 +36,8 @@ class SurfaceFunction {
   virtual bool contains(const Eigen::Vector2d& xy) const { return domainBox().contains(xy); }
   virtual std::string name() const { return "surface"; }
 
-  double height(const Eigen::Vector2d& xy) const { return evaluate(xy).height; }
+  /// F alone (override when it is cheaper than evaluate()).
+  virtual double height(const Eigen::Vector2d& xy) const { return evaluate(xy).height; }
   /// Throws DomainError naming `what` and the point unless xy is finite and inside the domain.
   void requireInside(const Eigen::Vector2d& xy, const char* what) const;
 };
@@ -50,6 +51,7 @@ class FunctionSurface final : public SurfaceFunction {
   FunctionSurface(Height F, Gradient dF, Hessian ddF, Eigen::AlignedBox2d domain = wholePlane(),
                   std::string name = "function");
   SurfaceLocal evaluate(const Eigen::Vector2d& xy) const override;
+  double height(const Eigen::Vector2d& xy) const override { return F_(xy); }
   Eigen::AlignedBox2d domainBox() const override { return domain_; }
   std::string name() const override { return name_; }
   static Eigen::AlignedBox2d wholePlane() {

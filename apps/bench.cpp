@@ -1,0 +1,72 @@
+// `ommpc bench`: the benchmark cases on the user's machine (does it hold 100 Hz?).
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "mpc_cases.hpp"
+#include "qp_family.hpp"
+
+namespace ommpc::app {
+
+void addBenchCommand(CLI::App& app, BenchOptions& opt) {
+  CLI::App* c = app.add_subcommand(
+      "bench", "time the QP solver on the standard family and full control steps, on this machine");
+  c->add_flag("--json", opt.json, "print a JSON array instead of a table");
+  c->add_option("--qps", opt.qps, "QPs per qp-family case")->check(CLI::PositiveNumber);
+  c->add_option("--steps", opt.steps, "control steps per step case")->check(CLI::PositiveNumber);
+}
+
+namespace {
+struct Row {
+  std::string name;
+  double median, p99, max, iters;
+  int failures;
+};
+}  // namespace
+
+int runBench(const BenchOptions& opt) {
+  std::vector<Row> rows;
+  for (int N : {8, 20, 40}) {
+    for (bool warm : {false, true}) {
+      const auto s = bench::runQpFamilyCase(N, warm, qp::SolverKind::ActiveSet, opt.qps);
+      rows.push_back({"qp-family/N=" + std::to_string(N) + (warm ? "/warm" : "/cold"), s.median_us,
+                      s.p99_us, s.max_us, s.iters_mean, s.count - s.solved});
+    }
+  }
+  for (int N : {8, 20}) {
+    const auto s = bench::runQuadrotorStepCase(N, opt.steps);
+    rows.push_back({"quadrotor-step/N=" + std::to_string(N), s.median_us, s.p99_us, s.max_us,
+                    s.iters_mean, s.failures});
+  }
+  {
+    const auto s = bench::runGroundVehicleStepCase(45, opt.steps);
+    rows.push_back({"ugv-size-step/N=45", s.median_us, s.p99_us, s.max_us, s.iters_mean, s.failures});
+  }
+  if (opt.json) {
+    std::printf("[\n");
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const Row& r = rows[i];
+      std::printf(
+          "  {\"case\": \"%s\", \"median_us\": %.3f, \"p99_us\": %.3f, \"max_us\": %.3f, "
+          "\"iters_mean\": %.3f}%s\n",
+          r.name.c_str(), r.median, r.p99, r.max, r.iters, i + 1 < rows.size() ? "," : "");
+    }
+    std::printf("]\n");
+  } else {
+    std::printf("%-22s %10s %10s %10s %10s %9s\n", "case", "median_us", "p99_us", "max_us",
+                "iters", "failures");
+    for (const Row& r : rows) {
+      std::printf("%-22s %10.2f %10.2f %10.2f %10.2f %9d\n", r.name.c_str(), r.median, r.p99, r.max,
+                  r.iters, r.failures);
+    }
+    std::printf("\nqp-family: %d QPs per case (docs/qp.md); step cases: %d closed-loop steps "
+                "(linearize + build + solve).\n",
+                opt.qps, opt.steps);
+  }
+  int failures = 0;
+  for (const Row& r : rows) failures += r.failures;
+  return failures == 0 ? 0 : 1;
+}
+
+}  // namespace ommpc::app
