@@ -332,8 +332,8 @@ class ActiveSetSolver {
   void rollout(const Qp& qp, const VecX* c) {
     x_[0] = qp.x0;
     for (int k = 0; k < N_; ++k) {
-      x_[k + 1].noalias() = qp.A[k] * x_[k];
-      x_[k + 1].noalias() += qp.B[k] * u_[k];
+      x_[k + 1].noalias() = (qp.A[k]).lazyProduct(x_[k]);
+      x_[k + 1].noalias() += (qp.B[k]).lazyProduct(u_[k]);
       if (c) x_[k + 1] += c[k];
     }
   }
@@ -345,13 +345,13 @@ class ActiveSetSolver {
     for (int k = N - 1; k >= 0; --k) {
       lam_[k] = l;
       VecU g = Ops::Ru(qp, k, u_[k]) + qp.r[k];
-      g.noalias() += qp.B[k].transpose() * l;
-      if (qp.structure.hasCrossTerm) g.noalias() += qp.S[k] * x_[k];
+      g.noalias() += (qp.B[k].transpose()).lazyProduct(l);
+      if (qp.structure.hasCrossTerm) g.noalias() += (qp.S[k]).lazyProduct(x_[k]);
       g_[k] = g;
       if (k > 0) {
         VecX ln = Ops::Qx(qp, k, x_[k]) + qp.q[k];
-        ln.noalias() += qp.A[k].transpose() * l;
-        if (qp.structure.hasCrossTerm) ln.noalias() += qp.S[k].transpose() * u_[k];
+        ln.noalias() += (qp.A[k].transpose()).lazyProduct(l);
+        if (qp.structure.hasCrossTerm) ln.noalias() += (qp.S[k].transpose()).lazyProduct(u_[k]);
         l = ln;
       }
     }
@@ -372,8 +372,8 @@ class ActiveSetSolver {
         dmax = std::max(dmax, du_[k].cwiseAbs().maxCoeff());
         lin += g_[k].dot(du_[k]);
         quad += Ops::quad(qp, k, dx_[k], du_[k]);
-        dx_[k + 1].noalias() = qp.A[k] * dx_[k];
-        dx_[k + 1].noalias() += qp.B[k] * du_[k];
+        dx_[k + 1].noalias() = (qp.A[k]).lazyProduct(dx_[k]);
+        dx_[k + 1].noalias() += (qp.B[k]).lazyProduct(du_[k]);
       }
       quad += Ops::quad(qp, N, dx_[N], VecU::Zero());
       if (dmax == 0.0) return true;  // nothing moves: working set update will handle it

@@ -327,7 +327,7 @@ class InteriorPointSolver {
         farkDot += b.lo.l.dot(b.lo.b) - b.up.l.dot(b.up.b);  // -(h'l) part
         // dynamics residual
         VecX ax = qp.A[k] * x_[k];
-        ax.noalias() += qp.B[k] * u_[k];
+        ax.noalias() += (qp.B[k]).lazyProduct(u_[k]);
         if (c) ax += c[k];
         rb_[k] = ax - x_[k + 1];
         const double ds =
@@ -346,7 +346,7 @@ class InteriorPointSolver {
         VecX et = -lam_[k - 1];
         if (k < N) {
           if (s.hasCrossTerm) hz.noalias() += qp.S[k].transpose() * u_[k];
-          et.noalias() += qp.A[k].transpose() * lam_[k];
+          et.noalias() += (qp.A[k].transpose()).lazyProduct(lam_[k]);
         }
         VecX gl = VecX::Zero();
         if (hasStateBounds_) gl = b.up.l - b.lo.l;

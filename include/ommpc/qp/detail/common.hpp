@@ -22,6 +22,30 @@ inline bool boundsOk(const V& lb, const V& ub) {
          (ub.array() > -kInf).all();
 }
 
+/// 0 when every entry of m is finite, NaN otherwise (x * 0 is NaN for NaN and +-inf).
+template <class M>
+inline double nonFinite(const M& m) {
+  return (m.array() * 0.0).sum();
+}
+
+/// Single cheap pass over the data of an input-bounds-only QP: true when all checked data is
+/// finite and the input bounds are valid.  False means "run the detailed checks".
+template <int NX, int NU>
+bool quickValid(const OcpQp<NX, NU>& qp, int N) {
+  const QpStructure& s = qp.structure;
+  double acc = nonFinite(qp.x0);
+  bool ok = true;
+  for (int k = 0; k < N; ++k) {
+    acc += nonFinite(qp.Q[k]) + nonFinite(qp.q[k]) + nonFinite(qp.A[k]) + nonFinite(qp.B[k]) +
+           nonFinite(qp.R[k]) + nonFinite(qp.r[k]);
+    if (s.hasAffine) acc += nonFinite(qp.c[k]);
+    if (s.hasCrossTerm) acc += nonFinite(qp.S[k]);
+    ok = ok && boundsOk(qp.lbu[k], qp.ubu[k]);
+  }
+  acc += nonFinite(qp.Q[N]) + nonFinite(qp.q[N]);
+  return ok && acc == 0.0;
+}
+
 /// Returns nullptr when the QP is valid for a solver set up with (N, ngMax), else a static
 /// message.  Allocation free.
 template <int NX, int NU>
@@ -35,6 +59,7 @@ const char* validate(const OcpQp<NX, NU>& qp, int N, int ngMax) {
       qp.ubx.size() != n + 1 || qp.ng.size() != n + 1 || qp.C.size() != n + 1 ||
       qp.D.size() != n + 1 || qp.d.size() != n + 1)
     return "stage array sizes inconsistent with N (resized after setup?)";
+  if (!s.hasStateBounds && !s.hasGeneralConstraints && quickValid(qp, N)) return nullptr;
   if (!qp.x0.allFinite()) return "x0 is not finite";
   for (int k = 0; k <= N; ++k) {
     if (!qp.Q[k].allFinite() || !qp.q[k].allFinite()) return "Q_k or q_k is not finite";

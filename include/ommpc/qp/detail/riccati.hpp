@@ -3,8 +3,8 @@
 /// Internal: Riccati recursion for the equality-constrained stage QP, with optional elimination
 /// of input components fixed at given values (used by the active-set solver) and incremental
 /// re-factorization (only stages at or below the highest stage whose fixed set changed).
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 namespace ommpc::qp::detail {
@@ -38,7 +38,8 @@ class Riccati {
     Huu_.assign(n, MatUU::Zero());
     Hux_.assign(n, MatUX::Zero());
     K_.assign(n, MatUX::Zero());
-    llt_.assign(n, Eigen::LLT<MatUU>());
+    L_.assign(n, MatUU::Identity());
+    dinv_.assign(n, VecU::Ones());
     kff_.assign(n, VecU::Zero());
     hu_.assign(n, VecU::Zero());
     p_.assign(n + 1, VecX::Zero());
@@ -73,52 +74,69 @@ class Riccati {
         const MatXX& A = s.A[k];
         const MatXU& B = s.B[k];
         MatXU PB;
-        PB.noalias() = P1 * B;
-        Huu.noalias() = B.transpose() * PB;
+        PB.noalias() = (P1).lazyProduct(B);
+        Huu.noalias() = (B.transpose()).lazyProduct(PB);
         if (s.diagR)
           Huu.diagonal() += s.R[k].diagonal();
         else
           Huu += s.R[k];
-        Hux.noalias() = PB.transpose() * A;
+        Hux.noalias() = (PB.transpose()).lazyProduct(A);
         if (s.S) Hux += s.S[k];
         if (k > 0) {
           MatXX PA;
-          PA.noalias() = P1 * A;
+          PA.noalias() = (P1).lazyProduct(A);
+          // Hxx = A'PA + Q is symmetric: only its lower triangle is formed (and used).
           MatXX& Hxx = Hxx_[k];
-          Hxx.noalias() = A.transpose() * PA;
-          if (s.diagQ)
-            Hxx.diagonal() += s.Q[k].diagonal();
-          else
-            Hxx += s.Q[k];
+          const MatXX& Q = s.Q[k];
+          for (int j = 0; j < NX; ++j) {
+            for (int i = j; i < NX; ++i) Hxx(i, j) = A.col(i).dot(PA.col(j));
+            if (s.diagQ) {
+              Hxx(j, j) += Q(j, j);
+            } else {
+              for (int i = j; i < NX; ++i) Hxx(i, j) += 0.5 * (Q(i, j) + Q(j, i));
+            }
+          }
         }
       }
       MatUX& K = K_[k];
-      if (m == 0u) {
-        llt_[k].compute(Huu);
-        if (llt_[k].info() != Eigen::Success) return false;
-        K = llt_[k].solve(Hux);
-      } else {
-        MatUU Hm = Huu;
-        MatUX Hxm = Hux;
+      MatUU& L = L_[k];
+      VecU& dinv = dinv_[k];
+      MatUX W = Hux;  // becomes L^{-1} Hxm
+      L = Huu;
+      if (m != 0u) {
         for (int i = 0; i < NU; ++i) {
           if (m & (1u << i)) {
-            Hm.row(i).setZero();
-            Hm.col(i).setZero();
-            Hm(i, i) = 1.0;
-            Hxm.row(i).setZero();
+            L.row(i).setZero();
+            L.col(i).setZero();
+            L(i, i) = 1.0;
+            W.row(i).setZero();
           }
         }
-        llt_[k].compute(Hm);
-        if (llt_[k].info() != Eigen::Success) return false;
-        K = llt_[k].solve(Hxm);
+      }
+      if (!cholesky(L, dinv)) return false;
+      // W = L^{-1} Hxm (forward substitution, row-wise)
+      for (int i = 0; i < NU; ++i) {
+        for (int j = 0; j < i; ++j) W.row(i) -= L(i, j) * W.row(j);
+        W.row(i) *= dinv[i];
+      }
+      // K = -L^{-T} W (backward substitution)
+      K = W;
+      for (int i = NU - 1; i >= 0; --i) {
+        for (int j = i + 1; j < NU; ++j) K.row(i) -= L(j, i) * K.row(j);
+        K.row(i) *= dinv[i];
       }
       K = -K;
       if (k > 0) {
+        // P = Hxx - Hxm' Hm^{-1} Hxm = Hxx - W'W (formed exactly symmetric)
         MatXX& P = P_[k];
-        P = Hxx_[k];
-        P.noalias() += Hux.transpose() * K;
-        // keep P symmetric
-        P = 0.5 * (P + P.transpose()).eval();
+        const MatXX& Hxx = Hxx_[k];
+        for (int j = 0; j < NX; ++j) {
+          for (int i = j; i < NX; ++i) {
+            const double v = Hxx(i, j) - W.col(i).dot(W.col(j));
+            P(i, j) = v;
+            P(j, i) = v;
+          }
+        }
       }
     }
     return true;
@@ -133,36 +151,37 @@ class Riccati {
     for (int k = N - 1; k >= 0; --k) {
       const MatXU& B = s.B[k];
       VecX pc = p_[k + 1];
-      if (c) pc.noalias() += P_[k + 1] * c[k];
+      if (c) pc.noalias() += (P_[k + 1]).lazyProduct(c[k]);
       VecU& hu = hu_[k];
       hu = r[k];
-      hu.noalias() += B.transpose() * pc;
+      hu.noalias() += (B.transpose()).lazyProduct(pc);
       const unsigned m = mask_[k];
       VecU hm = hu;
       if (m != 0u) {
         VecU b = VecU::Zero();
         for (int i = 0; i < NU; ++i)
           if (m & (1u << i)) b[i] = fixedVal[k][i];
-        hm.noalias() += Huu_[k] * b;
+        hm.noalias() += (Huu_[k]).lazyProduct(b);
         for (int i = 0; i < NU; ++i)
           if (m & (1u << i)) hm[i] = -b[i];
       }
       VecU& kf = kff_[k];
-      kf = -llt_[k].solve(hm);
+      cholSolve(L_[k], dinv_[k], hm);
+      kf = -hm;
       if (k > 0) {
         VecX& p = p_[k];
         p = q[k];
-        p.noalias() += s.A[k].transpose() * pc;
-        p.noalias() += Hux_[k].transpose() * kf;
+        p.noalias() += (s.A[k].transpose()).lazyProduct(pc);
+        p.noalias() += (Hux_[k].transpose()).lazyProduct(kf);
       }
     }
     x_[0] = x0;
     for (int k = 0; k < N; ++k) {
       u_[k] = kff_[k];
-      u_[k].noalias() += K_[k] * x_[k];
+      u_[k].noalias() += (K_[k]).lazyProduct(x_[k]);
       VecX& xn = x_[k + 1];
-      xn.noalias() = s.A[k] * x_[k];
-      xn.noalias() += s.B[k] * u_[k];
+      xn.noalias() = (s.A[k]).lazyProduct(x_[k]);
+      xn.noalias() += (s.B[k]).lazyProduct(u_[k]);
       if (c) xn += c[k];
     }
   }
@@ -170,15 +189,15 @@ class Riccati {
   /// Multiplier of dynamics k (valid after solve()).
   VecX lambda(int k) const {
     VecX l = p_[k + 1];
-    l.noalias() += P_[k + 1] * x_[k + 1];
+    l.noalias() += (P_[k + 1]).lazyProduct(x_[k + 1]);
     return l;
   }
   /// Gradient of the Lagrangian (without bound multipliers) w.r.t. u_k at the solve() point:
   /// R u + S x + r + B' lam_k.
   VecU inputGradient(int k) const {
     VecU g = hu_[k];
-    g.noalias() += Huu_[k] * u_[k];
-    g.noalias() += Hux_[k] * x_[k];
+    g.noalias() += (Huu_[k]).lazyProduct(u_[k]);
+    g.noalias() += (Hux_[k]).lazyProduct(x_[k]);
     return g;
   }
 
@@ -186,11 +205,44 @@ class Riccati {
   const std::vector<VecU>& u() const { return u_; }
 
  private:
+  // In-place lower Cholesky factor of the fixed-size H (lower triangle used); dinv = 1/diag(L).
+  static bool cholesky(MatUU& H, VecU& dinv) {
+    for (int j = 0; j < NU; ++j) {
+      double d = H(j, j);
+      for (int p = 0; p < j; ++p) d -= H(j, p) * H(j, p);
+      if (!(d > 0.0)) return false;
+      d = std::sqrt(d);
+      H(j, j) = d;
+      const double inv = 1.0 / d;
+      dinv[j] = inv;
+      for (int i = j + 1; i < NU; ++i) {
+        double v = H(i, j);
+        for (int p = 0; p < j; ++p) v -= H(i, p) * H(j, p);
+        H(i, j) = v * inv;
+      }
+    }
+    return true;
+  }
+  // b <- (L L')^{-1} b
+  static void cholSolve(const MatUU& L, const VecU& dinv, VecU& b) {
+    for (int i = 0; i < NU; ++i) {
+      double v = b[i];
+      for (int j = 0; j < i; ++j) v -= L(i, j) * b[j];
+      b[i] = v * dinv[i];
+    }
+    for (int i = NU - 1; i >= 0; --i) {
+      double v = b[i];
+      for (int j = i + 1; j < NU; ++j) v -= L(j, i) * b[j];
+      b[i] = v * dinv[i];
+    }
+  }
+
   int N_ = 0;
   std::vector<MatXX> P_, Hxx_;
   std::vector<MatUU> Huu_;
   std::vector<MatUX> Hux_, K_;
-  std::vector<Eigen::LLT<MatUU>> llt_;
+  std::vector<MatUU> L_;    ///< Cholesky factors (lower) of the reduced Huu
+  std::vector<VecU> dinv_;  ///< 1 / diag(L)
   std::vector<VecU> kff_, hu_;
   std::vector<VecX> p_;
   std::vector<VecX> x_;

@@ -14,13 +14,13 @@ struct StageOps {
   static VecX Qx(const Qp& qp, int k, const VecX& x) {
     if (qp.structure.diagonalQ) return qp.Q[k].diagonal().cwiseProduct(x);
     VecX y;
-    y.noalias() = qp.Q[k] * x;
+    y.noalias() = (qp.Q[k]).lazyProduct(x);
     return y;
   }
   static VecU Ru(const Qp& qp, int k, const VecU& u) {
     if (qp.structure.diagonalR) return qp.R[k].diagonal().cwiseProduct(u);
     VecU y;
-    y.noalias() = qp.R[k] * u;
+    y.noalias() = (qp.R[k]).lazyProduct(u);
     return y;
   }
   /// 1/2 x'Qx + x'S'u + 1/2 u'Ru (no linear terms); k = N: terminal (u ignored).
@@ -28,7 +28,7 @@ struct StageOps {
     double v = 0.5 * x.dot(Qx(qp, k, x));
     if (k == qp.N()) return v;
     v += 0.5 * u.dot(Ru(qp, k, u));
-    if (qp.structure.hasCrossTerm) v += u.dot(qp.S[k] * x);
+    if (qp.structure.hasCrossTerm) v += u.dot((qp.S[k]).lazyProduct(x));
     return v;
   }
   static double objective(const Qp& qp, const std::vector<VecX>& x, const std::vector<VecU>& u) {
