@@ -41,7 +41,8 @@ int runBench(const BenchOptions& opt) {
   }
   {
     const auto s = bench::runGroundVehicleStepCase(45, opt.steps);
-    rows.push_back({"ugv-size-step/N=45", s.median_us, s.p99_us, s.max_us, s.iters_mean, s.failures});
+    rows.push_back(
+        {"ugv-size-step/N=45", s.median_us, s.p99_us, s.max_us, s.iters_mean, s.failures});
   }
   if (opt.json) {
     std::printf("[\n");
@@ -54,15 +55,16 @@ int runBench(const BenchOptions& opt) {
     }
     std::printf("]\n");
   } else {
-    std::printf("%-22s %10s %10s %10s %10s %9s\n", "case", "median_us", "p99_us", "max_us",
-                "iters", "failures");
+    std::printf("%-22s %10s %10s %10s %10s %9s\n", "case", "median_us", "p99_us", "max_us", "iters",
+                "failures");
     for (const Row& r : rows) {
       std::printf("%-22s %10.2f %10.2f %10.2f %10.2f %9d\n", r.name.c_str(), r.median, r.p99, r.max,
                   r.iters, r.failures);
     }
-    std::printf("\nqp-family: %d QPs per case (docs/qp.md); step cases: %d closed-loop steps "
-                "(linearize + build + solve).\n",
-                opt.qps, opt.steps);
+    std::printf(
+        "\nqp-family: %d QPs per case (docs/qp.md); step cases: %d closed-loop steps "
+        "(linearize + build + solve).\n",
+        opt.qps, opt.steps);
   }
   int failures = 0;
   for (const Row& r : rows) failures += r.failures;

@@ -29,14 +29,34 @@ void run(benchmark::State& st, StepRunner::Kind kind) {
   report(st, r);
 }
 
-void BM_QuadrotorStep(benchmark::State& st) { run(st, StepRunner::Kind::Quadrotor); }
-void BM_GroundVehicleStep(benchmark::State& st) { run(st, StepRunner::Kind::GroundVehicle); }
+void BM_QuadrotorStep(benchmark::State& st) {
+  run(st, StepRunner::Kind::Quadrotor);
+}
+void BM_GroundVehicleStep(benchmark::State& st) {
+  run(st, StepRunner::Kind::GroundVehicle);
+}
 
-BENCHMARK(BM_QuadrotorStep)->Arg(8)->Arg(20)->Iterations(10000)->UseManualTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_GroundVehicleStep)->Arg(45)->Iterations(10000)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QuadrotorStep)
+    ->Arg(8)
+    ->Arg(20)
+    ->Iterations(10000)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GroundVehicleStep)
+    ->Arg(45)
+    ->Iterations(10000)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_QuadrotorStep)
     ->Name("BM_QuadrotorStepScaling")
-    ->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Arg(128)->Arg(200)
-    ->Iterations(2000)->UseManualTime()->Unit(benchmark::kMicrosecond);
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(32)
+    ->Arg(64)
+    ->Arg(128)
+    ->Arg(200)
+    ->Iterations(2000)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

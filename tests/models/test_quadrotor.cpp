@@ -97,6 +97,15 @@ TEST(Quadrotor, FrameConversionCommutesWithTheFlow) {
   }
 }
 
+TEST(Quadrotor, PaperWeightsAreSecVIA4) {
+  const Eigen::Matrix<double, 9, 9> Q = paperStateWeight();
+  EXPECT_TRUE(Q.isDiagonal());
+  EXPECT_EQ(Q(0, 0), 15000.0);
+  EXPECT_EQ(Q(5, 5), 40.0);
+  EXPECT_EQ(Q(8, 8), 80.0);
+  EXPECT_EQ(paperInputWeight().diagonal(), Eigen::Vector4d(0.5, 0.6, 0.6, 0.6));
+}
+
 TEST(Quadrotor, InvalidParametersAreConfigErrors) {
   QuadrotorParams p;
   p.thrustMax = 5.0;  // below gravity

@@ -45,11 +45,9 @@ Mpc::Settings paperSettings(const Quadrotor& q, int N = 8) {
   Mpc::Settings s;
   s.horizon = N;
   s.dt = 0.01;
-  Eigen::Matrix<double, 9, 1> Q;
-  Q << 15000, 15000, 15000, 40, 40, 40, 80, 80, 80;
-  s.Q = Q.asDiagonal();
+  s.Q = models::paperStateWeight();
   s.P = s.Q;
-  s.R = Eigen::Vector4d(0.5, 0.6, 0.6, 0.6).asDiagonal();
+  s.R = models::paperInputWeight();
   s.uMin = q.inputLowerBound();
   s.uMax = q.inputUpperBound();
   return s;

@@ -113,6 +113,18 @@ class Quadrotor {
   double s_ = 1.0;
 };
 
+/// The paper's MPC weights for its trajectories (a) and (b) (Sec. VI-A-4), in the error
+/// coordinates (δp, δv, δθ) and (δa_T, δω): Q = P = diag(15000×3, 40×3, 80×3),
+/// R = diag(0.5, 0.6, 0.6, 0.6).
+inline Eigen::Matrix<double, 9, 9> paperStateWeight() {
+  return (Eigen::Matrix<double, 9, 1>() << 15000, 15000, 15000, 40, 40, 40, 80, 80, 80)
+      .finished()
+      .asDiagonal();
+}
+inline Eigen::Matrix4d paperInputWeight() {
+  return Eigen::Vector4d(0.5, 0.6, 0.6, 0.6).asDiagonal();
+}
+
 /// Converts a state or an input between the ENU/FLU and NED/FRD conventions (an involution:
 /// the same map goes both ways). World: (x, y, z) ↦ (y, x, −z); body: (x, y, z) ↦ (x, −y, −z).
 Quadrotor::Point convertFrames(const Quadrotor::Point& x);
