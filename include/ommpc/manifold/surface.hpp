@@ -7,6 +7,7 @@
 /// and its domain; an operation whose result leaves the domain throws DomainError.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <memory>
