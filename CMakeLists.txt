@@ -16,6 +16,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
 
 # Warnings and sanitizers for the project's own targets; not exported to consumers.
 add_library(ommpc_build_flags INTERFACE)
@@ -35,7 +36,7 @@ add_library(ommpc::ommpc ALIAS ommpc)
 target_include_directories(ommpc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ommpc PUBLIC cxx_std_20)
-target_link_libraries(ommpc PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:ommpc_build_flags>)
+target_link_libraries(ommpc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp $<BUILD_INTERFACE:ommpc_build_flags>)
 set_target_properties(ommpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 include(cmake/install.cmake)

@@ -1,6 +1,15 @@
 find_package(CLI11 CONFIG REQUIRED)
 file(GLOB OMMPC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(ommpc_cli ${OMMPC_APP_SOURCES})
+file(GLOB OMMPC_PLOT_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/plots/*.py)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/plot_scripts.hpp
+  COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/plots
+          -DOUT_FILE=${CMAKE_CURRENT_BINARY_DIR}/plot_scripts.hpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_scripts.cmake
+  DEPENDS ${OMMPC_PLOT_SCRIPTS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_scripts.cmake
+  COMMENT "Embedding plot scripts")
+add_executable(ommpc_cli ${OMMPC_APP_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/plot_scripts.hpp)
+target_include_directories(ommpc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 set_target_properties(ommpc_cli PROPERTIES OUTPUT_NAME ommpc RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(ommpc_cli PRIVATE ommpc::ommpc CLI11::CLI11 ommpc_build_flags
                                         $<TARGET_NAME_IF_EXISTS:ommpc_benchcases>)
@@ -14,4 +23,24 @@ if(OMMPC_BUILD_TESTS)
     "\"case\": \"qp-family/N=8/cold\".*\"case\": \"qp-family/N=40/warm\".*\"case\": \"quadrotor-step/N=20\".*\"case\": \"ugv-size-step/N=45\", \"median_us\": [0-9.]+, \"p99_us\": [0-9.]+, \"max_us\": [0-9.]+, \"iters_mean\": [0-9.]+}")
   add_test(NAME cli.bad_option COMMAND ommpc_cli bench --qps -3)
   set_tests_properties(cli.bad_option PROPERTIES WILL_FAIL TRUE)
+endif()
+
+if(OMMPC_BUILD_TESTS)
+  set(cli_data ${PROJECT_SOURCE_DIR}/tests/cli)
+  add_test(NAME cli.sim_quadrotor_json
+           COMMAND ommpc_cli sim quadrotor -t hover,polynomial --plant ideal --json -q)
+  set_tests_properties(cli.sim_quadrotor_json PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"trajectory\": \"hover\".*\"pos_err_mean_m\": [0-9.e-]+, \"pos_err_rms_m\": [0-9.e-]+, \"pos_err_max_m\": .*\"att_err_mean_deg\": .*\"roll_turn_deg\": .*\"max_thrust_g\": .*\"step_us_p99\": .*\"solver_failures\": 0.*\"wall_time_s\": .*\"trajectory\": \"polynomial\"")
+  add_test(NAME cli.sim_bad_key COMMAND ommpc_cli sim quadrotor -t hover -c ${cli_data}/bad_key.yaml)
+  set_tests_properties(cli.sim_bad_key PROPERTIES PASS_REGULAR_EXPRESSION
+    "bad_key.yaml:3: unknown key 'mpc.horizn'")
+  add_test(NAME cli.sim_bad_type COMMAND ommpc_cli sim quadrotor -t hover -c ${cli_data}/bad_type.yaml)
+  set_tests_properties(cli.sim_bad_type PROPERTIES PASS_REGULAR_EXPRESSION
+    "bad_type.yaml:4: mpc.dt")
+  add_test(NAME cli.sim_unknown_trajectory COMMAND ommpc_cli sim quadrotor -t loop-the-loop)
+  set_tests_properties(cli.sim_unknown_trajectory PROPERTIES PASS_REGULAR_EXPRESSION
+    "unknown trajectory 'loop-the-loop'.*helix-flips")
+  add_test(NAME cli.sim_plot
+           COMMAND ommpc_cli sim quadrotor -t hover -q --plot --out ${CMAKE_BINARY_DIR}/cli_sim_plot)
+  set_tests_properties(cli.sim_plot PROPERTIES PASS_REGULAR_EXPRESSION "figures written to")
 endif()

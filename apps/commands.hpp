@@ -1,6 +1,8 @@
 #pragma once
 // The verbs of the `ommpc` command line; each returns the process exit code.
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
 
 namespace ommpc::app {
 
@@ -18,5 +20,14 @@ struct BenchOptions {
 };
 void addBenchCommand(CLI::App& app, BenchOptions& opt);
 int runBench(const BenchOptions& opt);
+
+struct SimQuadrotorOptions {
+  std::vector<std::string> trajectories;
+  std::string waypoints, config, plant, out;
+  long long seed = -1;  ///< < 0: the configuration's
+  bool plot = false, json = false, quiet = false;
+};
+void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt);
+int runSimQuadrotor(const SimQuadrotorOptions& opt);
 
 }  // namespace ommpc::app

@@ -13,10 +13,15 @@ int main(int argc, char** argv) {
   ommpc::app::addCheckCommand(app, check);
   ommpc::app::BenchOptions bench;
   ommpc::app::addBenchCommand(app, bench);
+  CLI::App* sim = app.add_subcommand("sim", "closed-loop simulations (quadrotor)");
+  sim->require_subcommand(1);
+  ommpc::app::SimQuadrotorOptions simQuad;
+  ommpc::app::addSimQuadrotorCommand(*sim, simQuad);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("check")) return ommpc::app::runCheck(check);
     if (app.got_subcommand("bench")) return ommpc::app::runBench(bench);
+    if (sim->got_subcommand("quadrotor")) return ommpc::app::runSimQuadrotor(simQuad);
   } catch (const std::exception& e) {
     std::cerr << "ommpc: error: " << e.what() << "\n";
     return 1;

@@ -14,10 +14,10 @@ foreach(src IN LISTS OMMPC_TEST_SOURCES)
   add_test(NAME ${area}.${name} COMMAND ${target})
 endforeach()
 
-# Install the library into a temporary prefix and build a consumer project against it.
+# Install the built library into a temporary prefix and build a consumer project against it.
 if(NOT OMMPC_SANITIZE)
   add_test(NAME package.find_package_consumer
-           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_check
                    -DCXX=${CMAKE_CXX_COMPILER}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_check.cmake)

@@ -1,6 +1,7 @@
 #pragma once
 /// \file ommpc.hpp
 /// Umbrella header of ommpc, on-manifold model predictive control.
+#include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/manifold/manifold.hpp"
 #include "ommpc/models/ground_vehicle.hpp"
@@ -8,6 +9,16 @@
 #include "ommpc/mpc/controller.hpp"
 #include "ommpc/mpc/linearize.hpp"
 #include "ommpc/qp/qp.hpp"
+#include "ommpc/reference/flatness.hpp"
+#include "ommpc/reference/library.hpp"
+#include "ommpc/reference/min_snap.hpp"
+#include "ommpc/reference/registry.hpp"
+#include "ommpc/reference/trajectory_file.hpp"
+#include "ommpc/sim/quadrotor_plant.hpp"
+#include "ommpc/sim/quadrotor_scenario.hpp"
+#include "ommpc/surfaces/analytic.hpp"
+#include "ommpc/surfaces/grid.hpp"
+#include "ommpc/surfaces/point_cloud.hpp"
 #include "ommpc/system/jacobians.hpp"
 #include "ommpc/system/system.hpp"
 #include "ommpc/version.hpp"

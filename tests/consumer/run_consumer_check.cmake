@@ -1,6 +1,6 @@
-# Installs ommpc from SOURCE_DIR into a temporary prefix and builds and runs the consumer project.
+# Installs the already built ommpc of BUILD_DIR into a temporary prefix (`cmake --install`, as a
+# packager would) and builds and runs the consumer project against it.
 file(REMOVE_RECURSE ${WORK_DIR})
-set(build ${WORK_DIR}/build)
 set(prefix ${WORK_DIR}/prefix)
 function(run)
   execute_process(COMMAND ${ARGV} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
@@ -8,11 +8,7 @@ function(run)
     message(FATAL_ERROR "command failed (${rc}): ${ARGV}\n${out}")
   endif()
 endfunction()
-run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${build} -DCMAKE_BUILD_TYPE=Release
-    -DCMAKE_CXX_COMPILER=${CXX} -DOMMPC_BUILD_TESTS=OFF -DOMMPC_BUILD_BENCH=OFF -DOMMPC_BUILD_APPS=OFF
-    -DCMAKE_INSTALL_PREFIX=${prefix})
-run(${CMAKE_COMMAND} --build ${build} -j2)
-run(${CMAKE_COMMAND} --install ${build})
+run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/consumer -DCMAKE_BUILD_TYPE=Release
     -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)

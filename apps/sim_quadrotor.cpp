@@ -1,0 +1,155 @@
+// `ommpc sim quadrotor`: the closed loop of the on-manifold MPC on a simulated quadrotor.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "ommpc/errors.hpp"
+#include "ommpc/reference/registry.hpp"
+#include "ommpc/sim/quadrotor_scenario.hpp"
+#include "plot_scripts.hpp"
+
+namespace ommpc::app {
+
+void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt) {
+  CLI::App* c = sim.add_subcommand(
+      "quadrotor",
+      "fly trajectories with the on-manifold MPC (100 Hz, N = 8) on a simulated quadrotor");
+  c->add_option("-t,--trajectory", opt.trajectories,
+                "library names (" + reference::joinNames(reference::trajectoryNames()) +
+                    ") or CSV trajectory files; several allowed (comma-separated or repeated)")
+      ->delimiter(',')
+      ->required();
+  c->add_option("--waypoints", opt.waypoints, "waypoint CSV file for the min-snap trajectory")
+      ->check(CLI::ExistingFile);
+  c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
+      ->check(CLI::IsMember({"ideal", "realistic"}));
+  c->add_option("--seed", opt.seed, "random seed of the plant's noise (overrides sim.seed)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("-o,--out", opt.out,
+                "write <trajectory>.csv logs, config.yaml (resolved) and summary.json here");
+  c->add_flag("--plot", opt.plot, "write PNG figures (needs python3-matplotlib) into --out");
+  c->add_flag("--json", opt.json, "print the summary as JSON instead of a table");
+  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
+}
+
+namespace {
+
+void printTable(const std::vector<sim::QuadrotorSummary>& rows) {
+  std::printf("%-22s %-9s %8s %8s %8s %8s %8s %8s %8s %7s %8s %8s %8s %8s %5s\n", "trajectory",
+              "plant", "pos_mean", "pos_rms", "pos_max", "att_mean", "att_max", "roll", "pitch",
+              "thr_max", "rate_max", "step_med", "step_p99", "step_max", "fail");
+  std::printf("%-22s %-9s %8s %8s %8s %8s %8s %8s %8s %7s %8s %8s %8s %8s %5s\n", "", "", "m", "m",
+              "m", "deg", "deg", "deg", "deg", "g", "deg/s", "us", "us", "us", "");
+  for (const auto& s : rows) {
+    std::printf(
+        "%-22s %-9s %8.4f %8.4f %8.4f %8.2f %8.2f %8.0f %8.0f %7.2f %8.0f %8.1f %8.1f %8.1f "
+        "%5d%s\n",
+        s.trajectory.c_str(), s.plant.c_str(), s.posErrMean, s.posErrRms, s.posErrMax,
+        s.attErrMeanDeg, s.attErrMaxDeg, s.rollTurnDeg, s.pitchTurnDeg, s.maxThrustG, s.maxRateDps,
+        s.stepUsMedian, s.stepUsP99, s.stepUsMax, s.solverFailures, s.diverged ? "  DIVERGED" : "");
+  }
+  for (const auto& s : rows)
+    if (s.diverged)
+      std::printf("%s: diverged: %s\n", s.trajectory.c_str(), s.divergeReason.c_str());
+}
+
+std::string safeFileName(const std::string& name) {
+  std::string out = std::filesystem::path(name).stem().string();
+  for (char& ch : out)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_')) ch = '_';
+  return out.empty() ? "trajectory" : out;
+}
+
+}  // namespace
+
+int runSimQuadrotor(const SimQuadrotorOptions& opt) {
+  sim::QuadrotorSimConfig cfg =
+      opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);
+  if (!opt.plant.empty())
+    cfg.plant = opt.plant == "ideal" ? sim::PlantMode::Ideal : sim::PlantMode::Realistic;
+  if (opt.seed >= 0) cfg.seed = static_cast<std::uint64_t>(opt.seed);
+  std::string outDir = opt.out;
+  if (opt.plot && outDir.empty()) outDir = "ommpc-out";
+  if (!outDir.empty()) std::filesystem::create_directories(outDir);
+
+  reference::TrajectoryOptions topt;
+  topt.waypointFile = opt.waypoints;
+  topt.vehicle.thrustMin = cfg.mpc.thrustMin;
+  topt.vehicle.thrustMax = cfg.mpc.thrustMax;
+  topt.vehicle.rateMax = cfg.mpc.rateMax;
+
+  const bool tty = !opt.quiet && isatty(STDERR_FILENO);
+  std::vector<sim::QuadrotorSummary> rows;
+  std::vector<std::string> logFiles;
+  bool anyDiverged = false;
+  for (const std::string& name : opt.trajectories) {
+    const reference::TrajectoryPtr traj = reference::makeTrajectory(name, topt);
+    std::vector<sim::QuadrotorLogRow> log;
+    const auto progress = [&](double f) {
+      if (tty && f < 1.0) std::fprintf(stderr, "\r%s: %3.0f %%", traj->name().c_str(), 100.0 * f);
+    };
+    sim::QuadrotorSummary s =
+        sim::runQuadrotorSimulation(cfg, traj, outDir.empty() ? nullptr : &log, progress);
+    if (tty) std::fprintf(stderr, "\r%60s\r", "");
+    anyDiverged = anyDiverged || s.diverged;
+    if (!outDir.empty()) {
+      const std::string file = outDir + "/" + safeFileName(traj->name()) + ".csv";
+      std::ofstream os(file);
+      if (!os) throw Error("cannot write the log file " + file);
+      sim::writeCsvLog(os, log);
+      logFiles.push_back(file);
+    }
+    rows.push_back(std::move(s));
+  }
+
+  std::ostringstream json;
+  if (rows.size() == 1) {
+    json << sim::quadrotorSummaryJson(rows.front()) << "\n";
+  } else {
+    json << "[\n";
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      json << "  " << sim::quadrotorSummaryJson(rows[i]) << (i + 1 < rows.size() ? ",\n" : "\n");
+    json << "]\n";
+  }
+  if (opt.json)
+    std::cout << json.str();
+  else
+    printTable(rows);
+
+  if (!outDir.empty()) {
+    std::ofstream c(outDir + "/config.yaml");
+    cfg.write(c);
+    std::ofstream j(outDir + "/summary.json");
+    j << json.str();
+    if (!c || !j) throw Error("cannot write into the output directory " + outDir);
+  }
+  if (opt.plot) {
+    const std::string script = outDir + "/plot_quadrotor.py";
+    {
+      std::ofstream ps(script);
+      ps << kPlotQuadrotorPy;
+      if (!ps) throw Error("cannot write " + script);
+    }
+    for (const std::string& f : logFiles) {
+      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + f + "'";
+      if (std::system(cmd.c_str()) != 0) {
+        throw Error("plotting failed for " + f +
+                    " (needs /usr/bin/python3 with python3-matplotlib: apt-get install "
+                    "python3-matplotlib)");
+      }
+    }
+    if (!opt.json) std::printf("figures written to %s\n", outDir.c_str());
+  }
+  return anyDiverged ? 3 : 0;
+}
+
+}  // namespace ommpc::app

@@ -1,0 +1,105 @@
+#pragma once
+/// \file
+/// The quadrotor closed loop of `ommpc sim quadrotor`: a trajectory turned into a flatness
+/// reference, the on-manifold MPC (100 Hz, N = 8, the paper's weights by default) flying a
+/// plant (ideal: the MPC's own model; realistic: rigid body, rate loop, motors, drag, latency,
+/// estimation noise), with the metrics of the summary and a per-step log.
+///
+/// Time line of one control period [t, t + Δt): the estimate x̂(t) is read, predicted over the
+/// configured latency with the model and the commands still in flight (latency compensation),
+/// the MPC is solved against the reference window starting at t + latency, and the command is
+/// handed to the plant, which applies it after its latency and integrates to t + Δt.
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "ommpc/models/quadrotor.hpp"
+#include "ommpc/reference/trajectory.hpp"
+#include "ommpc/sim/quadrotor_plant.hpp"
+
+namespace ommpc::config {
+class Reader;
+class Writer;
+}  // namespace ommpc::config
+
+namespace ommpc::sim {
+
+/// The MPC's settings (section `mpc:` of the configuration).
+struct QuadrotorMpcConfig {
+  int horizon = 8;
+  double dt = 0.01;
+  /// "auto": the paper's weights for (a)–(b) and its trajectory-(c) weights on
+  /// accelerating-circle; "paper-ab", "paper-c": those sets; "custom": q, r, p below.
+  std::string weights = "auto";
+  Eigen::Matrix<double, 9, 1> q = models::paperStateWeight().diagonal();
+  Eigen::Vector4d r = models::paperInputWeight().diagonal();
+  Eigen::Matrix<double, 9, 1> p = models::paperStateWeight().diagonal();
+  bool defect = true;               ///< handle the reference defect c_k (false: the paper's QP)
+  bool latencyCompensation = true;  ///< predict the estimate over the plant's command latency
+  double thrustMin = 0.5;           ///< input bounds, m/s² and rad/s
+  double thrustMax = 39.0;
+  double rateMax = 12.0;
+  /// The weights actually used for a trajectory name.
+  void resolveWeights(const std::string& trajectory, Eigen::Matrix<double, 9, 1>& Q,
+                      Eigen::Vector4d& R, Eigen::Matrix<double, 9, 1>& P) const;
+  void read(const config::Reader& section);
+  void write(config::Writer& w) const;
+  void validate() const;
+};
+
+/// Everything `ommpc sim quadrotor` runs with: sections `plant:`, `mpc:`, `sim:`.
+struct QuadrotorSimConfig {
+  PlantMode plant = PlantMode::Realistic;
+  std::uint64_t seed = 1;
+  double settle = 0.5;           ///< seconds flown after the trajectory's end (reference held)
+  double divergeDistance = 5.0;  ///< position error that ends a run as diverged, m
+  QuadrotorPlantParams plantParams{};
+  QuadrotorMpcConfig mpc{};
+  /// Defaults, then the file's values (every key validated; ConfigError names file and key).
+  static QuadrotorSimConfig load(const std::string& path);
+  void read(const config::Reader& root);
+  void write(std::ostream& os) const;  ///< the resolved configuration as YAML
+};
+
+/// One control period of the log (written as CSV by writeCsvLog).
+struct QuadrotorLogRow {
+  double t = 0;
+  Eigen::Vector3d p, pRef, v, vRef, omega;
+  Eigen::Quaterniond q, qRef;
+  Eigen::Vector4d u, uRef;  ///< command and reference input (a_T, ω)
+  double thrustActual = 0;  ///< mass-normalized collective thrust of the plant, m/s²
+  double posErr = 0, attErrDeg = 0;
+  double stepUs = 0;
+  int iterations = 0;
+  int status = 0;  ///< qp::Status as an integer (0 = solved)
+};
+
+/// The summary printed by `ommpc sim quadrotor` (JSON keys in quadrotorSummaryJson).
+struct QuadrotorSummary {
+  std::string trajectory, plant;
+  double posErrMean = 0, posErrRms = 0, posErrMax = 0;
+  double attErrMeanDeg = 0, attErrMaxDeg = 0;
+  double rollTurnDeg = 0, pitchTurnDeg = 0;  ///< |∫ω_x dt|, |∫ω_y dt| (body frame)
+  double maxThrustG = 0, maxRateDps = 0;
+  double stepUsMedian = 0, stepUsP99 = 0, stepUsMax = 0;
+  int solverFailures = 0;
+  bool diverged = false;
+  std::string divergeReason;
+  double simTime = 0, wallTime = 0;
+};
+
+/// Runs one closed loop.  `progress(fraction)` is called now and then (may be empty).
+QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
+                                        const reference::TrajectoryPtr& trajectory,
+                                        std::vector<QuadrotorLogRow>* log = nullptr,
+                                        const std::function<void(double)>& progress = {});
+
+/// The CSV log: one header line, one row per control period.
+void writeCsvLog(std::ostream& os, const std::vector<QuadrotorLogRow>& rows);
+/// The summary as one JSON object (stable keys, documented in docs/cli.md).
+std::string quadrotorSummaryJson(const QuadrotorSummary& s);
+
+}  // namespace ommpc::sim

@@ -1,0 +1,419 @@
+#include "ommpc/config/reader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+#include "ommpc/errors.hpp"
+
+namespace ommpc::config {
+
+namespace detail {
+struct ReaderState {
+  std::string source;
+  std::string path;                    // "plant.motor"; empty at the top level
+  YAML::Node node;                     // a mapping, or undefined/null for an absent section
+  int line = 0;                        // 1-based line of the section's value, 0 when unknown
+  std::vector<std::string> requested;  // keys asked for, in order
+  std::vector<std::shared_ptr<ReaderState>> children;  // sections handed out by child()
+};
+}  // namespace detail
+
+using Impl = detail::ReaderState;
+
+namespace {
+
+int lineOf(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  return m.is_null() ? 0 : m.line + 1;
+}
+
+std::string location(const std::string& source, int line) {
+  // Appended piece by piece (GCC 12 warns falsely, -Wrestrict, on "literal" + std::string&&).
+  std::string s = source.empty() ? std::string("<config>") : source;
+  if (line > 0) {
+    s.push_back(':');
+    s.append(std::to_string(line));
+  }
+  s.append(": ");
+  return s;
+}
+
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string describe(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing (null)";
+  if (n.IsSequence()) return "a sequence of " + std::to_string(n.size());
+  if (n.IsMap()) return "a mapping";
+  return "\"" + n.Scalar() + "\"";
+}
+
+std::string formatBound(double v) {
+  return Writer::formatDouble(v);
+}
+
+/// Shortest text for a number in messages: integers without ".0".
+std::string formatPlain(double v) {
+  if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e15) {
+    return std::to_string(static_cast<long long>(v));
+  }
+  return formatBound(v);
+}
+
+// Locale-independent strict parsing of a whole scalar.
+bool parseDouble(const std::string& text, double& out) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') ++first;
+  if (first == last) return false;
+  // YAML spellings of the special values, so they are recognized as numbers (and rejected as
+  // non-finite with a precise message).
+  static const char* const kInf[] = {".inf", ".Inf", ".INF"};
+  const std::string body(first, last);
+  const bool negative = !body.empty() && body[0] == '-';
+  const std::string mag = negative ? body.substr(1) : body;
+  for (const char* s : kInf) {
+    if (mag == s) {
+      out = negative ? -std::numeric_limits<double>::infinity()
+                     : std::numeric_limits<double>::infinity();
+      return true;
+    }
+  }
+  if (body == ".nan" || body == ".NaN" || body == ".NAN") {
+    out = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  const auto r = std::from_chars(first, last, out);
+  return r.ec == std::errc() && r.ptr == last;
+}
+
+bool parseInteger(const std::string& text, long long& out) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') ++first;
+  if (first == last) return false;
+  const auto r = std::from_chars(first, last, out);
+  return r.ec == std::errc() && r.ptr == last;
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// Rejects a mapping with a repeated key (yaml-cpp keeps both and returns the first).
+void checkDuplicates(const YAML::Node& map, const std::string& source, const std::string& path) {
+  if (!map.IsMap()) return;
+  std::vector<std::pair<std::string, int>> seen;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+    const int line = lineOf(it->first);
+    if (!it->first.IsScalar()) {
+      throw ConfigError(location(source, line) + (path.empty() ? "" : path + ": ") +
+                        "keys must be scalars");
+    }
+    for (const auto& [k, l] : seen) {
+      if (k == key) {
+        throw ConfigError(location(source, line) + "duplicate key '" + join(path, key) +
+                          "' (first at line " + std::to_string(l) + ")");
+      }
+    }
+    seen.emplace_back(key, line);
+  }
+}
+
+}  // namespace
+
+Reader::Reader() : impl_(std::make_shared<Impl>()) {}
+Reader::~Reader() = default;
+Reader::Reader(const Reader&) = default;
+Reader& Reader::operator=(const Reader&) = default;
+Reader::Reader(Reader&&) noexcept = default;
+Reader& Reader::operator=(Reader&&) noexcept = default;
+Reader::Reader(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Reader Reader::loadString(const std::string& text, const std::string& name) {
+  auto impl = std::make_shared<Impl>();
+  impl->source = name;
+  try {
+    impl->node = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
+    throw ConfigError(location(name, line) + "YAML syntax error: " + e.msg);
+  }
+  if (impl->node.IsDefined() && !impl->node.IsNull() && !impl->node.IsMap()) {
+    throw ConfigError(location(name, lineOf(impl->node)) +
+                      "expected a mapping (key: value lines) at the top level, got " +
+                      describe(impl->node));
+  }
+  impl->line = 1;
+  checkDuplicates(impl->node, name, "");
+  return Reader(std::move(impl));
+}
+
+Reader Reader::loadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw ConfigError("cannot read configuration file '" + path + "'" +
+                      (err ? std::string(": ") + std::strerror(err) : std::string()));
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw ConfigError("cannot read configuration file '" + path + "'");
+  return loadString(ss.str(), path);
+}
+
+namespace {
+
+// The value node of `key` in `impl`'s mapping (undefined when absent); records the request.
+YAML::Node lookup(Impl& impl, const std::string& key) {
+  if (std::find(impl.requested.begin(), impl.requested.end(), key) == impl.requested.end()) {
+    impl.requested.push_back(key);
+  }
+  if (!impl.node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& map = impl.node;
+  return map[key];
+}
+
+}  // namespace
+
+bool Reader::has(const std::string& key) const {
+  if (!impl_->node.IsMap()) return false;
+  const YAML::Node& map = impl_->node;
+  return map[key].IsDefined();
+}
+
+std::vector<std::string> Reader::keys() const {
+  std::vector<std::string> out;
+  if (!impl_->node.IsMap()) return out;
+  for (auto it = impl_->node.begin(); it != impl_->node.end(); ++it) {
+    out.push_back(it->first.Scalar());
+  }
+  return out;
+}
+
+bool Reader::empty() const {
+  return !impl_->node.IsMap() || impl_->node.size() == 0;
+}
+const std::string& Reader::source() const {
+  return impl_->source;
+}
+const std::string& Reader::path() const {
+  return impl_->path;
+}
+
+void Reader::fail(const std::string& key, const std::string& message) const {
+  int line = impl_->line;
+  if (!key.empty() && impl_->node.IsMap()) {
+    const YAML::Node& map = impl_->node;
+    const YAML::Node v = map[key];
+    if (v.IsDefined()) line = lineOf(v);
+  }
+  const std::string what = key.empty() ? impl_->path : join(impl_->path, key);
+  throw ConfigError(location(impl_->source, line) + (what.empty() ? "" : what + ": ") + message);
+}
+
+Reader Reader::child(const std::string& key) const {
+  const YAML::Node v = lookup(*impl_, key);
+  for (const auto& existing : impl_->children) {
+    if (existing->path == join(impl_->path, key)) return Reader(existing);  // same state
+  }
+  auto c = std::make_shared<Impl>();
+  c->source = impl_->source;
+  c->path = join(impl_->path, key);
+  c->line = impl_->line;
+  if (v.IsDefined()) {
+    c->line = lineOf(v);
+    if (!v.IsNull() && !v.IsMap()) {
+      throw ConfigError(location(impl_->source, lineOf(v)) + c->path +
+                        ": expected a section (a mapping of key: value), got " + describe(v));
+    }
+    if (v.IsMap()) {
+      c->node = v;
+      checkDuplicates(v, c->source, c->path);
+    }
+  }
+  impl_->children.push_back(c);
+  return Reader(std::move(c));
+}
+
+namespace {
+
+[[noreturn]] void typeError(const Impl& impl, const std::string& key, const YAML::Node& v,
+                            const std::string& expected) {
+  throw ConfigError(location(impl.source, lineOf(v)) + join(impl.path, key) + ": expected " +
+                    expected + ", got " + describe(v));
+}
+
+double numberOf(const Impl& impl, const std::string& key, const YAML::Node& v, double lo,
+                double hi) {
+  double x = 0.0;
+  if (!v.IsScalar() || !parseDouble(v.Scalar(), x)) typeError(impl, key, v, "a number");
+  if (!std::isfinite(x)) typeError(impl, key, v, "a finite number");
+  if (!(x >= lo && x <= hi)) {
+    throw ConfigError(location(impl.source, lineOf(v)) + join(impl.path, key) + " = " + v.Scalar() +
+                      " is out of range [" + formatPlain(lo) + ", " + formatPlain(hi) + "]");
+  }
+  return x;
+}
+
+}  // namespace
+
+bool Reader::get(const std::string& key, double& value, double lo, double hi) const {
+  const YAML::Node v = lookup(*impl_, key);
+  if (!v.IsDefined()) return false;
+  value = numberOf(*impl_, key, v, lo, hi);
+  return true;
+}
+
+bool Reader::get(const std::string& key, int& value, int lo, int hi) const {
+  const YAML::Node v = lookup(*impl_, key);
+  if (!v.IsDefined()) return false;
+  long long x = 0;
+  if (!v.IsScalar() || !parseInteger(v.Scalar(), x)) typeError(*impl_, key, v, "an integer");
+  if (x < lo || x > hi) {
+    throw ConfigError(location(impl_->source, lineOf(v)) + join(impl_->path, key) + " = " +
+                      v.Scalar() + " is out of range [" + std::to_string(lo) + ", " +
+                      std::to_string(hi) + "]");
+  }
+  value = static_cast<int>(x);
+  return true;
+}
+
+bool Reader::get(const std::string& key, std::uint64_t& value) const {
+  const YAML::Node v = lookup(*impl_, key);
+  if (!v.IsDefined()) return false;
+  std::uint64_t x = 0;
+  bool ok = v.IsScalar();
+  if (ok) {
+    const std::string& s = v.Scalar();
+    const char* first = s.data();
+    const char* last = s.data() + s.size();
+    if (first != last && *first == '+') ++first;
+    const auto r = std::from_chars(first, last, x);
+    ok = first != last && r.ec == std::errc() && r.ptr == last;
+  }
+  if (!ok) typeError(*impl_, key, v, "a non-negative integer (64 bit)");
+  value = x;
+  return true;
+}
+
+bool Reader::get(const std::string& key, bool& value) const {
+  const YAML::Node v = lookup(*impl_, key);
+  if (!v.IsDefined()) return false;
+  static const char* const kTrue[] = {"true", "True", "TRUE", "yes", "Yes",
+                                      "YES",  "on",   "On",   "ON"};
+  static const char* const kFalse[] = {"false", "False", "FALSE", "no", "No",
+                                       "NO",    "off",   "Off",   "OFF"};
+  if (v.IsScalar()) {
+    for (const char* s : kTrue) {
+      if (v.Scalar() == s) {
+        value = true;
+        return true;
+      }
+    }
+    for (const char* s : kFalse) {
+      if (v.Scalar() == s) {
+        value = false;
+        return true;
+      }
+    }
+  }
+  typeError(*impl_, key, v, "true or false");
+}
+
+bool Reader::get(const std::string& key, std::string& value,
+                 const std::vector<std::string>& allowed) const {
+  const YAML::Node v = lookup(*impl_, key);
+  if (!v.IsDefined()) return false;
+  if (!v.IsScalar()) typeError(*impl_, key, v, "a string");
+  const std::string& s = v.Scalar();
+  if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
+    std::string list;
+    for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    throw ConfigError(location(impl_->source, lineOf(v)) + join(impl_->path, key) + ": '" + s +
+                      "' is not one of: " + list);
+  }
+  value = s;
+  return true;
+}
+
+bool Reader::get(const std::string& key, Eigen::Vector3d& value, double lo, double hi) const {
+  Eigen::VectorXd tmp;
+  if (!getVector(key, tmp, 3, lo, hi)) return false;
+  value = tmp;
+  return true;
+}
+
+bool Reader::getVector(const std::string& key, Eigen::VectorXd& value, int size, double lo,
+                       double hi) const {
+  const YAML::Node v = lookup(*impl_, key);
+  if (!v.IsDefined()) return false;
+  const std::string want =
+      size >= 0 ? "a sequence of " + std::to_string(size) + " numbers" : "a sequence of numbers";
+  if (!v.IsSequence()) typeError(*impl_, key, v, want);
+  const int n = static_cast<int>(v.size());
+  if ((size >= 0 && n != size) || n == 0) typeError(*impl_, key, v, want);
+  Eigen::VectorXd out(n);
+  for (int i = 0; i < n; ++i) {
+    out[i] = numberOf(*impl_, key + "[" + std::to_string(i) + "]", v[i], lo, hi);
+  }
+  value = out;
+  return true;
+}
+
+void Reader::finish() const {
+  const Impl& impl = *impl_;
+  if (impl.node.IsMap()) {
+    for (auto it = impl.node.begin(); it != impl.node.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      if (std::find(impl.requested.begin(), impl.requested.end(), key) != impl.requested.end()) {
+        continue;
+      }
+      std::string msg =
+          location(impl.source, lineOf(it->first)) + "unknown key '" + join(impl.path, key) + "'";
+      if (impl.requested.empty()) {
+        msg += " (this section takes no keys)";
+      } else {
+        msg += " (known: ";
+        std::string best;
+        std::size_t bestDistance = 3;  // suggest only close matches
+        for (std::size_t i = 0; i < impl.requested.size(); ++i) {
+          msg += (i ? ", " : "") + impl.requested[i];
+          const std::size_t d = editDistance(key, impl.requested[i]);
+          if (d < bestDistance) {
+            bestDistance = d;
+            best = impl.requested[i];
+          }
+        }
+        if (!best.empty()) msg += "; did you mean '" + best + "'?";
+        msg += ")";
+      }
+      throw ConfigError(msg);
+    }
+  }
+  for (const auto& c : impl.children) Reader(c).finish();
+}
+
+}  // namespace ommpc::config

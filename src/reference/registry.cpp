@@ -1,0 +1,43 @@
+#include "ommpc/reference/registry.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "ommpc/errors.hpp"
+#include "ommpc/reference/library.hpp"
+#include "ommpc/reference/min_snap.hpp"
+#include "ommpc/reference/trajectory_file.hpp"
+
+namespace ommpc::reference {
+
+std::vector<std::string> trajectoryNames() {
+  std::vector<std::string> names = libraryNames();
+  const auto at = std::min<std::size_t>(3, names.size());
+  names.insert(names.begin() + static_cast<std::ptrdiff_t>(at), "min-snap");
+  return names;
+}
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+TrajectoryPtr makeTrajectory(const std::string& name, const TrajectoryOptions& options) {
+  if (name == "min-snap") {
+    MinSnapParams p;
+    if (!options.waypointFile.empty()) p.waypoints = readWaypointFile(options.waypointFile);
+    return makeMinSnap(p);
+  }
+  const std::vector<std::string> lib = libraryNames();
+  if (std::find(lib.begin(), lib.end(), name) != lib.end()) return makeLibraryTrajectory(name);
+  if (std::filesystem::is_regular_file(name)) {
+    TrajectoryFileOptions fo;
+    fo.vehicle = options.vehicle;
+    return readTrajectoryFile(name, fo);
+  }
+  throw ConfigError("unknown trajectory '" + name + "': not a file, and not one of " +
+                    joinNames(trajectoryNames()));
+}
+
+}  // namespace ommpc::reference

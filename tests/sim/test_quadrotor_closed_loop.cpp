@@ -1,0 +1,168 @@
+// Acceptance of the quadrotor end to end (issue 4, §5): the on-manifold MPC flies the three
+// aerobatic library trajectories on the ideal plant (the MPC's own model) and on the realistic
+// default plant, and the summary meets the paper's real-flight figures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "ommpc/errors.hpp"
+
+#include "ommpc/reference/registry.hpp"
+#include "ommpc/sim/quadrotor_scenario.hpp"
+
+namespace {
+
+using ommpc::sim::PlantMode;
+using ommpc::sim::QuadrotorSimConfig;
+using ommpc::sim::QuadrotorSummary;
+
+QuadrotorSummary fly(const std::string& name, PlantMode mode,
+                     std::vector<ommpc::sim::QuadrotorLogRow>* log = nullptr) {
+  QuadrotorSimConfig cfg;
+  cfg.plant = mode;
+  cfg.seed = 1;
+  return ommpc::sim::runQuadrotorSimulation(cfg, ommpc::reference::makeTrajectory(name), log);
+}
+
+struct Expect {
+  const char* name;
+  bool roll360, pitch360;
+};
+
+class Aerobatics : public ::testing::TestWithParam<Expect> {};
+
+TEST_P(Aerobatics, IdealPlantTracksWithinOneCentimetre) {
+  const QuadrotorSummary s = fly(GetParam().name, PlantMode::Ideal);
+  EXPECT_FALSE(s.diverged) << s.divergeReason;
+  EXPECT_EQ(s.solverFailures, 0);
+  EXPECT_LE(s.posErrMean, 0.01) << GetParam().name;
+  EXPECT_GT(s.simTime, 5.0);
+}
+
+TEST_P(Aerobatics, RealisticPlantMeetsThePapersFlightFigures) {
+  const QuadrotorSummary s = fly(GetParam().name, PlantMode::Realistic);
+  EXPECT_FALSE(s.diverged) << s.divergeReason;
+  EXPECT_EQ(s.solverFailures, 0);
+  EXPECT_LE(s.posErrMean, 0.08) << GetParam().name;
+  EXPECT_LE(s.attErrMeanDeg, 8.0) << GetParam().name;
+  if (GetParam().roll360) {
+    EXPECT_GE(s.rollTurnDeg, 360.0);
+  }
+  if (GetParam().pitch360) {
+    EXPECT_GE(s.pitchTurnDeg, 360.0);
+  }
+  EXPECT_TRUE(std::isfinite(s.stepUsMedian) && s.stepUsMedian > 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Library, Aerobatics,
+                         ::testing::Values(Expect{"helix-flips", true, true},
+                                           Expect{"vertical-circle-flips", false, true},
+                                           Expect{"accelerating-circle", false, false}),
+                         [](const auto& info) {
+                           std::string n = info.param.name;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+TEST(QuadrotorSim, LogIsCompleteAndFinite) {
+  std::vector<ommpc::sim::QuadrotorLogRow> log;
+  const QuadrotorSummary s = fly("vertical-circle-flips", PlantMode::Realistic, &log);
+  ASSERT_FALSE(log.empty());
+  EXPECT_NEAR(static_cast<double>(log.size()), s.simTime / 0.01, 1.0);
+  std::ostringstream os;
+  ommpc::sim::writeCsvLog(os, log);
+  const std::string csv = os.str();
+  const std::string header = csv.substr(0, csv.find('\n'));
+  for (const char* col : {"t,", "p.x", "p_ref.x", "R.qw", "u.a_T", "solve_us", "status"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  std::size_t lines = 0;
+  for (char c : csv) lines += c == '\n';
+  EXPECT_EQ(lines, log.size() + 1);
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  // the summary's mean is the log's mean
+  double m = 0;
+  for (const auto& r : log) m += r.posErr;
+  EXPECT_NEAR(m / static_cast<double>(log.size()), s.posErrMean, 1e-12);
+}
+
+TEST(QuadrotorSim, DeterministicForASeed) {
+  const QuadrotorSummary a = fly("helix-flips", PlantMode::Realistic);
+  const QuadrotorSummary b = fly("helix-flips", PlantMode::Realistic);
+  EXPECT_EQ(a.posErrMean, b.posErrMean);
+  EXPECT_EQ(a.attErrMaxDeg, b.attErrMaxDeg);
+}
+
+TEST(QuadrotorSim, SummaryJsonHasTheDocumentedKeys) {
+  const QuadrotorSummary s = fly("hover", PlantMode::Ideal);
+  const std::string j = ommpc::sim::quadrotorSummaryJson(s);
+  for (const char* k :
+       {"pos_err_mean_m", "pos_err_rms_m", "pos_err_max_m", "att_err_mean_deg", "att_err_max_deg",
+        "roll_turn_deg", "pitch_turn_deg", "max_thrust_g", "max_rate_dps", "step_us_median",
+        "step_us_p99", "step_us_max", "solver_failures", "sim_time_s", "wall_time_s"})
+    EXPECT_NE(j.find(std::string("\"") + k + "\": "), std::string::npos) << k;
+  EXPECT_LE(s.posErrMax, 1e-6);  // hovering at the reference on the ideal plant
+}
+
+TEST(QuadrotorSimConfig, TheDefaultFileHoldsTheCompiledDefaults) {
+  const auto path = std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() /
+                    "config" / "quadrotor.yaml";
+  const QuadrotorSimConfig fromFile = QuadrotorSimConfig::load(path.string());
+  std::ostringstream a, b;
+  fromFile.write(a);
+  QuadrotorSimConfig().write(b);
+  EXPECT_EQ(a.str(), b.str());
+}
+
+TEST(QuadrotorSimConfig, ResolvedConfigurationReadsBack) {
+  QuadrotorSimConfig c;
+  c.seed = 42;
+  c.plant = PlantMode::Ideal;
+  c.mpc.horizon = 12;
+  c.mpc.weights = "custom";
+  c.mpc.q[0] = 1234.5;
+  c.plantParams.mass = 0.9;
+  std::ostringstream a;
+  c.write(a);
+  const auto tmp = std::filesystem::temp_directory_path() / "ommpc_resolved_config_test.yaml";
+  {
+    std::ofstream os(tmp);
+    os << a.str();
+  }
+  const QuadrotorSimConfig r = QuadrotorSimConfig::load(tmp.string());
+  std::filesystem::remove(tmp);
+  std::ostringstream b;
+  r.write(b);
+  EXPECT_EQ(a.str(), b.str());
+  EXPECT_EQ(r.seed, 42u);
+  EXPECT_EQ(r.mpc.horizon, 12);
+  EXPECT_EQ(r.mpc.q[0], 1234.5);
+}
+
+TEST(QuadrotorSimConfig, BadValuesNameTheKey) {
+  const auto tmp = std::filesystem::temp_directory_path() / "ommpc_bad_config_test.yaml";
+  const auto expectError = [&](const std::string& text, const std::string& needle) {
+    {
+      std::ofstream os(tmp);
+      os << text;
+    }
+    try {
+      QuadrotorSimConfig::load(tmp.string());
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const ommpc::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expectError("mpc:\n  horizon: 0\n", "mpc.horizon");
+  expectError("mpc:\n  q: [1, 2, 3]\n", "mpc.q");
+  expectError("sim:\n  plant: perfect\n", "sim.plant");
+  expectError("simulation:\n  seed: 1\n", "simulation");
+  expectError("mpc:\n  thrust_min: 30\n  thrust_max: 20\n", "thrust_min");
+  std::filesystem::remove(tmp);
+}
+
+}  // namespace
