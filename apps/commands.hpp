@@ -30,4 +30,22 @@ struct SimQuadrotorOptions {
 void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt);
 int runSimQuadrotor(const SimQuadrotorOptions& opt);
 
+struct SimUgvOptions {
+  std::string surface, path, config, plant, out;
+  double speed = -1.0;  ///< <= 0: the configuration's
+  long long seed = -1;
+  bool plot = false, json = false, quiet = false;
+};
+void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt);
+int runSimUgv(const SimUgvOptions& opt);
+
+struct CompareOptions {
+  std::vector<std::string> trajectories, controllers;
+  std::string config, plant, out;
+  long long seed = -1;
+  bool json = false, noFigures = false, quiet = false;
+};
+void addCompareCommand(CLI::App& app, CompareOptions& opt);
+int runCompare(const CompareOptions& opt);
+
 }  // namespace ommpc::app

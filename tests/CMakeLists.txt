@@ -1,15 +1,36 @@
 find_package(GTest REQUIRED)
 
 # One test program per file tests/<area>/test_<name>.cpp, named <area>_<name>.
+#
+# Under OMMPC_SANITIZE (scripts/test.sh --sanitize, the second half of CI) only the programs that
+# exercise memory handling are built: indexing-heavy solvers, controllers, parsers, simulators,
+# the command line. The pure fixed-size math suites (manifold axioms, model Jacobians, jets,
+# analytic surfaces) run in the Release build only, which keeps CI within its time budget.
+set(OMMPC_SANITIZE_SKIP manifold_primitives manifold_products manifold_so3 manifold_s2
+    manifold_surface manifold_guide_example models_quadrotor models_ground_vehicle
+    reference_jet reference_library surfaces_analytic)
+# Test programs are compiled at -O1 whatever the build type (the library, the command line and
+# the benchmarks keep -O3): they check correctness, not speed, and -O1 roughly halves their
+# compile time on a 2-core machine. A precompiled header (GoogleTest, Eigen) is shared by all.
+add_library(ommpc_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/pch.cpp)
+target_link_libraries(ommpc_test_pch PRIVATE ommpc::ommpc GTest::gtest ommpc_build_flags)
+target_compile_options(ommpc_test_pch PRIVATE -O1)
+target_precompile_headers(ommpc_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Dense>
+                          <string> <vector> <cmath>)
 file(GLOB_RECURSE OMMPC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
 foreach(src IN LISTS OMMPC_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   get_filename_component(dir ${src} DIRECTORY)
   get_filename_component(area ${dir} NAME)
   string(REPLACE "test_" "" name ${name})
+  if(OMMPC_SANITIZE AND "${area}_${name}" IN_LIST OMMPC_SANITIZE_SKIP)
+    continue()
+  endif()
   set(target test_${area}_${name})
   add_executable(${target} ${src})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${target} PRIVATE -O1)
+  target_precompile_headers(${target} REUSE_FROM ommpc_test_pch)
   target_link_libraries(${target} PRIVATE ommpc::ommpc GTest::gtest GTest::gtest_main ommpc_build_flags)
   add_test(NAME ${area}.${name} COMMAND ${target})
 endforeach()

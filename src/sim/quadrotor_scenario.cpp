@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
 
+#include "closed_loop_util.hpp"
 #include "ommpc/config/reader.hpp"
+#include "ommpc/control/ommpc_controller.hpp"
 #include "ommpc/errors.hpp"
-#include "ommpc/mpc/controller.hpp"
 #include "ommpc/reference/flatness.hpp"
 
 namespace ommpc::sim {
@@ -24,15 +24,6 @@ Vec9 paperQab() {
 }
 Vec9 paperQc() {
   return (Vec9() << 100000, 100000, 25000, 80, 80, 80, 200, 200, 100).finished();
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto i = static_cast<std::size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
 }
 
 }  // namespace
@@ -126,39 +117,57 @@ void QuadrotorSimConfig::write(std::ostream& os) const {
   w.write(os, "ommpc sim quadrotor: the resolved configuration of this run");
 }
 
-QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
-                                        const reference::TrajectoryPtr& trajectory,
-                                        std::vector<QuadrotorLogRow>* log,
-                                        const std::function<void(double)>& progress) {
-  using Clock = std::chrono::steady_clock;
-  const auto wall0 = Clock::now();
-  if (!trajectory) throw ConfigError("runQuadrotorSimulation: no trajectory");
-  cfg.mpc.validate();
-  cfg.plantParams.validate();
-
+models::Quadrotor vehicleModel(const QuadrotorSimConfig& cfg) {
   models::QuadrotorParams vp;
   vp.thrustMin = cfg.mpc.thrustMin;
   vp.thrustMax = cfg.mpc.thrustMax;
   vp.rateMax = cfg.mpc.rateMax;
-  const models::Quadrotor model(vp);
-  const reference::QuadrotorReference ref(trajectory, model);
+  return models::Quadrotor(vp);
+}
 
-  using Mpc = OnManifoldMpc<models::Quadrotor>;
-  using Point = models::Quadrotor::Point;
-  using Input = models::Quadrotor::Input;
-  Mpc::Settings ms;
+control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cfg,
+                                                    const models::Quadrotor& model,
+                                                    const std::string& trajectory) {
+  cfg.mpc.validate();
+  control::OmmpcController::Mpc::Settings ms;
   ms.horizon = cfg.mpc.horizon;
   ms.dt = cfg.mpc.dt;
   Vec9 Q, P;
   Eigen::Vector4d R;
-  cfg.mpc.resolveWeights(trajectory->name(), Q, R, P);
+  cfg.mpc.resolveWeights(trajectory, Q, R, P);
   ms.Q = Q.asDiagonal();
   ms.R = R.asDiagonal();
   ms.P = P.asDiagonal();
   ms.uMin = model.inputLowerBound();
   ms.uMax = model.inputUpperBound();
   ms.defect = cfg.mpc.defect ? DefectHandling::Exact : DefectHandling::Off;
-  Mpc mpc(model, ms);
+  return std::make_unique<control::OmmpcController>(model, ms);
+}
+
+QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
+                                        const reference::TrajectoryPtr& trajectory,
+                                        std::vector<QuadrotorLogRow>* log,
+                                        const std::function<void(double)>& progress) {
+  if (!trajectory) throw ConfigError("runQuadrotorSimulation: no trajectory");
+  const models::Quadrotor model = vehicleModel(cfg);
+  const reference::QuadrotorReference ref(trajectory, model);
+  const control::QuadrotorControllerPtr ctrl = makeOmmpcController(cfg, model, trajectory->name());
+  return runQuadrotorClosedLoop(cfg, ref, *ctrl, log, progress);
+}
+
+QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
+                                        const reference::QuadrotorReference& ref,
+                                        control::QuadrotorController& ctrl,
+                                        std::vector<QuadrotorLogRow>* log,
+                                        const std::function<void(double)>& progress) {
+  using Clock = std::chrono::steady_clock;
+  using Point = models::Quadrotor::Point;
+  using Input = models::Quadrotor::Input;
+  const auto wall0 = Clock::now();
+  cfg.plantParams.validate();
+  const models::Quadrotor& model = ref.model();
+  const double gravity = model.params().gravity;
+  ctrl.reset();
 
   QuadrotorPlant plant(cfg.plantParams, cfg.plant, cfg.seed);
   Point xd0;
@@ -166,27 +175,31 @@ QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
   ref.sample(0.0, xd0, ud0);
   plant.reset(xd0, ud0);
 
-  const double dt = cfg.mpc.dt;
-  const double T = trajectory->duration() + cfg.settle;
-  const int steps = static_cast<int>(std::ceil(T / dt - 1e-9));
+  const double Tc = ctrl.period();
+  if (!(Tc > 0.0)) throw ConfigError("controller " + ctrl.name() + ": period must be positive");
+  const double T = ref.duration() + cfg.settle;
+  const int ticks = static_cast<int>(std::ceil(T / kMetricPeriod - 1e-9));
   const double latency = cfg.plant == PlantMode::Realistic ? cfg.plantParams.latency : 0.0;
   const bool compensate = cfg.mpc.latencyCompensation && latency > 0.0;
 
   QuadrotorSummary s;
-  s.trajectory = trajectory->name();
+  s.trajectory = ref.trajectory().name();
+  s.controller = ctrl.name();
   s.plant = toString(cfg.plant);
   std::vector<double> stepUs;
-  stepUs.reserve(static_cast<std::size_t>(steps));
-  if (log) log->reserve(log->size() + static_cast<std::size_t>(steps));
-  // Commands still in flight (issued within the last `latency` seconds): time and value.
-  std::deque<std::pair<double, Input>> inflight;
+  stepUs.reserve(static_cast<std::size_t>(T / Tc) + 2);
+  if (log) log->reserve(log->size() + static_cast<std::size_t>(ticks));
+  detail::LatencyPredictor<models::Quadrotor> predictor(latency, ud0);
   double sumErr = 0, sumErr2 = 0, sumAtt = 0, rollInt = 0, pitchInt = 0;
   int samples = 0;
-  auto lastProgress = Clock::now();
-  const auto refCall = [&](double t, Point& x, Input& u) { ref.sample(t, x, u); };
+  long long calls = 0;
+  control::ControlOutput out;
+  out.u = ud0;
+  double lastUs = 0.0;
+  detail::ProgressThrottle tick(progress);
 
-  for (int k = 0; k < steps; ++k) {
-    const double t = k * dt;
+  for (int k = 0; k < ticks; ++k) {
+    const double t = k * kMetricPeriod;
     // ---- metrics on the true state at t
     const PlantState& ts = plant.trueState();
     Point xr;
@@ -210,84 +223,64 @@ QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
     s.posErrMax = std::max(s.posErrMax, pe);
     s.attErrMaxDeg = std::max(s.attErrMaxDeg, ae);
     const Input ua = plant.actualInput();
-    s.maxThrustG = std::max(s.maxThrustG, ua[0] / vp.gravity);
+    s.maxThrustG = std::max(s.maxThrustG, ua[0] / gravity);
     s.maxRateDps = std::max(s.maxRateDps, ts.omega.norm() * 180.0 / M_PI);
+    const Eigen::Vector3d w0 = ts.omega, pT = ts.p, vT = ts.v;  // ts changes with the plant
 
-    // ---- control
-    const auto c0 = Clock::now();
-    Point xh = plant.estimate();
-    if (compensate) {
-      // Command i acts on [t_i + L, t_{i+1} + L); drop those that stopped acting before t.
-      while (inflight.size() > 1 && inflight[1].first + latency <= t + 1e-12) inflight.pop_front();
-      double tau = t;
-      while (tau < t + latency - 1e-12) {
-        std::size_t j = 0;
-        bool any = false;
-        for (std::size_t i = 0; i < inflight.size(); ++i) {
-          if (inflight[i].first + latency <= tau + 1e-12) {
-            j = i;
-            any = true;
+    // ---- the controller's calls within this metric period, then the plant to its end
+    const double tEnd = (k + 1) * kMetricPeriod;
+    try {
+      for (double tc = calls * Tc; tc < tEnd - 1e-12; tc = calls * Tc) {
+        if (tc > plant.time() + 1e-12) plant.advance(tc - plant.time());
+        const auto c0 = Clock::now();
+        Point xh = plant.estimate();
+        if (compensate) xh = predictor.predict(model, xh, tc);
+        out = ctrl.step(tc + (compensate ? latency : 0.0), xh, ref);
+        lastUs = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
+        stepUs.push_back(lastUs);
+        if (!out.ok) {
+          ++s.solverFailures;
+          if (s.firstFailure.empty()) {
+            std::ostringstream msg;
+            msg << "t = " << tc << " s: " << out.failure;
+            s.firstFailure = msg.str();
           }
         }
-        const Input& ui = any ? inflight[j].second : ud0;
-        double next = t + latency;
-        const std::size_t nj = any ? j + 1 : 0;
-        if (nj < inflight.size()) next = std::min(next, inflight[nj].first + latency);
-        const double h = next - tau;
-        xh = model.manifold().oplus(xh, h * model.flow(xh, ui));
-        tau = next;
+        plant.command(out.u);
+        if (compensate) predictor.issued(tc, out.u);
+        ++calls;
       }
-    }
-    const Mpc::Result& res = mpc.step(xh, t + (compensate ? latency : 0.0), refCall);
-    const auto c1 = Clock::now();
-    const double us = std::chrono::duration<double, std::micro>(c1 - c0).count();
-    stepUs.push_back(us);
-    if (res.status != qp::Status::Solved) ++s.solverFailures;
-    plant.command(res.u);
-    if (compensate) inflight.emplace_back(t, res.u);
-
-    if (log) {
-      QuadrotorLogRow row;
-      row.t = t;
-      row.p = ts.p;
-      row.pRef = xr.get<"p">();
-      row.v = ts.v;
-      row.vRef = xr.get<"v">();
-      row.omega = ts.omega;
-      row.q = ts.R.quaternion();
-      row.qRef = xr.get<"R">().quaternion();
-      row.u = res.u;
-      row.uRef = ur;
-      row.thrustActual = ua[0];
-      row.posErr = pe;
-      row.attErrDeg = ae;
-      row.stepUs = us;
-      row.iterations = res.iterations;
-      row.status = static_cast<int>(res.status);
-      log->push_back(row);
-    }
-
-    // ---- plant over one control period; body-frame rotation covered
-    const Eigen::Vector3d w0 = ts.omega;
-    try {
-      plant.advance(dt);
+      if (tEnd > plant.time() + 1e-12) plant.advance(tEnd - plant.time());
     } catch (const Error& e) {
       s.diverged = true;
       s.divergeReason = e.what();
       break;
     }
-    const Eigen::Vector3d w1 = plant.trueState().omega;
-    rollInt += 0.5 * dt * (w0.x() + w1.x());
-    pitchInt += 0.5 * dt * (w0.y() + w1.y());
-    s.simTime = (k + 1) * dt;
-
-    if (progress && (k % 50 == 0)) {
-      const auto now = Clock::now();
-      if (now - lastProgress > std::chrono::milliseconds(200)) {
-        progress(static_cast<double>(k) / steps);
-        lastProgress = now;
-      }
+    if (log) {
+      QuadrotorLogRow row;
+      row.t = t;
+      row.p = pT;
+      row.pRef = xr.get<"p">();
+      row.v = vT;
+      row.vRef = xr.get<"v">();
+      row.omega = w0;
+      row.q = Eigen::Quaterniond(Rt);
+      row.qRef = xr.get<"R">().quaternion();
+      row.u = out.u;
+      row.uRef = ur;
+      row.thrustActual = ua[0];
+      row.posErr = pe;
+      row.attErrDeg = ae;
+      row.stepUs = lastUs;
+      row.iterations = out.iterations;
+      row.status = out.ok ? 0 : 1;
+      log->push_back(row);
     }
+    const Eigen::Vector3d w1 = plant.trueState().omega;
+    rollInt += 0.5 * kMetricPeriod * (w0.x() + w1.x());
+    pitchInt += 0.5 * kMetricPeriod * (w0.y() + w1.y());
+    s.simTime = tEnd;
+    tick(static_cast<double>(k) / ticks);
   }
   if (samples > 0) {
     s.posErrMean = sumErr / samples;
@@ -296,11 +289,11 @@ QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
   }
   s.rollTurnDeg = std::abs(rollInt) * 180.0 / M_PI;
   s.pitchTurnDeg = std::abs(pitchInt) * 180.0 / M_PI;
-  s.stepUsMedian = percentile(stepUs, 0.5);
-  s.stepUsP99 = percentile(stepUs, 0.99);
+  s.stepUsMedian = detail::percentile(stepUs, 0.5);
+  s.stepUsP99 = detail::percentile(stepUs, 0.99);
   s.stepUsMax = stepUs.empty() ? 0.0 : *std::max_element(stepUs.begin(), stepUs.end());
   s.wallTime = std::chrono::duration<double>(Clock::now() - wall0).count();
-  if (progress) progress(1.0);
+  tick.done();
   return s;
 }
 
@@ -338,7 +331,8 @@ void writeCsvLog(std::ostream& os, const std::vector<QuadrotorLogRow>& rows) {
 std::string quadrotorSummaryJson(const QuadrotorSummary& s) {
   std::ostringstream o;
   o << std::setprecision(6);
-  o << "{\"trajectory\": \"" << s.trajectory << "\", \"plant\": \"" << s.plant << "\""
+  o << "{\"trajectory\": \"" << s.trajectory << "\", \"controller\": \"" << s.controller
+    << "\", \"plant\": \"" << s.plant << "\""
     << ", \"pos_err_mean_m\": " << s.posErrMean << ", \"pos_err_rms_m\": " << s.posErrRms
     << ", \"pos_err_max_m\": " << s.posErrMax << ", \"att_err_mean_deg\": " << s.attErrMeanDeg
     << ", \"att_err_max_deg\": " << s.attErrMaxDeg << ", \"roll_turn_deg\": " << s.rollTurnDeg

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "ommpc/control/quadrotor_controller.hpp"
 #include "ommpc/models/quadrotor.hpp"
 #include "ommpc/reference/trajectory.hpp"
 #include "ommpc/sim/quadrotor_plant.hpp"
@@ -74,24 +75,44 @@ struct QuadrotorLogRow {
   double posErr = 0, attErrDeg = 0;
   double stepUs = 0;
   int iterations = 0;
-  int status = 0;  ///< qp::Status as an integer (0 = solved)
+  int status = 0;  ///< 0: the controller's last step succeeded, 1: it reported a failure
 };
 
 /// The summary printed by `ommpc sim quadrotor` (JSON keys in quadrotorSummaryJson).
 struct QuadrotorSummary {
-  std::string trajectory, plant;
+  std::string trajectory, controller, plant;
   double posErrMean = 0, posErrRms = 0, posErrMax = 0;
   double attErrMeanDeg = 0, attErrMaxDeg = 0;
   double rollTurnDeg = 0, pitchTurnDeg = 0;  ///< |∫ω_x dt|, |∫ω_y dt| (body frame)
   double maxThrustG = 0, maxRateDps = 0;
   double stepUsMedian = 0, stepUsP99 = 0, stepUsMax = 0;
-  int solverFailures = 0;
+  int solverFailures = 0;    ///< controller steps that returned ok = false
+  std::string firstFailure;  ///< the first of them: time and reason
   bool diverged = false;
   std::string divergeReason;
   double simTime = 0, wallTime = 0;
 };
 
-/// Runs one closed loop.  `progress(fraction)` is called now and then (may be empty).
+/// Metrics and log rows are taken every kMetricPeriod seconds, whatever the controller's rate.
+inline constexpr double kMetricPeriod = 0.01;
+
+/// The MPC's model with the configuration's input bounds.
+models::Quadrotor vehicleModel(const QuadrotorSimConfig& cfg);
+/// The on-manifold MPC configured by `cfg.mpc` (weights resolved for `trajectory`).
+control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cfg,
+                                                    const models::Quadrotor& model,
+                                                    const std::string& trajectory);
+
+/// Any controller flying the plant of `cfg` along `ref`.  The estimate handed to the controller
+/// is predicted over the plant's command latency when cfg.mpc.latencyCompensation is set (for
+/// every controller alike), and the controller is asked for time t + latency.
+QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
+                                        const reference::QuadrotorReference& ref,
+                                        control::QuadrotorController& controller,
+                                        std::vector<QuadrotorLogRow>* log = nullptr,
+                                        const std::function<void(double)>& progress = {});
+
+/// The on-manifold MPC on one trajectory.  `progress(fraction)` is called now and then.
 QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
                                         const reference::TrajectoryPtr& trajectory,
                                         std::vector<QuadrotorLogRow>* log = nullptr,

@@ -1,0 +1,1 @@
+// Translation unit that carries the tests' precompiled header (tests/CMakeLists.txt).
