@@ -44,3 +44,29 @@ if(OMMPC_BUILD_TESTS)
            COMMAND ommpc_cli sim quadrotor -t hover -q --plot --out ${CMAKE_BINARY_DIR}/cli_sim_plot)
   set_tests_properties(cli.sim_plot PROPERTIES PASS_REGULAR_EXPRESSION "figures written to")
 endif()
+
+if(OMMPC_BUILD_TESTS)
+  add_test(NAME cli.sim_ugv_json COMMAND ommpc_cli sim ugv -s hills -p figure-eight --plant ideal --json -q)
+  set_tests_properties(cli.sim_ugv_json PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"path\": \"figure-eight\".*\"pos_err_mean_m\": .*\"yaw_err_mean_deg\": .*\"speed_err_mean_mps\": .*\"solver_failures\": 0")
+  add_test(NAME cli.sim_ugv_outside COMMAND ommpc_cli sim ugv -s saddle -p road-loop -q)
+  set_tests_properties(cli.sim_ugv_outside PROPERTIES PASS_REGULAR_EXPRESSION "domain")
+  add_test(NAME cli.sim_ugv_plot COMMAND ommpc_cli sim ugv -s road -p s-curve --plant ideal -q --plot
+                                         --out ${CMAKE_BINARY_DIR}/cli_ugv_plot)
+  set_tests_properties(cli.sim_ugv_plot PROPERTIES PASS_REGULAR_EXPRESSION "figures written to")
+endif()
+
+if(OMMPC_BUILD_TESTS)
+  add_test(NAME cli.compare_json
+           COMMAND ommpc_cli compare -t hover,polynomial --controllers ommpc,geometric --json -q
+                   --no-figures --out ${CMAKE_BINARY_DIR}/cli_compare)
+  set_tests_properties(cli.compare_json PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"controller\": \"ommpc\", \"trajectory\": \"hover\", \"pos_err_mean_m\": [0-9.e-]+, .*\"att_err_mean_deg\": .*\"failed\": false, \"step_us_median\": .*\"controller\": \"geometric\", \"trajectory\": \"polynomial\"")
+  add_test(NAME cli.compare_report
+           COMMAND ommpc_cli compare -t vertical-circle-flips --controllers ommpc,euler-mpc -q
+                   --out ${CMAKE_BINARY_DIR}/cli_compare_report)
+  set_tests_properties(cli.compare_report PROPERTIES PASS_REGULAR_EXPRESSION "report written to .*report.html")
+  add_test(NAME cli.compare_bad_controller COMMAND ommpc_cli compare --controllers pid)
+  set_tests_properties(cli.compare_bad_controller PROPERTIES PASS_REGULAR_EXPRESSION
+    "unknown controller 'pid'")
+endif()

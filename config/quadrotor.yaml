@@ -3,7 +3,8 @@
 mpc:
   horizon: 8               # N
   dt: 0.01                 # s: the MPC runs at 100 Hz
-  weights: auto            # auto | paper-ab | paper-c | custom (auto: paper-c on accelerating-circle)
+  weights: auto            # auto | paper-ab | paper-c | custom (auto: paper-c on accelerating-circle,
+                           # polynomial and min-snap, paper-ab elsewhere)
   q: [15000.0, 15000.0, 15000.0, 40.0, 40.0, 40.0, 80.0, 80.0, 80.0]  # with weights: custom
   r: [0.5, 0.6, 0.6, 0.6]
   p: [15000.0, 15000.0, 15000.0, 40.0, 40.0, 40.0, 80.0, 80.0, 80.0]

@@ -32,8 +32,9 @@ namespace ommpc::sim {
 struct QuadrotorMpcConfig {
   int horizon = 8;
   double dt = 0.01;
-  /// "auto": the paper's weights for (a)–(b) and its trajectory-(c) weights on
-  /// accelerating-circle; "paper-ab", "paper-c": those sets; "custom": q, r, p below.
+  /// "auto": the paper's trajectory-(c) weights on the smooth upright trajectories
+  /// (accelerating-circle, polynomial, min-snap) and its (a)/(b) weights on everything else
+  /// (flips, hover, step, files); "paper-ab", "paper-c": those sets; "custom": q, r, p below.
   std::string weights = "auto";
   Eigen::Matrix<double, 9, 1> q = models::paperStateWeight().diagonal();
   Eigen::Vector4d r = models::paperInputWeight().diagonal();

@@ -1,0 +1,34 @@
+#pragma once
+/// \file
+/// The comparison study of `ommpc compare`: every controller on every trajectory, on the same
+/// plant with the same seed, and the report (Markdown and self-contained HTML).
+#include <string>
+#include <vector>
+
+#include "ommpc/control/quadrotor_controller.hpp"
+#include "ommpc/sim/quadrotor_scenario.hpp"
+
+namespace ommpc::sim {
+
+/// "ommpc", "euler-mpc", "attitude-mpc", "geometric".
+std::vector<std::string> comparisonControllers();
+/// A controller by name, configured for `trajectory` (ConfigError for unknown names).
+control::QuadrotorControllerPtr makeComparisonController(const std::string& name,
+                                                         const QuadrotorSimConfig& cfg,
+                                                         const models::Quadrotor& model,
+                                                         const std::string& trajectory);
+
+struct ComparisonRow {
+  QuadrotorSummary summary;
+  /// Diverged, or the controller reported that it cannot control (singularity, QP failure).
+  bool failed() const { return summary.diverged || summary.solverFailures > 0; }
+};
+
+/// One line of the `--json` array: {"controller", "trajectory", "pos_err_mean_m",
+/// "att_err_mean_deg", "failed", "step_us_median", ...}.
+std::string comparisonJson(const ComparisonRow& row);
+/// The report's Markdown: the table, then one figure per trajectory (`<trajectory>.png`).
+std::string comparisonMarkdown(const std::vector<ComparisonRow>& rows, const std::string& plant,
+                               std::uint64_t seed);
+
+}  // namespace ommpc::sim

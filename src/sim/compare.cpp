@@ -1,0 +1,101 @@
+#include "ommpc/sim/compare.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <iomanip>
+#include <sstream>
+
+#include "ommpc/control/attitude_mpc.hpp"
+#include "ommpc/control/euler_mpc.hpp"
+#include "ommpc/control/geometric.hpp"
+#include "ommpc/errors.hpp"
+
+namespace ommpc::sim {
+
+std::vector<std::string> comparisonControllers() {
+  return {"ommpc", "euler-mpc", "attitude-mpc", "geometric"};
+}
+
+control::QuadrotorControllerPtr makeComparisonController(const std::string& name,
+                                                         const QuadrotorSimConfig& cfg,
+                                                         const models::Quadrotor& model,
+                                                         const std::string& trajectory) {
+  if (name == "ommpc") return makeOmmpcController(cfg, model, trajectory);
+  if (name == "euler-mpc") {  // the same weights, bounds and horizon as OMMPC
+    control::EulerMpcParams p;
+    Eigen::Matrix<double, 9, 1> Q, P;
+    Eigen::Vector4d R;
+    cfg.mpc.resolveWeights(trajectory, Q, R, P);
+    p.q = Q;
+    p.r = R;
+    p.p = P;
+    p.horizon = cfg.mpc.horizon;
+    p.dt = cfg.mpc.dt;
+    p.thrustMin = cfg.mpc.thrustMin;
+    p.thrustMax = cfg.mpc.thrustMax;
+    p.rateMax = cfg.mpc.rateMax;
+    p.defect = cfg.mpc.defect;
+    return control::makeEulerMpc(p);
+  }
+  if (name == "attitude-mpc") return control::makeAttitudeMpc();
+  if (name == "geometric") return control::makeGeometricController();
+  throw ConfigError("unknown controller '" + name +
+                    "' (known: ommpc, euler-mpc, attitude-mpc, geometric)");
+}
+
+std::string comparisonJson(const ComparisonRow& r) {
+  const QuadrotorSummary& s = r.summary;
+  std::ostringstream o;
+  o << std::setprecision(6) << "{\"controller\": \"" << s.controller << "\", \"trajectory\": \""
+    << s.trajectory << "\", \"pos_err_mean_m\": " << s.posErrMean
+    << ", \"pos_err_max_m\": " << s.posErrMax << ", \"att_err_mean_deg\": " << s.attErrMeanDeg
+    << ", \"att_err_max_deg\": " << s.attErrMaxDeg
+    << ", \"failed\": " << (r.failed() ? "true" : "false")
+    << ", \"step_us_median\": " << s.stepUsMedian << ", \"step_us_p99\": " << s.stepUsP99
+    << ", \"sim_time_s\": " << s.simTime << "}";
+  return o.str();
+}
+
+std::string comparisonMarkdown(const std::vector<ComparisonRow>& rows, const std::string& plant,
+                               std::uint64_t seed) {
+  std::ostringstream o;
+  o << "# ommpc comparison study\n\n"
+    << "Every controller flies every trajectory on the same " << plant << " plant with seed "
+    << seed
+    << " (`ommpc compare`). Errors are sampled every 10 ms on the true state: position "
+       "‖p − p^d‖, attitude the geodesic angle ‖Log(R^dᵀR)‖. *failed*: the run diverged "
+       "(position error above sim.diverge_distance) or the controller reported that it cannot "
+       "control (singularity, QP failure).\n\n"
+    << "| controller | trajectory | pos. error mean / max (m) | att. error mean / max (°) | "
+       "failed | control step median / p99 (µs) | flown (s) |\n"
+    << "|---|---|---|---|---|---|---|\n";
+  char buf[512];
+  for (const auto& r : rows) {
+    const QuadrotorSummary& s = r.summary;
+    std::snprintf(
+        buf, sizeof buf, "| %s | %s | %.4f / %.4f | %.2f / %.2f | %s | %.1f / %.1f | %.2f |\n",
+        s.controller.c_str(), s.trajectory.c_str(), s.posErrMean, s.posErrMax, s.attErrMeanDeg,
+        s.attErrMaxDeg, r.failed() ? "**yes**" : "no", s.stepUsMedian, s.stepUsP99, s.simTime);
+    o << buf;
+  }
+  o << "\n";
+  for (const auto& r : rows) {
+    const QuadrotorSummary& s = r.summary;
+    if (!r.failed()) continue;
+    o << "* " << s.controller << " on " << s.trajectory << ": "
+      << (s.diverged ? s.divergeReason : s.firstFailure)
+      << (s.diverged && !s.firstFailure.empty()
+              ? " (first reported failure: " + s.firstFailure + ")"
+              : "")
+      << "\n";
+  }
+  std::vector<std::string> trajs;
+  for (const auto& r : rows)
+    if (std::find(trajs.begin(), trajs.end(), r.summary.trajectory) == trajs.end())
+      trajs.push_back(r.summary.trajectory);
+  o << "\n";
+  for (const auto& t : trajs) o << "## " << t << "\n\n![" << t << "](" << t << ".png)\n\n";
+  return o.str();
+}
+
+}  // namespace ommpc::sim
