@@ -10,8 +10,9 @@ jobs=$(nproc 2>/dev/null || echo 2)
 if [ "${1:-}" = "--sanitize" ]; then
   dir=build-asan
   # -O1 without debug info: sanitizer builds at -O2 -g take several times longer to compile.
+  # The command line's tests run in the Release stage; here the library's own tests.
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DOMMPC_SANITIZE=ON \
-    -DOMMPC_BUILD_BENCH=OFF
+    -DOMMPC_BUILD_BENCH=OFF -DOMMPC_BUILD_APPS=OFF
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 else

@@ -92,8 +92,11 @@ void noAlloc(SolverKind kind, qptest::RandomQpOptions o) {
 
 TEST(QpAlloc, CountingWorks) {
   const long before = gAllocs.load();
-  std::vector<int>* v = new std::vector<int>(10);
-  delete v;
+  // Direct calls of the allocation functions (a new-expression may be elided by the optimizer).
+  void* a = ::operator new(16);
+  void* b = ::operator new[](32);
+  ::operator delete[](b);
+  ::operator delete(a);
   EXPECT_GE(gAllocs.load() - before, 2);
 }
 

@@ -26,29 +26,7 @@
 #include <string>
 #include <vector>
 
-// Count heap allocations made by this test program.
-static std::atomic<long> g_allocations{0};
-// noinline: GCC otherwise pairs the inlined malloc/free with new/delete and warns.
-[[gnu::noinline]] void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
+#include "support/count_allocations.hpp"
 
 namespace ommpc::sim {
 namespace {

@@ -5,7 +5,7 @@
 /// flatness feed-forward, as the classic non-MPC baseline of the comparison study. Its position
 /// and attitude loops are Lee's; since the plant takes body rates (a PX4-like rate loop), the
 /// attitude loop commands the rate instead of Lee's torque, and the torque-level part of the
-/// design is the plant's rate PID (docs/baselines-geometric.md).
+/// design is the plant's rate PID (docs/baselines.md).
 ///
 /// Per step, with the reference x^d = (p^d, v^d, R^d), u^d = (a_T^d, ω^d), ω̇^d and the flat
 /// output (a^d, j^d, ψ^d) of `ref.sampleFull(t)`, the model's gravity g and thrust sign s

@@ -1,0 +1,30 @@
+#pragma once
+// Counts the heap allocations of a test program: replaces the global operator new/delete.
+// Include from exactly one translation unit per test program (each test program is one file).
+// Tests read g_allocations before and after the code that must not allocate.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+static std::atomic<long> g_allocations{0};
+// noinline: GCC otherwise pairs the inlined malloc/free with new/delete and warns.
+[[gnu::noinline]] void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+[[gnu::noinline]] void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+[[gnu::noinline]] void operator delete(void* p) noexcept {
+  std::free(p);
+}
+[[gnu::noinline]] void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
