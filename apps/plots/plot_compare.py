@@ -46,6 +46,14 @@ def figures(out):
         for ctrl, d in items:
             if len(d["t"]):
                 ax.plot(d["p.x"], d["p.y"], d["p.z"], "-", color=COLORS.get(ctrl), lw=1.0, label=ctrl)
+        # equal scale on the three axes, around the reference
+        pts = np.vstack([ref["p_ref." + c] for c in "xyz"])
+        mid = 0.5 * (pts.max(axis=1) + pts.min(axis=1))
+        half = 0.6 * max(float(np.max(pts.max(axis=1) - pts.min(axis=1))), 0.2)
+        ax.set_xlim(mid[0] - half, mid[0] + half)
+        ax.set_ylim(mid[1] - half, mid[1] + half)
+        ax.set_zlim(mid[2] - half, mid[2] + half)
+        ax.set_box_aspect((1, 1, 1))
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         ax.set_zlabel("z [m]")
