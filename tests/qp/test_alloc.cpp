@@ -13,53 +13,7 @@
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #endif
 
-namespace {
-std::atomic<long> gAllocs{0};
-}
-
-void* operator new(std::size_t n) {
-  ++gAllocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++gAllocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  ++gAllocs;
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) {
-  return ::operator new(n, a);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
+#include "support/count_allocations.hpp"
 
 using namespace ommpc::qp;
 
@@ -74,7 +28,7 @@ void noAlloc(SolverKind kind, qptest::RandomQpOptions o) {
   st.kind = kind;
   Solver<NX, NU> solver(o.N, o.ng, st);
   Solution<NX, NU> sol(o.N, o.ng);
-  const long before = gAllocs.load();
+  const long before = g_allocations.load();
   int solved = 0;
   for (int rep = 0; rep < 3; ++rep) {
     for (auto& q : qps) {
@@ -84,20 +38,20 @@ void noAlloc(SolverKind kind, qptest::RandomQpOptions o) {
       solver.coldStart();
     }
   }
-  EXPECT_EQ(gAllocs.load() - before, 0) << "allocations during solve";
+  EXPECT_EQ(g_allocations.load() - before, 0) << "allocations during solve";
   EXPECT_GT(solved, 20);
 }
 
 }  // namespace
 
 TEST(QpAlloc, CountingWorks) {
-  const long before = gAllocs.load();
+  const long before = g_allocations.load();
   // Direct calls of the allocation functions (a new-expression may be elided by the optimizer).
   void* a = ::operator new(16);
   void* b = ::operator new[](32);
   ::operator delete[](b);
   ::operator delete(a);
-  EXPECT_GE(gAllocs.load() - before, 2);
+  EXPECT_GE(g_allocations.load() - before, 2);
 }
 
 TEST(QpAlloc, ActiveSetQuadrotor) {

@@ -24,31 +24,7 @@
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #endif
 
-namespace {
-std::atomic<long> gAllocs{0};
-}
-void* operator new(std::size_t n) {
-  ++gAllocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++gAllocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
+#include "support/count_allocations.hpp"
 
 namespace ommpc::reference {
 namespace {
@@ -384,18 +360,18 @@ TEST_F(TrajectoryFile, TheExampleFileReadsAndEvaluateDoesNotAllocate) {
   const TrajectoryPtr tr = readTrajectoryFile(file.string());
   EXPECT_EQ(tr->name(), "figure-eight.csv");
   EXPECT_GT(tr->duration(), 1.0);
-  const long before = gAllocs.load();
+  const long before = g_allocations.load();
   double sum = 0.0;
   for (int k = 0; k < 1000; ++k) {
     const FlatOutput o = tr->evaluate(tr->duration() * k / 999.0);
     sum += o.p.x() + o.s.z() + o.headingRate;
   }
-  EXPECT_EQ(gAllocs.load(), before);
+  EXPECT_EQ(g_allocations.load(), before);
   const MinSnapTrajectory ms;
-  const long mid = gAllocs.load();
+  const long mid = g_allocations.load();
   EXPECT_GT(mid, before);  // the counter works (the min-snap construction allocates)
   for (int k = 0; k < 1000; ++k) sum += ms.evaluate(ms.duration() * k / 999.0).j.y();
-  EXPECT_EQ(gAllocs.load(), mid);
+  EXPECT_EQ(g_allocations.load(), mid);
   EXPECT_TRUE(std::isfinite(sum));
 }
 

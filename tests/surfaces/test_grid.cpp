@@ -22,52 +22,7 @@
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #endif
 
-namespace {
-std::atomic<long> gAllocs{0};
-}
-void* operator new(std::size_t n) {
-  ++gAllocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++gAllocs;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  ++gAllocs;
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t a) {
-  return ::operator new(n, a);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
+#include "support/count_allocations.hpp"
 
 namespace ommpc::surfaces {
 namespace {
@@ -298,12 +253,12 @@ TEST(GridSurface, EvaluateAllocatesNothing) {
   std::vector<Eigen::Vector2d> pts;
   for (int n = 0; n < 1000; ++n) pts.push_back(randomIn(s.domainBox(), rng));
   double sink = 0.0;
-  const long before = gAllocs.load();
+  const long before = g_allocations.load();
   for (const Eigen::Vector2d& p : pts) {
     const SurfaceLocal L = s.evaluate(p);
     sink += L.height + L.gradient.sum() + L.hessian.sum() + s.height(p);
   }
-  EXPECT_EQ(gAllocs.load() - before, 0);
+  EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 
