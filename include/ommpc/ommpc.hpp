@@ -2,6 +2,10 @@
 /// \file ommpc.hpp
 /// Umbrella header of ommpc, on-manifold model predictive control.
 #include "ommpc/config/reader.hpp"
+#include "ommpc/control/attitude_mpc.hpp"
+#include "ommpc/control/euler_mpc.hpp"
+#include "ommpc/control/geometric.hpp"
+#include "ommpc/control/ommpc_controller.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/manifold/manifold.hpp"
 #include "ommpc/models/ground_vehicle.hpp"
@@ -9,10 +13,6 @@
 #include "ommpc/mpc/controller.hpp"
 #include "ommpc/mpc/linearize.hpp"
 #include "ommpc/qp/qp.hpp"
-#include "ommpc/control/attitude_mpc.hpp"
-#include "ommpc/control/euler_mpc.hpp"
-#include "ommpc/control/geometric.hpp"
-#include "ommpc/control/ommpc_controller.hpp"
 #include "ommpc/reference/flatness.hpp"
 #include "ommpc/reference/ground_vehicle_reference.hpp"
 #include "ommpc/reference/library.hpp"

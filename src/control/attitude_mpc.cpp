@@ -11,6 +11,13 @@
 #include "ommpc/errors.hpp"
 #include "ommpc/mpc/controller.hpp"
 
+// The 8x3 solvers are instantiated in attitude_mpc_qp.cpp (compiled in parallel with this file).
+namespace ommpc::qp {
+extern template class InteriorPointSolver<8, 3>;
+extern template class ActiveSetSolver<8, 3>;
+extern template class Solver<8, 3>;
+}  // namespace ommpc::qp
+
 namespace ommpc::control {
 
 namespace {

@@ -39,8 +39,8 @@ void QuadrotorMpcConfig::resolveWeights(const std::string& trajectory, Vec9& Q, 
   }
   // auto: the paper's trajectory-(c) weights ("a higher position tracking accuracy") on the
   // smooth upright trajectories, its (a)/(b) weights on flips, steps, hover and files.
-  const bool upright = trajectory == "accelerating-circle" || trajectory == "polynomial" ||
-                       trajectory == "min-snap";
+  const bool upright =
+      trajectory == "accelerating-circle" || trajectory == "polynomial" || trajectory == "min-snap";
   const bool c = weights == "paper-c" || (weights == "auto" && upright);
   Q = c ? paperQc() : paperQab();
   P = Q;

@@ -305,9 +305,9 @@ TEST(Heading, TrackedOnUprightTrajectories) {
   // The circle while it accelerates (the paper's trajectory c), then also through its braking
   // phase, where the bank swings through the blend band of the heading law.
   const double brake = AcceleratingCircle().brakeStart();
-  for (const Item& it : {Item{"hover", 1e-12, -1}, Item{"step", 1e-12, -1},
-                         Item{"polynomial", 1e-9, -1}, Item{"accelerating-circle", 0.03, brake},
-                         Item{"accelerating-circle", 0.1, -1}}) {
+  for (const Item& it :
+       {Item{"hover", 1e-12, -1}, Item{"step", 1e-12, -1}, Item{"polynomial", 1e-9, -1},
+        Item{"accelerating-circle", 0.03, brake}, Item{"accelerating-circle", 0.1, -1}}) {
     const QuadrotorReference& ref = referenceOf(it.name);
     double worst = 0.0;
     Point x;

@@ -80,21 +80,7 @@ class OnManifoldMpc {
     std::vector<Input> plan;       ///< u^d_k + δu_k, k = 0..N−1
   };
 
-  OnManifoldMpc(S system, const Settings& settings) : sys_(std::move(system)), set_(settings) {
-    set_.validate();
-    const int N = set_.horizon;
-    qp_.setup(N, 0);
-    sol_.setup(N, 0);
-    solver_.setSettings(set_.solver);
-    solver_.setup(N, 0);
-    lin_.resize(N);
-    xdBuf_.assign(N + 1, sys_.manifold().identity());
-    udBuf_.assign(N + 1, Input::Zero());
-    res_.predicted.assign(N + 1, sys_.manifold().identity());
-    res_.plan.assign(N, Input::Zero());
-    for (int k = 0; k < N; ++k) setStageWeights(k, set_.Q, set_.R);
-    setTerminalWeight(set_.P);
-  }
+  OnManifoldMpc(S system, const Settings& settings);
 
   const S& system() const { return sys_; }
   const Settings& settings() const { return set_; }
@@ -169,60 +155,7 @@ class OnManifoldMpc {
     qp_.structure.hasGeneralConstraints = false;
   }
 
-  const Result& solveWindow(const Point& x, const Point* xd, const Input* ud) {
-    const auto t0 = Clock::now();
-    const auto& M = sys_.manifold();
-    const int N = set_.horizon;
-    M.validate(x);
-    for (int k = 0; k <= N; ++k) M.validate(xd[k]);
-    for (int k = 0; k < N; ++k)
-      detail::requireFinite(ud[k], "OnManifoldMpc::step: reference input");
-
-    for (int k = 0; k < N; ++k) {
-      linearizeStage(sys_, xd[k], ud[k], xd[k + 1], set_.dt, set_.defect, lin_[k], set_.jacobians);
-    }
-    const auto t1 = Clock::now();
-
-    qp_.x0 = M.boxminus(x, xd[0]);
-    for (int k = 0; k < N; ++k) {
-      qp_.A[k] = lin_[k].A;
-      qp_.B[k] = lin_[k].B;
-      qp_.c[k] = lin_[k].c;
-      qp_.lbu[k] = set_.uMin - ud[k];
-      qp_.ubu[k] = set_.uMax - ud[k];
-    }
-    const auto t2 = Clock::now();
-
-    if (set_.warmStart && havePlan_) {
-      solver_.warmStart(sol_, 1);
-    } else {
-      solver_.coldStart();
-    }
-    const qp::Status st = solver_.solve(qp_, sol_);
-    const auto t3 = Clock::now();
-
-    res_.status = st;
-    res_.message = sol_.info.message;
-    res_.iterations = sol_.info.iterations;
-    const bool ok = st == qp::Status::Solved && sol_.u[0].allFinite();
-    if (ok) {
-      res_.fallback = false;
-      for (int k = 0; k < N; ++k) res_.plan[k] = ud[k] + sol_.u[k];
-      for (int k = 0; k <= N; ++k) res_.predicted[k] = M.boxplus(xd[k], sol_.x[k]);
-      res_.u = res_.plan[0].cwiseMax(set_.uMin).cwiseMin(set_.uMax);
-      havePlan_ = true;
-    } else {
-      res_.fallback = true;
-      if (st == qp::Status::Solved) res_.status = qp::Status::NumericalFailure;
-      const Input safe = havePlan_ && N > 1 ? res_.plan[1] : ud[0];
-      res_.u = safe.cwiseMax(set_.uMin).cwiseMin(set_.uMax);
-      for (int k = 0; k <= N; ++k) res_.predicted[k] = xd[k];
-      havePlan_ = false;
-    }
-    const auto t4 = Clock::now();
-    res_.timing = Timing{ns(t0, t1), ns(t1, t2), ns(t2, t3), ns(t0, t4)};
-    return res_;
-  }
+  const Result& solveWindow(const Point& x, const Point* xd, const Input* ud);
 
   S sys_;
   Settings set_;
@@ -235,6 +168,81 @@ class OnManifoldMpc {
   Result res_;
   bool havePlan_ = false;
 };
+
+template <System S>
+const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Point& x,
+                                                                       const Point* xd,
+                                                                       const Input* ud) {
+  const auto t0 = Clock::now();
+  const auto& M = sys_.manifold();
+  const int N = set_.horizon;
+  M.validate(x);
+  for (int k = 0; k <= N; ++k) M.validate(xd[k]);
+  for (int k = 0; k < N; ++k) detail::requireFinite(ud[k], "OnManifoldMpc::step: reference input");
+
+  for (int k = 0; k < N; ++k) {
+    linearizeStage(sys_, xd[k], ud[k], xd[k + 1], set_.dt, set_.defect, lin_[k], set_.jacobians);
+  }
+  const auto t1 = Clock::now();
+
+  qp_.x0 = M.boxminus(x, xd[0]);
+  for (int k = 0; k < N; ++k) {
+    qp_.A[k] = lin_[k].A;
+    qp_.B[k] = lin_[k].B;
+    qp_.c[k] = lin_[k].c;
+    qp_.lbu[k] = set_.uMin - ud[k];
+    qp_.ubu[k] = set_.uMax - ud[k];
+  }
+  const auto t2 = Clock::now();
+
+  if (set_.warmStart && havePlan_) {
+    solver_.warmStart(sol_, 1);
+  } else {
+    solver_.coldStart();
+  }
+  const qp::Status st = solver_.solve(qp_, sol_);
+  const auto t3 = Clock::now();
+
+  res_.status = st;
+  res_.message = sol_.info.message;
+  res_.iterations = sol_.info.iterations;
+  const bool ok = st == qp::Status::Solved && sol_.u[0].allFinite();
+  if (ok) {
+    res_.fallback = false;
+    for (int k = 0; k < N; ++k) res_.plan[k] = ud[k] + sol_.u[k];
+    for (int k = 0; k <= N; ++k) res_.predicted[k] = M.boxplus(xd[k], sol_.x[k]);
+    res_.u = res_.plan[0].cwiseMax(set_.uMin).cwiseMin(set_.uMax);
+    havePlan_ = true;
+  } else {
+    res_.fallback = true;
+    if (st == qp::Status::Solved) res_.status = qp::Status::NumericalFailure;
+    const Input safe = havePlan_ && N > 1 ? res_.plan[1] : ud[0];
+    res_.u = safe.cwiseMax(set_.uMin).cwiseMin(set_.uMax);
+    for (int k = 0; k <= N; ++k) res_.predicted[k] = xd[k];
+    havePlan_ = false;
+  }
+  const auto t4 = Clock::now();
+  res_.timing = Timing{ns(t0, t1), ns(t1, t2), ns(t2, t3), ns(t0, t4)};
+  return res_;
+}
+
+template <System S>
+OnManifoldMpc<S>::OnManifoldMpc(S system, const Settings& settings)
+    : sys_(std::move(system)), set_(settings) {
+  set_.validate();
+  const int N = set_.horizon;
+  qp_.setup(N, 0);
+  sol_.setup(N, 0);
+  solver_.setSettings(set_.solver);
+  solver_.setup(N, 0);
+  lin_.resize(N);
+  xdBuf_.assign(N + 1, sys_.manifold().identity());
+  udBuf_.assign(N + 1, Input::Zero());
+  res_.predicted.assign(N + 1, sys_.manifold().identity());
+  res_.plan.assign(N, Input::Zero());
+  for (int k = 0; k < N; ++k) setStageWeights(k, set_.Q, set_.R);
+  setTerminalWeight(set_.P);
+}
 
 template <System S>
 void OnManifoldMpc<S>::Settings::validate() const {
@@ -256,4 +264,15 @@ void OnManifoldMpc<S>::Settings::validate() const {
     throw ConfigError("MPC settings: solver.maxIterations must be >= 1");
 }
 
+}  // namespace ommpc
+
+// The library's own models are instantiated once, in src/mpc/*_mpc.cpp; every other translation
+// unit (the simulators, the command line, tests, user code) links those instead of compiling the
+// controller, its solvers and its three Jacobian paths again.
+#include "ommpc/models/ground_vehicle.hpp"
+#include "ommpc/models/quadrotor.hpp"
+
+namespace ommpc {
+extern template class OnManifoldMpc<models::Quadrotor>;
+extern template class OnManifoldMpc<models::GroundVehicle>;
 }  // namespace ommpc

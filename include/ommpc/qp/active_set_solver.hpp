@@ -61,25 +61,7 @@ class ActiveSetSolver {
 
   /// Use the active set of `prev` (bound multipliers > 0), shifted by `shift` stages (the last
   /// stage repeated), as the initial working set of the next solve().
-  void warmStart(const Sol& prev, int shift = 1) {
-    if (prev.N() != N_ || N_ <= 0) return;
-    double lmax = 0.0;
-    for (int k = 0; k < N_; ++k)
-      lmax = std::max(
-          {lmax, prev.lam_lbu[k].cwiseAbs().maxCoeff(), prev.lam_ubu[k].cwiseAbs().maxCoeff()});
-    const double thr = 1e-7 * std::max(1.0, lmax);
-    for (int k = 0; k < N_; ++k) {
-      const int j = std::clamp(k + shift, 0, N_ - 1);
-      unsigned lo = 0u, hi = 0u;
-      for (int i = 0; i < NU; ++i) {
-        if (prev.lam_lbu[j][i] > thr) lo |= 1u << i;
-        if (prev.lam_ubu[j][i] > thr) hi |= 1u << i;
-      }
-      guessLow_[k] = lo;
-      guessUp_[k] = hi & ~lo;
-    }
-    haveGuess_ = true;
-  }
+  void warmStart(const Sol& prev, int shift = 1);
   void coldStart() { haveGuess_ = false; }
 
   Status solve(const Qp& qp, Sol& sol) {
@@ -99,235 +81,7 @@ class ActiveSetSolver {
     return st;
   }
 
-  Status solveImpl(const Qp& qp, Sol& sol) {
-    sol.info = SolveInfo{};
-    sol.info.iterations = 0;
-    const int N = N_;
-    if (N <= 0) return fail(sol, Status::InvalidInput, "solver not set up (N must be >= 1)");
-    if (settings.validateInput) {
-      if (const char* msg = detail::validate(qp, N, qp.ngMax()))
-        return fail(sol, Status::InvalidInput, msg);
-    }
-    if (detail::hasNonInputConstraints(qp))
-      return fail(sol, Status::InvalidInput,
-                  "ActiveSet solver handles input bounds only (use InteriorPoint)");
-    if (sol.N() != N) sol.setup(N, qp.ngMax());
-
-    typename detail::Riccati<NX, NU>::Stages st;
-    st.A = qp.A.data();
-    st.B = qp.B.data();
-    st.Q = qp.Q.data();
-    st.S = qp.structure.hasCrossTerm ? qp.S.data() : nullptr;
-    st.R = qp.R.data();
-    st.diagQ = qp.structure.diagonalQ;
-    st.diagR = qp.structure.diagonalR;
-    const VecX* c = qp.structure.hasAffine ? qp.c.data() : nullptr;
-
-    // Initial working set.
-    for (int k = 0; k < N; ++k) {
-      const VecU& lb = qp.lbu[k];
-      const VecU& ub = qp.ubu[k];
-      unsigned lo = haveGuess_ ? guessLow_[k] : 0u;
-      unsigned hi = haveGuess_ ? guessUp_[k] : 0u;
-      for (int i = 0; i < NU; ++i) {
-        const unsigned bit = 1u << i;
-        if (lb[i] == ub[i]) {
-          lo |= bit;
-          hi &= ~bit;
-        }
-        if ((lo & bit) && !(lb[i] > -kInf)) lo &= ~bit;
-        if ((hi & bit) && !(ub[i] < kInf)) hi &= ~bit;
-        fix_[k][i] = (lo & bit) ? lb[i] : ub[i];
-      }
-      low_[k] = lo;
-      up_[k] = hi;
-      mask_[k] = lo | hi;
-    }
-    haveGuess_ = false;
-
-    const int maxIt = std::max(settings.maxIterations, 20 + 2 * N * NU);
-    if (!ric_.factor(st, mask_.data(), N - 1))
-      return fail(sol, Status::NumericalFailure, "reduced Hessian not positive definite");
-    ric_.solve(st, qp.q.data(), qp.r.data(), c, fix_.data(), qp.x0);
-    int it = 1;
-    bool first = true;
-    int pnSteps = 0;
-    for (;;) {
-      // ---- optimality test of the Riccati point (working set fixed at bounds)
-      const auto& uh = ric_.u();
-      double pviol = 0.0;
-      for (int k = 0; k < N && pviol == 0.0; ++k) {
-        const unsigned m = mask_[k];
-        for (int i = 0; i < NU; ++i) {
-          if (m & (1u << i)) continue;
-          const double lb = qp.lbu[k][i], ub = qp.ubu[k][i];
-          const double v = uh[k][i];
-          const double tl = 1e-11 * std::max(1.0, std::abs(lb));
-          const double tu = 1e-11 * std::max(1.0, std::abs(ub));
-          if (v < lb - tl || v > ub + tu) {
-            pviol = 1.0;
-            break;
-          }
-        }
-      }
-      if (pviol == 0.0) {
-        double gmax = 1.0, neg = 0.0;
-        for (int k = 0; k < N; ++k) {
-          if (mask_[k] == 0u) continue;
-          gh_[k] = ric_.inputGradient(k);
-          for (int i = 0; i < NU; ++i) {
-            const unsigned bit = 1u << i;
-            if (!(mask_[k] & bit)) continue;
-            const double gi = gh_[k][i];
-            gmax = std::max(gmax, std::abs(gi));
-            if (qp.lbu[k][i] == qp.ubu[k][i]) continue;
-            if (low_[k] & bit) neg = std::max(neg, -gi);
-            if (up_[k] & bit) neg = std::max(neg, gi);
-          }
-        }
-        if (neg <= 0.1 * settings.tolerance * gmax) {
-          finalizeRiccati(qp, sol, it, neg / gmax);
-          return Status::Solved;
-        }
-      }
-      if (it >= maxIt) {
-        finalizeRiccati(qp, sol, it, 0.0);
-        sol.info.primalResidual = std::max(sol.info.primalResidual, pviol);
-        return fail(sol, Status::MaxIterations, "maximum number of iterations reached");
-      }
-      // ---- primal active-set phase (after maxNewtonSteps projected-Newton steps):
-      // one working-set change per iteration, finite termination.
-      if (!first && pnSteps >= maxNewtonSteps) {
-        int kc = -1, ic = -1;
-        if (pviol == 0.0) {
-          // feasible Riccati point: move there, drop the most negative multiplier
-          double worst = 0.0;
-          for (int k = 0; k < N; ++k) {
-            for (int i = 0; i < NU; ++i) {
-              const unsigned bit = 1u << i;
-              if (!(mask_[k] & bit) || qp.lbu[k][i] == qp.ubu[k][i]) continue;
-              const double lamv = (low_[k] & bit) ? gh_[k][i] : -gh_[k][i];
-              if (lamv < worst) {
-                worst = lamv;
-                kc = k;
-                ic = i;
-              }
-            }
-          }
-          for (int k = 0; k < N; ++k) u_[k] = uh[k].cwiseMax(qp.lbu[k]).cwiseMin(qp.ubu[k]);
-          const auto& xh = ric_.x();
-          for (int k = 0; k <= N; ++k) x_[k] = xh[k];
-          if (kc >= 0) {
-            const unsigned bit = 1u << ic;
-            low_[kc] &= ~bit;
-            up_[kc] &= ~bit;
-            mask_[kc] &= ~bit;
-          }
-        } else {
-          // ratio test towards the Riccati point, add the first blocking bound
-          double amin = 1.0;
-          bool lower = false;
-          for (int k = 0; k < N; ++k) {
-            for (int i = 0; i < NU; ++i) {
-              if (mask_[k] & (1u << i)) continue;
-              const double v = uh[k][i], u0 = u_[k][i];
-              const double lb = qp.lbu[k][i], ub = qp.ubu[k][i];
-              if (v < lb && u0 > v) {
-                const double a = std::max(0.0, (lb - u0) / (v - u0));
-                if (a < amin || kc < 0) amin = a, kc = k, ic = i, lower = true;
-              } else if (v > ub && v > u0) {
-                const double a = std::max(0.0, (ub - u0) / (v - u0));
-                if (a < amin || kc < 0) amin = a, kc = k, ic = i, lower = false;
-              }
-            }
-          }
-          const auto& xh = ric_.x();
-          for (int k = 0; k < N; ++k) {
-            u_[k] += amin * (uh[k] - u_[k]);
-            u_[k] = u_[k].cwiseMax(qp.lbu[k]).cwiseMin(qp.ubu[k]);
-          }
-          for (int k = 1; k <= N; ++k) x_[k] += amin * (xh[k] - x_[k]);
-          if (kc >= 0) {
-            const unsigned bit = 1u << ic;
-            if (lower) {
-              low_[kc] |= bit;
-              u_[kc][ic] = qp.lbu[kc][ic];
-              fix_[kc][ic] = qp.lbu[kc][ic];
-            } else {
-              up_[kc] |= bit;
-              u_[kc][ic] = qp.ubu[kc][ic];
-              fix_[kc][ic] = qp.ubu[kc][ic];
-            }
-            mask_[kc] |= bit;
-          }
-        }
-        if (kc < 0) {  // cannot happen for a consistent state; stop safely
-          finalizeRiccati(qp, sol, it, 0.0);
-          return fail(sol, Status::NumericalFailure, "active-set step without working-set change");
-        }
-        if (!ric_.factor(st, mask_.data(), kc, kc < N - 1))
-          return fail(sol, Status::NumericalFailure, "reduced Hessian not positive definite");
-        ric_.solve(st, qp.q.data(), qp.r.data(), c, fix_.data(), qp.x0);
-        ++it;
-        continue;
-      }
-      ++pnSteps;
-      // ---- new feasible iterate
-      if (first) {
-        for (int k = 0; k < N; ++k) u_[k] = uh[k].cwiseMax(qp.lbu[k]).cwiseMin(qp.ubu[k]);
-        rollout(qp, c);
-        first = false;
-      } else {
-        if (!arcSearch(qp)) {
-          finalizeIterate(qp, sol, it);
-          return fail(sol, Status::NumericalFailure, "line search failed");
-        }
-      }
-      adjoint(qp);
-      // ---- projected-gradient stationarity (safeguard) and new working set
-      double pg = 0.0, us = 1.0, gs = 1.0;
-      bool changed = false;
-      int kTop = -1;
-      for (int k = 0; k < N; ++k) {
-        const VecU& lb = qp.lbu[k];
-        const VecU& ub = qp.ubu[k];
-        unsigned lo = 0u, hi = 0u;
-        for (int i = 0; i < NU; ++i) {
-          const unsigned bit = 1u << i;
-          const double ui = u_[k][i], gi = g_[k][i];
-          us = std::max(us, std::abs(ui));
-          gs = std::max(gs, std::abs(gi));
-          const double proj = std::clamp(ui - gi, lb[i], ub[i]);
-          pg = std::max(pg, std::abs(proj - ui));
-          if (lb[i] == ub[i]) {
-            lo |= bit;
-          } else if (ui <= lb[i] && gi > 0.0) {
-            lo |= bit;
-          } else if (ui >= ub[i] && gi < 0.0) {
-            hi |= bit;
-          }
-        }
-        for (int i = 0; i < NU; ++i) fix_[k][i] = (lo & (1u << i)) ? lb[i] : ub[i];
-        if ((lo | hi) != mask_[k]) {
-          changed = true;
-          kTop = k;
-        }
-        low_[k] = lo;
-        up_[k] = hi;
-        mask_[k] = lo | hi;
-      }
-      if (pg <= 1e-14 * us * gs) {
-        finalizeIterate(qp, sol, it);
-        return Status::Solved;
-      }
-      if (changed) {
-        if (!ric_.factor(st, mask_.data(), kTop, kTop < N - 1))
-          return fail(sol, Status::NumericalFailure, "reduced Hessian not positive definite");
-      }
-      ric_.solve(st, qp.q.data(), qp.r.data(), c, fix_.data(), qp.x0);
-      ++it;
-    }
-  }
+  Status solveImpl(const Qp& qp, Sol& sol);
 
   void rollout(const Qp& qp, const VecX* c) {
     x_[0] = qp.x0;
@@ -454,5 +208,257 @@ class ActiveSetSolver {
   std::vector<VecX> x_, dx_, lam_;
   bool haveGuess_ = false;
 };
+
+template <int NX, int NU>
+void ActiveSetSolver<NX, NU>::warmStart(const Sol& prev, int shift) {
+  if (prev.N() != N_ || N_ <= 0) return;
+  double lmax = 0.0;
+  for (int k = 0; k < N_; ++k)
+    lmax = std::max(
+        {lmax, prev.lam_lbu[k].cwiseAbs().maxCoeff(), prev.lam_ubu[k].cwiseAbs().maxCoeff()});
+  const double thr = 1e-7 * std::max(1.0, lmax);
+  for (int k = 0; k < N_; ++k) {
+    const int j = std::clamp(k + shift, 0, N_ - 1);
+    unsigned lo = 0u, hi = 0u;
+    for (int i = 0; i < NU; ++i) {
+      if (prev.lam_lbu[j][i] > thr) lo |= 1u << i;
+      if (prev.lam_ubu[j][i] > thr) hi |= 1u << i;
+    }
+    guessLow_[k] = lo;
+    guessUp_[k] = hi & ~lo;
+  }
+  haveGuess_ = true;
+}
+
+template <int NX, int NU>
+Status ActiveSetSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
+  sol.info = SolveInfo{};
+  sol.info.iterations = 0;
+  const int N = N_;
+  if (N <= 0) return fail(sol, Status::InvalidInput, "solver not set up (N must be >= 1)");
+  if (settings.validateInput) {
+    if (const char* msg = detail::validate(qp, N, qp.ngMax()))
+      return fail(sol, Status::InvalidInput, msg);
+  }
+  if (detail::hasNonInputConstraints(qp))
+    return fail(sol, Status::InvalidInput,
+                "ActiveSet solver handles input bounds only (use InteriorPoint)");
+  if (sol.N() != N) sol.setup(N, qp.ngMax());
+
+  typename detail::Riccati<NX, NU>::Stages st;
+  st.A = qp.A.data();
+  st.B = qp.B.data();
+  st.Q = qp.Q.data();
+  st.S = qp.structure.hasCrossTerm ? qp.S.data() : nullptr;
+  st.R = qp.R.data();
+  st.diagQ = qp.structure.diagonalQ;
+  st.diagR = qp.structure.diagonalR;
+  const VecX* c = qp.structure.hasAffine ? qp.c.data() : nullptr;
+
+  // Initial working set.
+  for (int k = 0; k < N; ++k) {
+    const VecU& lb = qp.lbu[k];
+    const VecU& ub = qp.ubu[k];
+    unsigned lo = haveGuess_ ? guessLow_[k] : 0u;
+    unsigned hi = haveGuess_ ? guessUp_[k] : 0u;
+    for (int i = 0; i < NU; ++i) {
+      const unsigned bit = 1u << i;
+      if (lb[i] == ub[i]) {
+        lo |= bit;
+        hi &= ~bit;
+      }
+      if ((lo & bit) && !(lb[i] > -kInf)) lo &= ~bit;
+      if ((hi & bit) && !(ub[i] < kInf)) hi &= ~bit;
+      fix_[k][i] = (lo & bit) ? lb[i] : ub[i];
+    }
+    low_[k] = lo;
+    up_[k] = hi;
+    mask_[k] = lo | hi;
+  }
+  haveGuess_ = false;
+
+  const int maxIt = std::max(settings.maxIterations, 20 + 2 * N * NU);
+  if (!ric_.factor(st, mask_.data(), N - 1))
+    return fail(sol, Status::NumericalFailure, "reduced Hessian not positive definite");
+  ric_.solve(st, qp.q.data(), qp.r.data(), c, fix_.data(), qp.x0);
+  int it = 1;
+  bool first = true;
+  int pnSteps = 0;
+  for (;;) {
+    // ---- optimality test of the Riccati point (working set fixed at bounds)
+    const auto& uh = ric_.u();
+    double pviol = 0.0;
+    for (int k = 0; k < N && pviol == 0.0; ++k) {
+      const unsigned m = mask_[k];
+      for (int i = 0; i < NU; ++i) {
+        if (m & (1u << i)) continue;
+        const double lb = qp.lbu[k][i], ub = qp.ubu[k][i];
+        const double v = uh[k][i];
+        const double tl = 1e-11 * std::max(1.0, std::abs(lb));
+        const double tu = 1e-11 * std::max(1.0, std::abs(ub));
+        if (v < lb - tl || v > ub + tu) {
+          pviol = 1.0;
+          break;
+        }
+      }
+    }
+    if (pviol == 0.0) {
+      double gmax = 1.0, neg = 0.0;
+      for (int k = 0; k < N; ++k) {
+        if (mask_[k] == 0u) continue;
+        gh_[k] = ric_.inputGradient(k);
+        for (int i = 0; i < NU; ++i) {
+          const unsigned bit = 1u << i;
+          if (!(mask_[k] & bit)) continue;
+          const double gi = gh_[k][i];
+          gmax = std::max(gmax, std::abs(gi));
+          if (qp.lbu[k][i] == qp.ubu[k][i]) continue;
+          if (low_[k] & bit) neg = std::max(neg, -gi);
+          if (up_[k] & bit) neg = std::max(neg, gi);
+        }
+      }
+      if (neg <= 0.1 * settings.tolerance * gmax) {
+        finalizeRiccati(qp, sol, it, neg / gmax);
+        return Status::Solved;
+      }
+    }
+    if (it >= maxIt) {
+      finalizeRiccati(qp, sol, it, 0.0);
+      sol.info.primalResidual = std::max(sol.info.primalResidual, pviol);
+      return fail(sol, Status::MaxIterations, "maximum number of iterations reached");
+    }
+    // ---- primal active-set phase (after maxNewtonSteps projected-Newton steps):
+    // one working-set change per iteration, finite termination.
+    if (!first && pnSteps >= maxNewtonSteps) {
+      int kc = -1, ic = -1;
+      if (pviol == 0.0) {
+        // feasible Riccati point: move there, drop the most negative multiplier
+        double worst = 0.0;
+        for (int k = 0; k < N; ++k) {
+          for (int i = 0; i < NU; ++i) {
+            const unsigned bit = 1u << i;
+            if (!(mask_[k] & bit) || qp.lbu[k][i] == qp.ubu[k][i]) continue;
+            const double lamv = (low_[k] & bit) ? gh_[k][i] : -gh_[k][i];
+            if (lamv < worst) {
+              worst = lamv;
+              kc = k;
+              ic = i;
+            }
+          }
+        }
+        for (int k = 0; k < N; ++k) u_[k] = uh[k].cwiseMax(qp.lbu[k]).cwiseMin(qp.ubu[k]);
+        const auto& xh = ric_.x();
+        for (int k = 0; k <= N; ++k) x_[k] = xh[k];
+        if (kc >= 0) {
+          const unsigned bit = 1u << ic;
+          low_[kc] &= ~bit;
+          up_[kc] &= ~bit;
+          mask_[kc] &= ~bit;
+        }
+      } else {
+        // ratio test towards the Riccati point, add the first blocking bound
+        double amin = 1.0;
+        bool lower = false;
+        for (int k = 0; k < N; ++k) {
+          for (int i = 0; i < NU; ++i) {
+            if (mask_[k] & (1u << i)) continue;
+            const double v = uh[k][i], u0 = u_[k][i];
+            const double lb = qp.lbu[k][i], ub = qp.ubu[k][i];
+            if (v < lb && u0 > v) {
+              const double a = std::max(0.0, (lb - u0) / (v - u0));
+              if (a < amin || kc < 0) amin = a, kc = k, ic = i, lower = true;
+            } else if (v > ub && v > u0) {
+              const double a = std::max(0.0, (ub - u0) / (v - u0));
+              if (a < amin || kc < 0) amin = a, kc = k, ic = i, lower = false;
+            }
+          }
+        }
+        const auto& xh = ric_.x();
+        for (int k = 0; k < N; ++k) {
+          u_[k] += amin * (uh[k] - u_[k]);
+          u_[k] = u_[k].cwiseMax(qp.lbu[k]).cwiseMin(qp.ubu[k]);
+        }
+        for (int k = 1; k <= N; ++k) x_[k] += amin * (xh[k] - x_[k]);
+        if (kc >= 0) {
+          const unsigned bit = 1u << ic;
+          if (lower) {
+            low_[kc] |= bit;
+            u_[kc][ic] = qp.lbu[kc][ic];
+            fix_[kc][ic] = qp.lbu[kc][ic];
+          } else {
+            up_[kc] |= bit;
+            u_[kc][ic] = qp.ubu[kc][ic];
+            fix_[kc][ic] = qp.ubu[kc][ic];
+          }
+          mask_[kc] |= bit;
+        }
+      }
+      if (kc < 0) {  // cannot happen for a consistent state; stop safely
+        finalizeRiccati(qp, sol, it, 0.0);
+        return fail(sol, Status::NumericalFailure, "active-set step without working-set change");
+      }
+      if (!ric_.factor(st, mask_.data(), kc, kc < N - 1))
+        return fail(sol, Status::NumericalFailure, "reduced Hessian not positive definite");
+      ric_.solve(st, qp.q.data(), qp.r.data(), c, fix_.data(), qp.x0);
+      ++it;
+      continue;
+    }
+    ++pnSteps;
+    // ---- new feasible iterate
+    if (first) {
+      for (int k = 0; k < N; ++k) u_[k] = uh[k].cwiseMax(qp.lbu[k]).cwiseMin(qp.ubu[k]);
+      rollout(qp, c);
+      first = false;
+    } else {
+      if (!arcSearch(qp)) {
+        finalizeIterate(qp, sol, it);
+        return fail(sol, Status::NumericalFailure, "line search failed");
+      }
+    }
+    adjoint(qp);
+    // ---- projected-gradient stationarity (safeguard) and new working set
+    double pg = 0.0, us = 1.0, gs = 1.0;
+    bool changed = false;
+    int kTop = -1;
+    for (int k = 0; k < N; ++k) {
+      const VecU& lb = qp.lbu[k];
+      const VecU& ub = qp.ubu[k];
+      unsigned lo = 0u, hi = 0u;
+      for (int i = 0; i < NU; ++i) {
+        const unsigned bit = 1u << i;
+        const double ui = u_[k][i], gi = g_[k][i];
+        us = std::max(us, std::abs(ui));
+        gs = std::max(gs, std::abs(gi));
+        const double proj = std::clamp(ui - gi, lb[i], ub[i]);
+        pg = std::max(pg, std::abs(proj - ui));
+        if (lb[i] == ub[i]) {
+          lo |= bit;
+        } else if (ui <= lb[i] && gi > 0.0) {
+          lo |= bit;
+        } else if (ui >= ub[i] && gi < 0.0) {
+          hi |= bit;
+        }
+      }
+      for (int i = 0; i < NU; ++i) fix_[k][i] = (lo & (1u << i)) ? lb[i] : ub[i];
+      if ((lo | hi) != mask_[k]) {
+        changed = true;
+        kTop = k;
+      }
+      low_[k] = lo;
+      up_[k] = hi;
+      mask_[k] = lo | hi;
+    }
+    if (pg <= 1e-14 * us * gs) {
+      finalizeIterate(qp, sol, it);
+      return Status::Solved;
+    }
+    if (changed) {
+      if (!ric_.factor(st, mask_.data(), kTop, kTop < N - 1))
+        return fail(sol, Status::NumericalFailure, "reduced Hessian not positive definite");
+    }
+    ric_.solve(st, qp.q.data(), qp.r.data(), c, fix_.data(), qp.x0);
+    ++it;
+  }
+}
 
 }  // namespace ommpc::qp

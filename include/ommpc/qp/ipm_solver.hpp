@@ -66,19 +66,7 @@ class InteriorPointSolver {
 
   /// Start the next solve() from `prev` shifted by `shift` stages (last stage repeated):
   /// primal x, u and dynamics multipliers; slacks and bound multipliers are re-centred.
-  void warmStart(const Sol& prev, int shift = 1) {
-    if (prev.N() != N_ || N_ <= 0) return;
-    for (int k = 0; k <= N_; ++k) {
-      const int j = std::clamp(k + shift, 0, N_);
-      guessX_[k] = prev.x[j];
-      if (k < N_) {
-        const int ju = std::min(j, N_ - 1);
-        guessU_[k] = prev.u[ju];
-        guessLam_[k] = prev.lam[ju];
-      }
-    }
-    haveGuess_ = true;
-  }
+  void warmStart(const Sol& prev, int shift = 1);
   void coldStart() { haveGuess_ = false; }
 
   Status solve(const Qp& qp, Sol& sol) {
@@ -118,133 +106,7 @@ class InteriorPointSolver {
   }
 
   // ---------------------------------------------------------------------------------------
-  Status solveImpl(const Qp& qp, Sol& sol) {
-    sol.info = SolveInfo{};
-    const int N = N_;
-    if (N <= 0) return fail(sol, Status::InvalidInput, "solver not set up (N must be >= 1)");
-    if (settings.validateInput) {
-      if (const char* msg = detail::validate(qp, N, ngMax_))
-        return fail(sol, Status::InvalidInput, msg);
-    } else if (qp.N() != N) {
-      return fail(sol, Status::InvalidInput, "horizon N of the QP differs from the solver setup");
-    }
-    if (sol.N() != N) sol.setup(N, ngMax_);
-    const QpStructure& s = qp.structure;
-    general_ = false;
-    hasStateBounds_ = s.hasStateBounds;
-
-    // ---- constraint bookkeeping and initial point
-    nIneq_ = 0;
-    for (int k = 0; k <= N; ++k) {
-      if (k < N) {
-        Box<NU>& b = bu_[k];
-        setSide(b.lo, qp.lbu[k], -kInf, true);
-        setSide(b.up, qp.ubu[k], kInf, false);
-      }
-      Box<NX>& bx = bx_[k];
-      if (k >= 1 && s.hasStateBounds) {
-        setSide(bx.lo, qp.lbx[k], -kInf, true);
-        setSide(bx.up, qp.ubx[k], kInf, false);
-      } else {
-        setSide(bx.lo, VecX(VecX::Constant(-kInf)), -kInf, true);
-        setSide(bx.up, VecX(VecX::Constant(kInf)), kInf, false);
-      }
-      General& g = gc_[k];
-      g.ng = s.hasGeneralConstraints ? qp.ng[k] : 0;
-      if (g.ng > 0) {
-        general_ = true;
-        g.b.head(g.ng) = qp.d[k].head(g.ng);
-        if (k == 0) g.b.head(g.ng).noalias() -= qp.C[0].topRows(g.ng) * qp.x0;
-        nIneq_ += g.ng;
-      }
-    }
-    const VecX* c = s.hasAffine ? qp.c.data() : nullptr;
-    x_[0] = qp.x0;
-    for (int k = 0; k < N; ++k) {
-      u_[k] = haveGuess_ ? guessU_[k] : VecU::Zero();
-      // move strictly inside finite boxes
-      for (int i = 0; i < NU; ++i) {
-        const double lb = qp.lbu[k][i], ub = qp.ubu[k][i];
-        double v = u_[k][i];
-        if (lb > -kInf && ub < kInf) {
-          const double w = ub - lb;
-          v = std::clamp(v, lb + 0.1 * w, ub - 0.1 * w);
-          if (w == 0.0) v = lb;
-        } else if (lb > -kInf) {
-          v = std::max(v, lb + 1.0);
-        } else if (ub < kInf) {
-          v = std::min(v, ub - 1.0);
-        }
-        u_[k][i] = v;
-      }
-      lam_[k] = haveGuess_ ? guessLam_[k] : VecX::Zero();
-    }
-    if (haveGuess_) {
-      for (int k = 1; k <= N; ++k) x_[k] = guessX_[k];
-    } else {
-      for (int k = 0; k < N; ++k) {
-        x_[k + 1].noalias() = qp.A[k] * x_[k];
-        x_[k + 1].noalias() += qp.B[k] * u_[k];
-        if (c) x_[k + 1] += c[k];
-      }
-    }
-    haveGuess_ = false;
-    initSlacks(qp);
-
-    typename detail::Riccati<NX, NU>::Stages st;
-    st.A = qp.A.data();
-    st.B = qp.B.data();
-    st.Q = Qt_.data();
-    st.S = (s.hasCrossTerm || general_) ? St_.data() : nullptr;
-    st.R = Rt_.data();
-    st.diagQ = s.diagonalQ && !general_;
-    st.diagR = s.diagonalR && !general_;
-
-    const int maxIt = std::max(1, settings.maxIterations);
-    const double tol = settings.tolerance;
-    int it = 0;
-    double alpha = 1.0;
-    int smallSteps = 0;
-    for (;; ++it) {
-      const Res res = residuals(qp, c);
-      if (!std::isfinite(res.stat + res.prim + res.comp + res.mu))
-        return finish(qp, sol, it, res, Status::NumericalFailure, "non-finite iterate");
-      if (res.stat <= tol && res.prim <= tol && res.comp <= tol)
-        return finish(qp, sol, it, res, Status::Solved, "solved");
-      if (res.infeasible)
-        return finish(qp, sol, it, res, Status::Infeasible,
-                      "primal infeasible (Farkas certificate from the multipliers)");
-      if (it >= maxIt)
-        return finish(qp, sol, it, res, Status::MaxIterations,
-                      "maximum number of iterations reached");
-      if (smallSteps >= 5)
-        return finish(qp, sol, it, res,
-                      res.prim > tol ? Status::Infeasible : Status::NumericalFailure,
-                      res.prim > tol ? "primal infeasible (no progress on the constraints)"
-                                     : "no progress (step length ~ 0)");
-
-      buildHessians(qp);
-      if (!ric_.factor(st, nullptr, N - 1))
-        return finish(qp, sol, it, res, Status::NumericalFailure,
-                      "barrier Hessian not positive definite");
-      // predictor
-      setComplementarityRhs(0.0, 0.0, false);
-      newtonStep(qp, st);
-      const double aAff = maxStep();
-      const double muAff = trialMu(aAff);
-      const double mu = res.mu;
-      double sigma = mu > 0.0 ? std::pow(std::max(0.0, muAff) / mu, 3) : 0.0;
-      sigma = std::min(sigma, 1.0);
-      // corrector
-      setComplementarityRhs(sigma, mu, true);
-      newtonStep(qp, st);
-      const double amax = maxStep();
-      alpha = std::min(1.0, 0.995 * amax);
-      if (nIneq_ == 0) alpha = 1.0;
-      smallSteps = alpha < 1e-9 ? smallSteps + 1 : 0;
-      update(alpha);
-    }
-  }
+  Status solveImpl(const Qp& qp, Sol& sol);
 
   template <int n>
   void setSide(Side<n>& sd, const Eigen::Matrix<double, n, 1>& bnd, double inf, bool lower) {
@@ -663,5 +525,149 @@ class InteriorPointSolver {
   std::vector<General> gc_;
   bool haveGuess_ = false;
 };
+
+template <int NX, int NU>
+void InteriorPointSolver<NX, NU>::warmStart(const Sol& prev, int shift) {
+  if (prev.N() != N_ || N_ <= 0) return;
+  for (int k = 0; k <= N_; ++k) {
+    const int j = std::clamp(k + shift, 0, N_);
+    guessX_[k] = prev.x[j];
+    if (k < N_) {
+      const int ju = std::min(j, N_ - 1);
+      guessU_[k] = prev.u[ju];
+      guessLam_[k] = prev.lam[ju];
+    }
+  }
+  haveGuess_ = true;
+}
+
+template <int NX, int NU>
+Status InteriorPointSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
+  sol.info = SolveInfo{};
+  const int N = N_;
+  if (N <= 0) return fail(sol, Status::InvalidInput, "solver not set up (N must be >= 1)");
+  if (settings.validateInput) {
+    if (const char* msg = detail::validate(qp, N, ngMax_))
+      return fail(sol, Status::InvalidInput, msg);
+  } else if (qp.N() != N) {
+    return fail(sol, Status::InvalidInput, "horizon N of the QP differs from the solver setup");
+  }
+  if (sol.N() != N) sol.setup(N, ngMax_);
+  const QpStructure& s = qp.structure;
+  general_ = false;
+  hasStateBounds_ = s.hasStateBounds;
+
+  // ---- constraint bookkeeping and initial point
+  nIneq_ = 0;
+  for (int k = 0; k <= N; ++k) {
+    if (k < N) {
+      Box<NU>& b = bu_[k];
+      setSide(b.lo, qp.lbu[k], -kInf, true);
+      setSide(b.up, qp.ubu[k], kInf, false);
+    }
+    Box<NX>& bx = bx_[k];
+    if (k >= 1 && s.hasStateBounds) {
+      setSide(bx.lo, qp.lbx[k], -kInf, true);
+      setSide(bx.up, qp.ubx[k], kInf, false);
+    } else {
+      setSide(bx.lo, VecX(VecX::Constant(-kInf)), -kInf, true);
+      setSide(bx.up, VecX(VecX::Constant(kInf)), kInf, false);
+    }
+    General& g = gc_[k];
+    g.ng = s.hasGeneralConstraints ? qp.ng[k] : 0;
+    if (g.ng > 0) {
+      general_ = true;
+      g.b.head(g.ng) = qp.d[k].head(g.ng);
+      if (k == 0) g.b.head(g.ng).noalias() -= qp.C[0].topRows(g.ng) * qp.x0;
+      nIneq_ += g.ng;
+    }
+  }
+  const VecX* c = s.hasAffine ? qp.c.data() : nullptr;
+  x_[0] = qp.x0;
+  for (int k = 0; k < N; ++k) {
+    u_[k] = haveGuess_ ? guessU_[k] : VecU::Zero();
+    // move strictly inside finite boxes
+    for (int i = 0; i < NU; ++i) {
+      const double lb = qp.lbu[k][i], ub = qp.ubu[k][i];
+      double v = u_[k][i];
+      if (lb > -kInf && ub < kInf) {
+        const double w = ub - lb;
+        v = std::clamp(v, lb + 0.1 * w, ub - 0.1 * w);
+        if (w == 0.0) v = lb;
+      } else if (lb > -kInf) {
+        v = std::max(v, lb + 1.0);
+      } else if (ub < kInf) {
+        v = std::min(v, ub - 1.0);
+      }
+      u_[k][i] = v;
+    }
+    lam_[k] = haveGuess_ ? guessLam_[k] : VecX::Zero();
+  }
+  if (haveGuess_) {
+    for (int k = 1; k <= N; ++k) x_[k] = guessX_[k];
+  } else {
+    for (int k = 0; k < N; ++k) {
+      x_[k + 1].noalias() = qp.A[k] * x_[k];
+      x_[k + 1].noalias() += qp.B[k] * u_[k];
+      if (c) x_[k + 1] += c[k];
+    }
+  }
+  haveGuess_ = false;
+  initSlacks(qp);
+
+  typename detail::Riccati<NX, NU>::Stages st;
+  st.A = qp.A.data();
+  st.B = qp.B.data();
+  st.Q = Qt_.data();
+  st.S = (s.hasCrossTerm || general_) ? St_.data() : nullptr;
+  st.R = Rt_.data();
+  st.diagQ = s.diagonalQ && !general_;
+  st.diagR = s.diagonalR && !general_;
+
+  const int maxIt = std::max(1, settings.maxIterations);
+  const double tol = settings.tolerance;
+  int it = 0;
+  double alpha = 1.0;
+  int smallSteps = 0;
+  for (;; ++it) {
+    const Res res = residuals(qp, c);
+    if (!std::isfinite(res.stat + res.prim + res.comp + res.mu))
+      return finish(qp, sol, it, res, Status::NumericalFailure, "non-finite iterate");
+    if (res.stat <= tol && res.prim <= tol && res.comp <= tol)
+      return finish(qp, sol, it, res, Status::Solved, "solved");
+    if (res.infeasible)
+      return finish(qp, sol, it, res, Status::Infeasible,
+                    "primal infeasible (Farkas certificate from the multipliers)");
+    if (it >= maxIt)
+      return finish(qp, sol, it, res, Status::MaxIterations,
+                    "maximum number of iterations reached");
+    if (smallSteps >= 5)
+      return finish(qp, sol, it, res,
+                    res.prim > tol ? Status::Infeasible : Status::NumericalFailure,
+                    res.prim > tol ? "primal infeasible (no progress on the constraints)"
+                                   : "no progress (step length ~ 0)");
+
+    buildHessians(qp);
+    if (!ric_.factor(st, nullptr, N - 1))
+      return finish(qp, sol, it, res, Status::NumericalFailure,
+                    "barrier Hessian not positive definite");
+    // predictor
+    setComplementarityRhs(0.0, 0.0, false);
+    newtonStep(qp, st);
+    const double aAff = maxStep();
+    const double muAff = trialMu(aAff);
+    const double mu = res.mu;
+    double sigma = mu > 0.0 ? std::pow(std::max(0.0, muAff) / mu, 3) : 0.0;
+    sigma = std::min(sigma, 1.0);
+    // corrector
+    setComplementarityRhs(sigma, mu, true);
+    newtonStep(qp, st);
+    const double amax = maxStep();
+    alpha = std::min(1.0, 0.995 * amax);
+    if (nIneq_ == 0) alpha = 1.0;
+    smallSteps = alpha < 1e-9 ? smallSteps + 1 : 0;
+    update(alpha);
+  }
+}
 
 }  // namespace ommpc::qp

@@ -77,7 +77,7 @@ struct UgvYawRateParams {
 /// (discretized exactly per integration step, held within a step). The second term drifts the
 /// vehicle out of a turn (positive gain).
 struct UgvSlipParams {
-  double sigma = 0.015;                    ///< m/s at reference_speed
+  double sigma = 0.015;                   ///< m/s at reference_speed
   double referenceSpeed = 1.0;            ///< m/s
   double correlationTime = 0.5;           ///< s
   double lateralAccelerationGain = 0.01;  ///< s: m/s of outward slip per m/s² of v ω
