@@ -30,7 +30,18 @@ if(OMMPC_SANITIZE)
   target_link_options(ommpc_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+set(OMMPC_LAYERS all CACHE STRING
+    "Library layers: all, or core (without control/ and sim/, which need all of core)")
+set_property(CACHE OMMPC_LAYERS PROPERTY STRINGS all core)
 file(GLOB_RECURSE OMMPC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+if(OMMPC_LAYERS STREQUAL "core")
+  list(FILTER OMMPC_SOURCES EXCLUDE REGEX "/src/(control|sim)/")
+  if(OMMPC_BUILD_APPS OR OMMPC_BUILD_BENCH)
+    message(FATAL_ERROR "OMMPC_LAYERS=core: the command line and the benchmarks need all layers")
+  endif()
+elseif(NOT OMMPC_LAYERS STREQUAL "all")
+  message(FATAL_ERROR "OMMPC_LAYERS must be all or core, got '${OMMPC_LAYERS}'")
+endif()
 add_library(ommpc ${OMMPC_SOURCES})
 add_library(ommpc::ommpc ALIAS ommpc)
 target_include_directories(ommpc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

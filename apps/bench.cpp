@@ -9,14 +9,6 @@
 
 namespace ommpc::app {
 
-void addBenchCommand(CLI::App& app, BenchOptions& opt) {
-  CLI::App* c = app.add_subcommand(
-      "bench", "time the QP solver on the standard family and full control steps, on this machine");
-  c->add_flag("--json", opt.json, "print a JSON array instead of a table");
-  c->add_option("--qps", opt.qps, "QPs per qp-family case")->check(CLI::PositiveNumber);
-  c->add_option("--steps", opt.steps, "control steps per step case")->check(CLI::PositiveNumber);
-}
-
 namespace {
 struct Row {
   std::string name;

@@ -9,13 +9,6 @@
 
 namespace ommpc::app {
 
-void addCheckCommand(CLI::App& app, CheckOptions& opt) {
-  CLI::App* c = app.add_subcommand(
-      "check", "check the manifold axioms and the Jacobians G_x, G_f against finite differences");
-  c->add_option("--samples", opt.samples, "random points per manifold")->check(CLI::PositiveNumber);
-  c->add_option("--seed", opt.seed, "random seed");
-}
-
 namespace {
 
 struct Row {

@@ -1,8 +1,11 @@
 #pragma once
 // The verbs of the `ommpc` command line; each returns the process exit code.
-#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace ommpc::app {
 

@@ -19,28 +19,6 @@
 
 namespace ommpc::app {
 
-void addCompareCommand(CLI::App& app, CompareOptions& opt) {
-  CLI::App* c = app.add_subcommand(
-      "compare", "fly every controller on every trajectory and write a report (Markdown + HTML)");
-  c->add_option("-t,--trajectories", opt.trajectories,
-                "library names or CSV trajectory files (default: the whole library)")
-      ->delimiter(',');
-  c->add_option("--controllers", opt.controllers,
-                "ommpc, euler-mpc, attitude-mpc, geometric (default: all)")
-      ->delimiter(',');
-  c->add_option("-c,--config", opt.config, "YAML configuration (as for sim quadrotor)")
-      ->check(CLI::ExistingFile);
-  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
-      ->check(CLI::IsMember({"ideal", "realistic"}));
-  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)")
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("-o,--out", opt.out, "report directory (report.md, report.html, figures, logs)");
-  c->add_flag("--json", opt.json, "print the table as a JSON array");
-  c->add_flag("--no-figures", opt.noFigures,
-              "skip the figures and the HTML page (no Python needed)");
-  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
-}
-
 int runCompare(const CompareOptions& opt) {
   sim::QuadrotorSimConfig cfg =
       opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);

@@ -1,9 +1,102 @@
 // `ommpc`: the command line of ommpc.
+#include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
 
 #include "commands.hpp"
+#include "ommpc/reference/registry.hpp"
 #include "ommpc/version.hpp"
+
+// Option parsing of every verb: the only translation unit that includes CLI11 (header-only,
+// ~8 s of compile time per file that includes it).
+namespace ommpc::app {
+
+void addCheckCommand(CLI::App& app, CheckOptions& opt) {
+  CLI::App* c = app.add_subcommand(
+      "check", "check the manifold axioms and the Jacobians G_x, G_f against finite differences");
+  c->add_option("--samples", opt.samples, "random points per manifold")->check(CLI::PositiveNumber);
+  c->add_option("--seed", opt.seed, "random seed");
+}
+
+void addBenchCommand(CLI::App& app, BenchOptions& opt) {
+  CLI::App* c = app.add_subcommand(
+      "bench", "time the QP solver on the standard family and full control steps, on this machine");
+  c->add_flag("--json", opt.json, "print a JSON array instead of a table");
+  c->add_option("--qps", opt.qps, "QPs per qp-family case")->check(CLI::PositiveNumber);
+  c->add_option("--steps", opt.steps, "control steps per step case")->check(CLI::PositiveNumber);
+}
+
+void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt) {
+  CLI::App* c = sim.add_subcommand(
+      "quadrotor",
+      "fly trajectories with the on-manifold MPC (100 Hz, N = 8) on a simulated quadrotor");
+  c->add_option("-t,--trajectory", opt.trajectories,
+                "library names (" + reference::joinNames(reference::trajectoryNames()) +
+                    ") or CSV trajectory files; several allowed (comma-separated or repeated)")
+      ->delimiter(',')
+      ->required();
+  c->add_option("--waypoints", opt.waypoints, "waypoint CSV file for the min-snap trajectory")
+      ->check(CLI::ExistingFile);
+  c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
+      ->check(CLI::IsMember({"ideal", "realistic"}));
+  c->add_option("--seed", opt.seed, "random seed of the plant's noise (overrides sim.seed)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("-o,--out", opt.out,
+                "write <trajectory>.csv logs, config.yaml (resolved) and summary.json here");
+  c->add_flag("--plot", opt.plot, "write PNG figures (needs python3-matplotlib) into --out");
+  c->add_flag("--json", opt.json, "print the summary as JSON instead of a table");
+  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
+}
+
+void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt) {
+  CLI::App* c = sim.add_subcommand(
+      "ugv", "drive a ground vehicle on a curved surface with the on-manifold MPC (50 Hz, N = 45)");
+  c->add_option(
+       "-s,--surface", opt.surface,
+       "plane, slope, hills, saddle, road, or a file: elevation grid (.csv, .pgm) or point "
+       "cloud (.ply, .xyz)")
+      ->required();
+  c->add_option("-p,--path", opt.path, "figure-eight, s-curve, road-loop, or a CSV path file")
+      ->required();
+  c->add_option("--speed", opt.speed, "longitudinal speed v_x^d, m/s (overrides sim.speed)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim, surface)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
+      ->check(CLI::IsMember({"ideal", "realistic"}));
+  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("-o,--out", opt.out, "write the CSV log, config.yaml and summary.json here");
+  c->add_flag("--plot", opt.plot, "write PNG figures (needs python3-matplotlib) into --out");
+  c->add_flag("--json", opt.json, "print the summary as JSON instead of a table");
+  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
+}
+
+void addCompareCommand(CLI::App& app, CompareOptions& opt) {
+  CLI::App* c = app.add_subcommand(
+      "compare", "fly every controller on every trajectory and write a report (Markdown + HTML)");
+  c->add_option("-t,--trajectories", opt.trajectories,
+                "library names or CSV trajectory files (default: the whole library)")
+      ->delimiter(',');
+  c->add_option("--controllers", opt.controllers,
+                "ommpc, euler-mpc, attitude-mpc, geometric (default: all)")
+      ->delimiter(',');
+  c->add_option("-c,--config", opt.config, "YAML configuration (as for sim quadrotor)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
+      ->check(CLI::IsMember({"ideal", "realistic"}));
+  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("-o,--out", opt.out, "report directory (report.md, report.html, figures, logs)");
+  c->add_flag("--json", opt.json, "print the table as a JSON array");
+  c->add_flag("--no-figures", opt.noFigures,
+              "skip the figures and the HTML page (no Python needed)");
+  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
+}
+
+}  // namespace ommpc::app
 
 int main(int argc, char** argv) {
   CLI::App app{"ommpc — on-manifold model predictive control"};

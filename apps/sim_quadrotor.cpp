@@ -17,30 +17,6 @@
 
 namespace ommpc::app {
 
-void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt) {
-  CLI::App* c = sim.add_subcommand(
-      "quadrotor",
-      "fly trajectories with the on-manifold MPC (100 Hz, N = 8) on a simulated quadrotor");
-  c->add_option("-t,--trajectory", opt.trajectories,
-                "library names (" + reference::joinNames(reference::trajectoryNames()) +
-                    ") or CSV trajectory files; several allowed (comma-separated or repeated)")
-      ->delimiter(',')
-      ->required();
-  c->add_option("--waypoints", opt.waypoints, "waypoint CSV file for the min-snap trajectory")
-      ->check(CLI::ExistingFile);
-  c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim)")
-      ->check(CLI::ExistingFile);
-  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
-      ->check(CLI::IsMember({"ideal", "realistic"}));
-  c->add_option("--seed", opt.seed, "random seed of the plant's noise (overrides sim.seed)")
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("-o,--out", opt.out,
-                "write <trajectory>.csv logs, config.yaml (resolved) and summary.json here");
-  c->add_flag("--plot", opt.plot, "write PNG figures (needs python3-matplotlib) into --out");
-  c->add_flag("--json", opt.json, "print the summary as JSON instead of a table");
-  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
-}
-
 namespace {
 
 void printTable(const std::vector<sim::QuadrotorSummary>& rows) {

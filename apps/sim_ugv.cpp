@@ -16,30 +16,6 @@
 
 namespace ommpc::app {
 
-void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt) {
-  CLI::App* c = sim.add_subcommand(
-      "ugv", "drive a ground vehicle on a curved surface with the on-manifold MPC (50 Hz, N = 45)");
-  c->add_option(
-       "-s,--surface", opt.surface,
-       "plane, slope, hills, saddle, road, or a file: elevation grid (.csv, .pgm) or point "
-       "cloud (.ply, .xyz)")
-      ->required();
-  c->add_option("-p,--path", opt.path, "figure-eight, s-curve, road-loop, or a CSV path file")
-      ->required();
-  c->add_option("--speed", opt.speed, "longitudinal speed v_x^d, m/s (overrides sim.speed)")
-      ->check(CLI::PositiveNumber);
-  c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim, surface)")
-      ->check(CLI::ExistingFile);
-  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
-      ->check(CLI::IsMember({"ideal", "realistic"}));
-  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)")
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("-o,--out", opt.out, "write the CSV log, config.yaml and summary.json here");
-  c->add_flag("--plot", opt.plot, "write PNG figures (needs python3-matplotlib) into --out");
-  c->add_flag("--json", opt.json, "print the summary as JSON instead of a table");
-  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
-}
-
 int runSimUgv(const SimUgvOptions& opt) {
   sim::UgvSimConfig cfg =
       opt.config.empty() ? sim::UgvSimConfig{} : sim::UgvSimConfig::load(opt.config);

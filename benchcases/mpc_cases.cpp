@@ -183,6 +183,10 @@ const std::vector<double>& StepRunner::times() const {
   return std::visit([](const auto& l) -> const std::vector<double>& { return l->total; },
                     impl_->loop);
 }
+const std::vector<double>& StepRunner::iterations() const {
+  return std::visit([](const auto& l) -> const std::vector<double>& { return l->iters; },
+                    impl_->loop);
+}
 StepStats StepRunner::stats() const {
   return std::visit([](const auto& l) { return l->stats(); }, impl_->loop);
 }

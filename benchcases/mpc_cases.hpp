@@ -38,6 +38,8 @@ class StepRunner {
   double step();
   /// Per-step records since construction.
   const std::vector<double>& times() const;
+  /// QP iterations of each step since construction.
+  const std::vector<double>& iterations() const;
   StepStats stats() const;
 
  private:

@@ -4,7 +4,8 @@
 # Run as root on Debian bookworm (or with sudo available).
 set -eu
 PKGS="build-essential cmake pkg-config libeigen3-dev googletest libgtest-dev libgmock-dev \
-libbenchmark-dev libyaml-cpp-dev libcli11-dev python3-matplotlib python3-numpy"
+libbenchmark-dev libyaml-cpp-dev libcli11-dev python3-matplotlib python3-numpy clang \
+libclang-rt-14-dev"
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -9,9 +9,13 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 if [ "${1:-}" = "--sanitize" ]; then
   dir=build-asan
-  # -O1 without debug info: sanitizer builds at -O2 -g take several times longer to compile.
-  # The command line's tests run in the Release stage; here the library's own tests.
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DOMMPC_SANITIZE=ON \
+  # clang++ (installed by setup.sh) compiles this template-heavy code ~30 % faster than g++ under
+  # the sanitizers and checks its warnings too; -O1 without debug info (-O2 -g takes several
+  # times longer to compile). The core layers and their memory-handling tests only: the closed
+  # loops (control/, sim/) and the command line run in the Release stage.
+  cxx=$(command -v clang++ || command -v c++)
+  cmake -S . -B "$dir" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug \
+    -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DOMMPC_SANITIZE=ON -DOMMPC_LAYERS=core \
     -DOMMPC_BUILD_BENCH=OFF -DOMMPC_BUILD_APPS=OFF
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

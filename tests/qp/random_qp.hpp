@@ -14,6 +14,10 @@ struct RandomQpOptions {
   bool stateBounds = false;
   int ng = 0;  // general rows per stage
   double x0Scale = 1.0;
+  // Fraction of the entries of A_k (off the diagonal) and B_k that are zero in every stage (one
+  // pattern per QP, as a manifold error system has); with probability 0.3 one stage also has a
+  // nonzero outside it.
+  double zeroFraction = 0.0;
 };
 
 template <int NX, int NU>
@@ -29,6 +33,17 @@ void randomQp(ommpc::qp::OcpQp<NX, NU>& qp, std::mt19937_64& rng, const RandomQp
   };
   const int N = o.N;
   qp.setup(N, o.ng);
+  Eigen::Matrix<double, NX, NX> maskA = Eigen::Matrix<double, NX, NX>::Ones();
+  Eigen::Matrix<double, NX, NU> maskB = Eigen::Matrix<double, NX, NU>::Ones();
+  if (o.zeroFraction > 0.0) {
+    for (int i = 0; i < NX; ++i) {
+      for (int j = 0; j < NX; ++j)
+        if (i != j && ud(rng) < o.zeroFraction) maskA(i, j) = 0.0;
+      for (int j = 0; j < NU; ++j)
+        if (ud(rng) < o.zeroFraction) maskB(i, j) = 0.0;
+    }
+  }
+  const int extraStage = (o.zeroFraction > 0.0 && ud(rng) < 0.3) ? static_cast<int>(ud(rng) * N) : -1;
   for (int i = 0; i < NX; ++i) qp.x0[i] = o.x0Scale * (2.0 * ud(rng) - 1.0);
   for (int k = 0; k <= N; ++k) {
     if (o.diagonal) {
@@ -43,6 +58,10 @@ void randomQp(ommpc::qp::OcpQp<NX, NU>& qp, std::mt19937_64& rng, const RandomQp
     if (k < N) {
       qp.A[k] = Eigen::MatrixXd::Identity(NX, NX) + 0.15 * rmat(NX, NX);
       qp.B[k] = 0.5 * rmat(NX, NU);
+      if (k != extraStage) {
+        qp.A[k] = qp.A[k].cwiseProduct(maskA);
+        qp.B[k] = qp.B[k].cwiseProduct(maskB);
+      }
       if (o.diagonal) {
         qp.R[k].setZero();
         for (int i = 0; i < NU; ++i) qp.R[k](i, i) = 0.05 + 0.5 * ud(rng);

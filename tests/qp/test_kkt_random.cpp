@@ -1,6 +1,7 @@
 // Dense (independent) KKT check of both solvers on thousands of random MPC QPs, cold and warm.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "dense_kkt.hpp"
@@ -80,4 +81,60 @@ TEST(QpKktRandom, GroundVehicleInteriorPoint) {
   qptest::RandomQpOptions dense;
   dense.diagonal = false;
   runFamily<3, 2>(SolverKind::InteriorPoint, 45, 300, dense, 8);
+}
+
+// A_k and B_k with a fixed zero pattern (the solvers then skip the structural zeros in every
+// product, detail::StagePattern); one stage in three QPs breaks the pattern.
+TEST(QpKktRandom, SparseDynamicsBothSolvers) {
+  qptest::RandomQpOptions sparse;
+  sparse.zeroFraction = 0.7;
+  runFamily<9, 4>(SolverKind::ActiveSet, 20, 400, sparse, 11);
+  runFamily<9, 4>(SolverKind::InteriorPoint, 20, 200, sparse, 12);
+  runFamily<3, 2>(SolverKind::ActiveSet, 45, 300, sparse, 13);
+  sparse.diagonal = false;
+  runFamily<9, 4>(SolverKind::ActiveSet, 12, 300, sparse, 14);
+  runFamily<9, 4>(SolverKind::InteriorPoint, 12, 150, sparse, 15);
+}
+
+TEST(QpKktRandom, SparsityPatternDetection) {
+  qptest::RandomQpOptions o;
+  o.zeroFraction = 0.7;
+  o.N = 10;
+  std::mt19937_64 rng(21);
+  OcpQp<9, 4> qp;
+  int sparseSeen = 0;
+  for (int n = 0; n < 50; ++n) {
+    qptest::randomQp(qp, rng, o);
+    detail::StagePattern<9, 4> p;
+    p.detect(qp.A.data(), qp.B.data(), qp.N());
+    // every nonzero of every stage is listed in its column, and nothing else
+    int nnz = 0;
+    for (int j = 0; j < 9; ++j) {
+      for (int i = 0; i < 9; ++i) {
+        bool any = false;
+        for (int k = 0; k < qp.N(); ++k) any = any || qp.A[k](i, j) != 0.0;
+        const bool listed = std::find(p.rowA[j], p.rowA[j] + p.nA[j], i) != p.rowA[j] + p.nA[j];
+        ASSERT_EQ(any, listed) << "A(" << i << ", " << j << ")";
+      }
+      nnz += p.nA[j];
+    }
+    for (int j = 0; j < 4; ++j) {
+      for (int i = 0; i < 9; ++i) {
+        bool any = false;
+        for (int k = 0; k < qp.N(); ++k) any = any || qp.B[k](i, j) != 0.0;
+        const bool listed = std::find(p.rowB[j], p.rowB[j] + p.nB[j], i) != p.rowB[j] + p.nB[j];
+        ASSERT_EQ(any, listed) << "B(" << i << ", " << j << ")";
+      }
+      nnz += p.nB[j];
+    }
+    const bool expectSparse = nnz <= detail::StagePattern<9, 4>::kMaxFill * 9 * 13;
+    EXPECT_EQ(p.sparse, expectSparse);
+    sparseSeen += p.sparse;
+  }
+  EXPECT_GT(sparseSeen, 10);
+  // a dense QP keeps the dense products
+  qptest::randomQp(qp, rng, qptest::RandomQpOptions{});
+  detail::StagePattern<9, 4> p;
+  p.detect(qp.A.data(), qp.B.data(), qp.N());
+  EXPECT_FALSE(p.sparse);
 }

@@ -86,8 +86,9 @@ class ActiveSetSolver {
   void rollout(const Qp& qp, const VecX* c) {
     x_[0] = qp.x0;
     for (int k = 0; k < N_; ++k) {
-      x_[k + 1].noalias() = (qp.A[k]).lazyProduct(x_[k]);
-      x_[k + 1].noalias() += (qp.B[k]).lazyProduct(u_[k]);
+      x_[k + 1].setZero();
+      pattern_.addA(qp.A[k], x_[k], x_[k + 1]);
+      pattern_.addB(qp.B[k], u_[k], x_[k + 1]);
       if (c) x_[k + 1] += c[k];
     }
   }
@@ -99,12 +100,12 @@ class ActiveSetSolver {
     for (int k = N - 1; k >= 0; --k) {
       lam_[k] = l;
       VecU g = Ops::Ru(qp, k, u_[k]) + qp.r[k];
-      g.noalias() += (qp.B[k].transpose()).lazyProduct(l);
+      pattern_.addBt(qp.B[k], l, g);
       if (qp.structure.hasCrossTerm) g.noalias() += (qp.S[k]).lazyProduct(x_[k]);
       g_[k] = g;
       if (k > 0) {
         VecX ln = Ops::Qx(qp, k, x_[k]) + qp.q[k];
-        ln.noalias() += (qp.A[k].transpose()).lazyProduct(l);
+        pattern_.addAt(qp.A[k], l, ln);
         if (qp.structure.hasCrossTerm) ln.noalias() += (qp.S[k].transpose()).lazyProduct(u_[k]);
         l = ln;
       }
@@ -126,8 +127,9 @@ class ActiveSetSolver {
         dmax = std::max(dmax, du_[k].cwiseAbs().maxCoeff());
         lin += g_[k].dot(du_[k]);
         quad += Ops::quad(qp, k, dx_[k], du_[k]);
-        dx_[k + 1].noalias() = (qp.A[k]).lazyProduct(dx_[k]);
-        dx_[k + 1].noalias() += (qp.B[k]).lazyProduct(du_[k]);
+        dx_[k + 1].setZero();
+        pattern_.addA(qp.A[k], dx_[k], dx_[k + 1]);
+        pattern_.addB(qp.B[k], du_[k], dx_[k + 1]);
       }
       quad += Ops::quad(qp, N, dx_[N], VecU::Zero());
       if (dmax == 0.0) return true;  // nothing moves: working set update will handle it
@@ -203,6 +205,7 @@ class ActiveSetSolver {
 
   int N_ = 0;
   detail::Riccati<NX, NU> ric_;
+  detail::StagePattern<NX, NU> pattern_;
   std::vector<unsigned> mask_, low_, up_, guessLow_, guessUp_;
   std::vector<VecU> fix_, u_, g_, gh_, du_, ut_;
   std::vector<VecX> x_, dx_, lam_;
@@ -253,6 +256,8 @@ Status ActiveSetSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
   st.R = qp.R.data();
   st.diagQ = qp.structure.diagonalQ;
   st.diagR = qp.structure.diagonalR;
+  pattern_.detect(qp.A.data(), qp.B.data(), N);
+  st.pattern = &pattern_;
   const VecX* c = qp.structure.hasAffine ? qp.c.data() : nullptr;
 
   // Initial working set.

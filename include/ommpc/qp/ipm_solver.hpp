@@ -137,9 +137,9 @@ class InteriorPointSolver {
       General& g = gc_[k];
       if (g.ng > 0) {
         const int m = g.ng;
-        g.w.head(m).noalias() = qp.C[k].topRows(m) * x_[k];
+        g.w.head(m).noalias() = qp.C[k].topRows(m).lazyProduct(x_[k]);
         if (k == 0) g.w.head(m).setZero();  // C_0 x_0 already moved into b
-        if (k < N_) g.w.head(m).noalias() += qp.D[k].topRows(m) * u_[k];
+        if (k < N_) g.w.head(m).noalias() += qp.D[k].topRows(m).lazyProduct(u_[k]);
         g.t.head(m) = (g.b.head(m) - g.w.head(m)).cwiseMax(thr);
         g.l.head(m).setConstant(thr);
       }
@@ -165,10 +165,10 @@ class InteriorPointSolver {
       if (k < N) {
         Box<NU>& b = bu_[k];
         VecU hz = Ops::Ru(qp, k, u_[k]) + qp.r[k];
-        if (s.hasCrossTerm) hz.noalias() += qp.S[k] * x_[k];
-        VecU et = qp.B[k].transpose() * lam_[k];
+        if (s.hasCrossTerm) hz.noalias() += qp.S[k].lazyProduct(x_[k]);
+        VecU et = qp.B[k].transpose().lazyProduct(lam_[k]);
         VecU gl = b.up.l - b.lo.l;
-        if (m > 0) gl.noalias() += qp.D[k].topRows(m).transpose() * g.l.head(m);
+        if (m > 0) gl.noalias() += qp.D[k].topRows(m).transpose().lazyProduct(g.l.head(m));
         ru_[k] = hz + et + gl;
         statAbs = std::max(statAbs, ru_[k].cwiseAbs().maxCoeff());
         statScale = std::max({statScale, hz.cwiseAbs().maxCoeff(), et.cwiseAbs().maxCoeff(),
@@ -188,7 +188,7 @@ class InteriorPointSolver {
         sum += b.lo.t.dot(b.lo.l) + b.up.t.dot(b.up.l);
         farkDot += b.lo.l.dot(b.lo.b) - b.up.l.dot(b.up.b);  // -(h'l) part
         // dynamics residual
-        VecX ax = qp.A[k] * x_[k];
+        VecX ax = qp.A[k].lazyProduct(x_[k]);
         ax.noalias() += (qp.B[k]).lazyProduct(u_[k]);
         if (c) ax += c[k];
         rb_[k] = ax - x_[k + 1];
@@ -196,7 +196,7 @@ class InteriorPointSolver {
             std::max({1.0, x_[k + 1].cwiseAbs().maxCoeff(), ax.cwiseAbs().maxCoeff()});
         primScaled = std::max(primScaled, rb_[k].cwiseAbs().maxCoeff() / ds);
         VecX cp = c ? c[k] : VecX::Zero();
-        if (k == 0) cp.noalias() += qp.A[0] * qp.x0;
+        if (k == 0) cp.noalias() += qp.A[0].lazyProduct(qp.x0);
         farkDot += lam_[k].dot(cp);
         nu = std::max(nu, lam_[k].cwiseAbs().maxCoeff());
         zmax = std::max(zmax, u_[k].cwiseAbs().maxCoeff());
@@ -207,12 +207,12 @@ class InteriorPointSolver {
         VecX hz = Ops::Qx(qp, k, x_[k]) + qp.q[k];
         VecX et = -lam_[k - 1];
         if (k < N) {
-          if (s.hasCrossTerm) hz.noalias() += qp.S[k].transpose() * u_[k];
+          if (s.hasCrossTerm) hz.noalias() += qp.S[k].transpose().lazyProduct(u_[k]);
           et.noalias() += (qp.A[k].transpose()).lazyProduct(lam_[k]);
         }
         VecX gl = VecX::Zero();
         if (hasStateBounds_) gl = b.up.l - b.lo.l;
-        if (m > 0) gl.noalias() += qp.C[k].topRows(m).transpose() * g.l.head(m);
+        if (m > 0) gl.noalias() += qp.C[k].topRows(m).transpose().lazyProduct(g.l.head(m));
         rx_[k] = hz + et + gl;
         statAbs = std::max(statAbs, rx_[k].cwiseAbs().maxCoeff());
         statScale = std::max({statScale, hz.cwiseAbs().maxCoeff(), et.cwiseAbs().maxCoeff(),
@@ -238,8 +238,8 @@ class InteriorPointSolver {
       if (m > 0) {
         General& gg = gc_[k];
         gg.w.head(m).setZero();
-        if (k >= 1) gg.w.head(m).noalias() = qp.C[k].topRows(m) * x_[k];
-        if (k < N) gg.w.head(m).noalias() += qp.D[k].topRows(m) * u_[k];
+        if (k >= 1) gg.w.head(m).noalias() = qp.C[k].topRows(m).lazyProduct(x_[k]);
+        if (k < N) gg.w.head(m).noalias() += qp.D[k].topRows(m).lazyProduct(u_[k]);
         gg.rt.head(m) = gg.t.head(m) - (gg.b.head(m) - gg.w.head(m));
         const double bs =
             std::max({1.0, gg.b.head(m).cwiseAbs().maxCoeff(), gg.w.head(m).cwiseAbs().maxCoeff()});
@@ -303,11 +303,11 @@ class InteriorPointSolver {
         for (int i = 0; i < m; ++i) {
           const double sg = g.l[i] / g.t[i];
           const Eigen::Matrix<double, 1, NX> ci = qp.C[k].row(i);
-          if (k >= 1) Qt_[k].noalias() += (sg * ci.transpose()) * ci;
+          if (k >= 1) Qt_[k].noalias() += (sg * ci.transpose()).lazyProduct(ci);
           if (k < N_) {
             const Eigen::Matrix<double, 1, NU> di = qp.D[k].row(i);
-            Rt_[k].noalias() += (sg * di.transpose()) * di;
-            if (k >= 1) St_[k].noalias() += (sg * di.transpose()) * ci;
+            Rt_[k].noalias() += (sg * di.transpose()).lazyProduct(di);
+            if (k >= 1) St_[k].noalias() += (sg * di.transpose()).lazyProduct(ci);
           }
         }
       }
@@ -363,8 +363,8 @@ class InteriorPointSolver {
       if (m > 0) {
         General& gg = gc_[k];
         for (int i = 0; i < m; ++i) gg.w[i] = (gg.l[i] * gg.rt[i] - gg.rc[i]) / gg.t[i];
-        if (k >= 1) w.noalias() += qp.C[k].topRows(m).transpose() * gg.w.head(m);
-        if (k < N) rt_[k].noalias() += qp.D[k].topRows(m).transpose() * gg.w.head(m);
+        if (k >= 1) w.noalias() += qp.C[k].topRows(m).transpose().lazyProduct(gg.w.head(m));
+        if (k < N) rt_[k].noalias() += qp.D[k].topRows(m).transpose().lazyProduct(gg.w.head(m));
       }
       qt_[k] = w;
     }
@@ -397,8 +397,8 @@ class InteriorPointSolver {
       const int m = g.ng;
       if (m > 0) {
         g.dt.head(m) = -g.rt.head(m);
-        if (k >= 1) g.dt.head(m).noalias() -= qp.C[k].topRows(m) * dx_[k];
-        if (k < N) g.dt.head(m).noalias() -= qp.D[k].topRows(m) * du_[k];
+        if (k >= 1) g.dt.head(m).noalias() -= qp.C[k].topRows(m).lazyProduct(dx_[k]);
+        if (k < N) g.dt.head(m).noalias() -= qp.D[k].topRows(m).lazyProduct(du_[k]);
         for (int i = 0; i < m; ++i) g.dl[i] = -(g.rc[i] + g.l[i] * g.dt[i]) / g.t[i];
       }
     }
@@ -515,6 +515,7 @@ class InteriorPointSolver {
   bool general_ = false, hasStateBounds_ = false;
   double statScaleHz_ = 1.0;
   detail::Riccati<NX, NU> ric_;
+  detail::StagePattern<NX, NU> pattern_;
   std::vector<MatXX> Qt_;
   std::vector<MatUX> St_;
   std::vector<MatUU> Rt_;
@@ -578,7 +579,7 @@ Status InteriorPointSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
     if (g.ng > 0) {
       general_ = true;
       g.b.head(g.ng) = qp.d[k].head(g.ng);
-      if (k == 0) g.b.head(g.ng).noalias() -= qp.C[0].topRows(g.ng) * qp.x0;
+      if (k == 0) g.b.head(g.ng).noalias() -= qp.C[0].topRows(g.ng).lazyProduct(qp.x0);
       nIneq_ += g.ng;
     }
   }
@@ -607,8 +608,8 @@ Status InteriorPointSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
     for (int k = 1; k <= N; ++k) x_[k] = guessX_[k];
   } else {
     for (int k = 0; k < N; ++k) {
-      x_[k + 1].noalias() = qp.A[k] * x_[k];
-      x_[k + 1].noalias() += qp.B[k] * u_[k];
+      x_[k + 1].noalias() = qp.A[k].lazyProduct(x_[k]);
+      x_[k + 1].noalias() += qp.B[k].lazyProduct(u_[k]);
       if (c) x_[k + 1] += c[k];
     }
   }
@@ -623,6 +624,8 @@ Status InteriorPointSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
   st.R = Rt_.data();
   st.diagQ = s.diagonalQ && !general_;
   st.diagR = s.diagonalR && !general_;
+  pattern_.detect(qp.A.data(), qp.B.data(), N);
+  st.pattern = &pattern_;
 
   const int maxIt = std::max(1, settings.maxIterations);
   const double tol = settings.tolerance;

@@ -9,6 +9,89 @@
 
 namespace ommpc::qp::detail {
 
+/// Union of the nonzero patterns of the A_k and B_k of a QP, as row lists per column, so that
+/// products with them skip structural zeros (the identity and zero blocks of a manifold error
+/// system: the quadrotor's F_x has 24 nonzeros of 81, F_u 12 of 36). Detected from the data on
+/// every solve (exact zero tests on Σ_k |A_k|), so it is always correct; a pattern denser than
+/// `kMaxFill` leaves the dense products in use.
+template <int NX, int NU>
+struct StagePattern {
+  static constexpr double kMaxFill = 0.6;
+  bool sparse = false;
+  int nA[NX] = {};        ///< nonzero rows in column j of A
+  int rowA[NX][NX] = {};  ///< their indices
+  int nB[NU] = {};
+  int rowB[NU][NX] = {};
+
+  template <class MatA, class MatB>
+  void detect(const MatA* A, const MatB* B, int N) {
+    Eigen::Matrix<double, NX, NX> sa = Eigen::Matrix<double, NX, NX>::Zero();
+    Eigen::Matrix<double, NX, NU> sb = Eigen::Matrix<double, NX, NU>::Zero();
+    for (int k = 0; k < N; ++k) {
+      sa += A[k].cwiseAbs();
+      sb += B[k].cwiseAbs();
+    }
+    int nnz = 0;
+    for (int j = 0; j < NX; ++j) {
+      nA[j] = 0;
+      for (int i = 0; i < NX; ++i)
+        if (sa(i, j) != 0.0) rowA[j][nA[j]++] = i;  // NaN counts as nonzero
+      nnz += nA[j];
+    }
+    for (int j = 0; j < NU; ++j) {
+      nB[j] = 0;
+      for (int i = 0; i < NX; ++i)
+        if (sb(i, j) != 0.0) rowB[j][nB[j]++] = i;
+      nnz += nB[j];
+    }
+    sparse = nnz <= kMaxFill * NX * (NX + NU);
+  }
+
+  /// y += A x, y += A' x, y += B u, y += B' x (over the nonzeros when sparse).
+  template <class MatA, class V, class W>
+  void addA(const MatA& A, const V& x, W& y) const {
+    if (!sparse) {
+      y.noalias() += A.lazyProduct(x);
+      return;
+    }
+    for (int j = 0; j < NX; ++j)
+      for (int t = 0; t < nA[j]; ++t) y[rowA[j][t]] += A(rowA[j][t], j) * x[j];
+  }
+  template <class MatA, class V, class W>
+  void addAt(const MatA& A, const V& x, W& y) const {
+    if (!sparse) {
+      y.noalias() += A.transpose().lazyProduct(x);
+      return;
+    }
+    for (int j = 0; j < NX; ++j) {
+      double v = 0.0;
+      for (int t = 0; t < nA[j]; ++t) v += A(rowA[j][t], j) * x[rowA[j][t]];
+      y[j] += v;
+    }
+  }
+  template <class MatB, class V, class W>
+  void addB(const MatB& B, const V& u, W& y) const {
+    if (!sparse) {
+      y.noalias() += B.lazyProduct(u);
+      return;
+    }
+    for (int j = 0; j < NU; ++j)
+      for (int t = 0; t < nB[j]; ++t) y[rowB[j][t]] += B(rowB[j][t], j) * u[j];
+  }
+  template <class MatB, class V, class W>
+  void addBt(const MatB& B, const V& x, W& y) const {
+    if (!sparse) {
+      y.noalias() += B.transpose().lazyProduct(x);
+      return;
+    }
+    for (int j = 0; j < NU; ++j) {
+      double v = 0.0;
+      for (int t = 0; t < nB[j]; ++t) v += B(rowB[j][t], j) * x[rowB[j][t]];
+      y[j] += v;
+    }
+  }
+};
+
 template <int NX, int NU>
 class Riccati {
  public:
@@ -28,6 +111,7 @@ class Riccati {
     const MatUU* R = nullptr;
     bool diagQ = false;
     bool diagR = false;
+    const StagePattern<NX, NU>* pattern = nullptr;  ///< nonzeros of A, B (null: dense)
   };
 
   void setup(int N) {
@@ -73,23 +157,68 @@ class Riccati {
         const MatXX& P1 = P_[k + 1];
         const MatXX& A = s.A[k];
         const MatXU& B = s.B[k];
+        const StagePattern<NX, NU>* sp = s.pattern && s.pattern->sparse ? s.pattern : nullptr;
         MatXU PB;
-        PB.noalias() = (P1).lazyProduct(B);
-        Huu.noalias() = (B.transpose()).lazyProduct(PB);
+        if (sp) {
+          // PB = P B over the nonzeros of B, Huu = B'PB, Hux = PB'A over those of A.
+          for (int j = 0; j < NU; ++j) {
+            PB.col(j).setZero();
+            for (int t = 0; t < sp->nB[j]; ++t) {
+              const int r = sp->rowB[j][t];
+              PB.col(j).noalias() += B(r, j) * P1.col(r);
+            }
+          }
+          for (int i = 0; i < NU; ++i) {
+            for (int j = 0; j <= i; ++j) {
+              double v = 0.0;
+              for (int t = 0; t < sp->nB[i]; ++t) v += B(sp->rowB[i][t], i) * PB(sp->rowB[i][t], j);
+              Huu(i, j) = v;
+              Huu(j, i) = v;
+            }
+          }
+          for (int j = 0; j < NX; ++j) {
+            for (int i = 0; i < NU; ++i) {
+              double v = 0.0;
+              for (int t = 0; t < sp->nA[j]; ++t) v += PB(sp->rowA[j][t], i) * A(sp->rowA[j][t], j);
+              Hux(i, j) = v;
+            }
+          }
+        } else {
+          PB.noalias() = (P1).lazyProduct(B);
+          Huu.noalias() = (B.transpose()).lazyProduct(PB);
+          Hux.noalias() = (PB.transpose()).lazyProduct(A);
+        }
         if (s.diagR)
           Huu.diagonal() += s.R[k].diagonal();
         else
           Huu += s.R[k];
-        Hux.noalias() = (PB.transpose()).lazyProduct(A);
         if (s.S) Hux += s.S[k];
         if (k > 0) {
           MatXX PA;
-          PA.noalias() = (P1).lazyProduct(A);
-          // Hxx = A'PA + Q is symmetric: only its lower triangle is formed (and used).
           MatXX& Hxx = Hxx_[k];
+          if (sp) {
+            for (int j = 0; j < NX; ++j) {
+              PA.col(j).setZero();
+              for (int t = 0; t < sp->nA[j]; ++t) {
+                const int r = sp->rowA[j][t];
+                PA.col(j).noalias() += A(r, j) * P1.col(r);
+              }
+            }
+            // Hxx = A'PA + Q is symmetric: only its lower triangle is formed (and used).
+            for (int j = 0; j < NX; ++j) {
+              for (int i = j; i < NX; ++i) {
+                double v = 0.0;
+                for (int t = 0; t < sp->nA[i]; ++t) v += A(sp->rowA[i][t], i) * PA(sp->rowA[i][t], j);
+                Hxx(i, j) = v;
+              }
+            }
+          } else {
+            PA.noalias() = (P1).lazyProduct(A);
+            for (int j = 0; j < NX; ++j)
+              for (int i = j; i < NX; ++i) Hxx(i, j) = A.col(i).dot(PA.col(j));
+          }
           const MatXX& Q = s.Q[k];
           for (int j = 0; j < NX; ++j) {
-            for (int i = j; i < NX; ++i) Hxx(i, j) = A.col(i).dot(PA.col(j));
             if (s.diagQ) {
               Hxx(j, j) += Q(j, j);
             } else {
@@ -147,6 +276,7 @@ class Riccati {
   void solve(const Stages& s, const VecX* q, const VecU* r, const VecX* c, const VecU* fixedVal,
              const VecX& x0) {
     const int N = N_;
+    const StagePattern<NX, NU>* sp = s.pattern && s.pattern->sparse ? s.pattern : nullptr;
     p_[N] = q[N];
     for (int k = N - 1; k >= 0; --k) {
       const MatXU& B = s.B[k];
@@ -154,7 +284,10 @@ class Riccati {
       if (c) pc.noalias() += (P_[k + 1]).lazyProduct(c[k]);
       VecU& hu = hu_[k];
       hu = r[k];
-      hu.noalias() += (B.transpose()).lazyProduct(pc);
+      if (sp)
+        sp->addBt(B, pc, hu);
+      else
+        hu.noalias() += (B.transpose()).lazyProduct(pc);
       const unsigned m = mask_[k];
       VecU hm = hu;
       if (m != 0u) {
@@ -171,7 +304,10 @@ class Riccati {
       if (k > 0) {
         VecX& p = p_[k];
         p = q[k];
-        p.noalias() += (s.A[k].transpose()).lazyProduct(pc);
+        if (sp)
+          sp->addAt(s.A[k], pc, p);
+        else
+          p.noalias() += (s.A[k].transpose()).lazyProduct(pc);
         p.noalias() += (Hux_[k].transpose()).lazyProduct(kf);
       }
     }
@@ -180,8 +316,14 @@ class Riccati {
       u_[k] = kff_[k];
       u_[k].noalias() += (K_[k]).lazyProduct(x_[k]);
       VecX& xn = x_[k + 1];
-      xn.noalias() = (s.A[k]).lazyProduct(x_[k]);
-      xn.noalias() += (s.B[k]).lazyProduct(u_[k]);
+      if (sp) {
+        xn.setZero();
+        sp->addA(s.A[k], x_[k], xn);
+        sp->addB(s.B[k], u_[k], xn);
+      } else {
+        xn.noalias() = (s.A[k]).lazyProduct(x_[k]);
+        xn.noalias() += (s.B[k]).lazyProduct(u_[k]);
+      }
       if (c) xn += c[k];
     }
   }
