@@ -20,7 +20,7 @@ if(OMMPC_BUILD_TESTS)
   set_tests_properties(cli.check PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed")
   add_test(NAME cli.bench_json COMMAND ommpc_cli bench --json --qps 20 --steps 50)
   set_tests_properties(cli.bench_json PROPERTIES PASS_REGULAR_EXPRESSION
-    "\"case\": \"qp-family/N=8/cold\".*\"case\": \"qp-family/N=40/warm\".*\"case\": \"quadrotor-step/N=20\".*\"case\": \"ugv-size-step/N=45\", \"median_us\": [0-9.]+, \"p99_us\": [0-9.]+, \"max_us\": [0-9.]+, \"iters_mean\": [0-9.]+}")
+    "\"case\": \"qp-family/N=8/cold\".*\"case\": \"qp-family/N=40/warm\".*\"case\": \"quadrotor-step/N=20\".*\"case\": \"quadrotor-step/N=40\".*\"case\": \"ugv-size-step/N=45\", \"median_us\": [0-9.]+, \"p99_us\": [0-9.]+, \"max_us\": [0-9.]+, \"iters_mean\": [0-9.]+}")
   add_test(NAME cli.bad_option COMMAND ommpc_cli bench --qps -3)
   set_tests_properties(cli.bad_option PROPERTIES WILL_FAIL TRUE)
 endif()

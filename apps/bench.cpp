@@ -26,7 +26,7 @@ int runBench(const BenchOptions& opt) {
                       s.p99_us, s.max_us, s.iters_mean, s.count - s.solved});
     }
   }
-  for (int N : {8, 20}) {
+  for (int N : {8, 20, 40}) {
     const auto s = bench::runQuadrotorStepCase(N, opt.steps);
     rows.push_back({"quadrotor-step/N=" + std::to_string(N), s.median_us, s.p99_us, s.max_us,
                     s.iters_mean, s.failures});

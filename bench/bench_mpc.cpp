@@ -39,6 +39,7 @@ void BM_GroundVehicleStep(benchmark::State& st) {
 BENCHMARK(BM_QuadrotorStep)
     ->Arg(8)
     ->Arg(20)
+    ->Arg(40)
     ->Iterations(10000)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);

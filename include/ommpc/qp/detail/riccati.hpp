@@ -230,7 +230,7 @@ class Riccati {
       MatUX& K = K_[k];
       MatUU& L = L_[k];
       VecU& dinv = dinv_[k];
-      MatUX W = Hux;  // becomes L^{-1} Hxm
+      MatUX V = Hux;  // becomes L^{-1} Hxm
       L = Huu;
       if (m != 0u) {
         for (int i = 0; i < NU; ++i) {
@@ -238,30 +238,29 @@ class Riccati {
             L.row(i).setZero();
             L.col(i).setZero();
             L(i, i) = 1.0;
-            W.row(i).setZero();
+            V.row(i).setZero();
           }
         }
       }
-      if (!cholesky(L, dinv)) return false;
-      // W = L^{-1} Hxm (forward substitution, row-wise)
-      for (int i = 0; i < NU; ++i) {
-        for (int j = 0; j < i; ++j) W.row(i) -= L(i, j) * W.row(j);
-        W.row(i) *= dinv[i];
-      }
-      // K = -L^{-T} W (backward substitution)
-      K = W;
-      for (int i = NU - 1; i >= 0; --i) {
+      // Hm = L D L' (L unit lower; no square roots on the critical path of the recursion).
+      if (!ldlt(L, dinv)) return false;
+      // V = L^{-1} Hxm (forward substitution, row-wise), Y = D^{-1} V
+      for (int i = 0; i < NU; ++i)
+        for (int j = 0; j < i; ++j) V.row(i) -= L(i, j) * V.row(j);
+      MatUX Y;
+      for (int i = 0; i < NU; ++i) Y.row(i) = dinv[i] * V.row(i);
+      // K = -L^{-T} Y (backward substitution)
+      K = Y;
+      for (int i = NU - 1; i >= 0; --i)
         for (int j = i + 1; j < NU; ++j) K.row(i) -= L(j, i) * K.row(j);
-        K.row(i) *= dinv[i];
-      }
       K = -K;
       if (k > 0) {
-        // P = Hxx - Hxm' Hm^{-1} Hxm = Hxx - W'W (formed exactly symmetric)
+        // P = Hxx - Hxm' Hm^{-1} Hxm = Hxx - V'Y (formed exactly symmetric)
         MatXX& P = P_[k];
         const MatXX& Hxx = Hxx_[k];
         for (int j = 0; j < NX; ++j) {
           for (int i = j; i < NX; ++i) {
-            const double v = Hxx(i, j) - W.col(i).dot(W.col(j));
+            const double v = Hxx(i, j) - V.col(i).dot(Y.col(j));
             P(i, j) = v;
             P(j, i) = v;
           }
@@ -347,35 +346,38 @@ class Riccati {
   const std::vector<VecU>& u() const { return u_; }
 
  private:
-  // In-place lower Cholesky factor of the fixed-size H (lower triangle used); dinv = 1/diag(L).
-  static bool cholesky(MatUU& H, VecU& dinv) {
+  // In-place LDL' factorization of the fixed-size H (lower triangle used): the strictly lower
+  // part of H becomes L (unit diagonal implied), dinv = 1/diag(D). False unless D > 0.
+  static bool ldlt(MatUU& H, VecU& dinv) {
+    double ld[NU][NU];  // ld[j][p] = L(j, p) D_p
     for (int j = 0; j < NU; ++j) {
       double d = H(j, j);
-      for (int p = 0; p < j; ++p) d -= H(j, p) * H(j, p);
+      for (int p = 0; p < j; ++p) d -= H(j, p) * ld[j][p];
       if (!(d > 0.0)) return false;
-      d = std::sqrt(d);
-      H(j, j) = d;
       const double inv = 1.0 / d;
       dinv[j] = inv;
+      H(j, j) = 1.0;
       for (int i = j + 1; i < NU; ++i) {
         double v = H(i, j);
-        for (int p = 0; p < j; ++p) v -= H(i, p) * H(j, p);
+        for (int p = 0; p < j; ++p) v -= ld[i][p] * H(j, p);
+        ld[i][j] = v;  // L(i, j) D_j
         H(i, j) = v * inv;
       }
     }
     return true;
   }
-  // b <- (L L')^{-1} b
+  // b <- (L D L')^{-1} b
   static void cholSolve(const MatUU& L, const VecU& dinv, VecU& b) {
     for (int i = 0; i < NU; ++i) {
       double v = b[i];
       for (int j = 0; j < i; ++j) v -= L(i, j) * b[j];
-      b[i] = v * dinv[i];
+      b[i] = v;
     }
+    for (int i = 0; i < NU; ++i) b[i] *= dinv[i];
     for (int i = NU - 1; i >= 0; --i) {
       double v = b[i];
       for (int j = i + 1; j < NU; ++j) v -= L(j, i) * b[j];
-      b[i] = v * dinv[i];
+      b[i] = v;
     }
   }
 
@@ -383,8 +385,8 @@ class Riccati {
   std::vector<MatXX> P_, Hxx_;
   std::vector<MatUU> Huu_;
   std::vector<MatUX> Hux_, K_;
-  std::vector<MatUU> L_;    ///< Cholesky factors (lower) of the reduced Huu
-  std::vector<VecU> dinv_;  ///< 1 / diag(L)
+  std::vector<MatUU> L_;    ///< LDL' factors (unit lower L) of the reduced Huu
+  std::vector<VecU> dinv_;  ///< 1 / diag(D)
   std::vector<VecU> kff_, hu_;
   std::vector<VecX> p_;
   std::vector<VecX> x_;
