@@ -43,7 +43,8 @@ void randomQp(ommpc::qp::OcpQp<NX, NU>& qp, std::mt19937_64& rng, const RandomQp
         if (ud(rng) < o.zeroFraction) maskB(i, j) = 0.0;
     }
   }
-  const int extraStage = (o.zeroFraction > 0.0 && ud(rng) < 0.3) ? static_cast<int>(ud(rng) * N) : -1;
+  const int extraStage =
+      (o.zeroFraction > 0.0 && ud(rng) < 0.3) ? static_cast<int>(ud(rng) * N) : -1;
   for (int i = 0; i < NX; ++i) qp.x0[i] = o.x0Scale * (2.0 * ud(rng) - 1.0);
   for (int k = 0; k <= N; ++k) {
     if (o.diagonal) {

@@ -162,7 +162,6 @@ class OnManifoldMpc {
   Qp qp_;
   QpSolution sol_;
   qp::Solver<n, m> solver_;
-  std::vector<StageLinearization<S>> lin_;
   std::vector<Point> xdBuf_;
   std::vector<Input> udBuf_;
   Result res_;
@@ -181,15 +180,13 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Poi
   for (int k = 0; k < N; ++k) detail::requireFinite(ud[k], "OnManifoldMpc::step: reference input");
 
   for (int k = 0; k < N; ++k) {
-    linearizeStage(sys_, xd[k], ud[k], xd[k + 1], set_.dt, set_.defect, lin_[k], set_.jacobians);
+    linearizeStage(sys_, xd[k], ud[k], xd[k + 1], set_.dt, set_.defect, qp_.A[k], qp_.B[k],
+                   qp_.c[k], set_.jacobians);
   }
   const auto t1 = Clock::now();
 
   qp_.x0 = M.boxminus(x, xd[0]);
   for (int k = 0; k < N; ++k) {
-    qp_.A[k] = lin_[k].A;
-    qp_.B[k] = lin_[k].B;
-    qp_.c[k] = lin_[k].c;
     qp_.lbu[k] = set_.uMin - ud[k];
     qp_.ubu[k] = set_.uMax - ud[k];
   }
@@ -235,7 +232,6 @@ OnManifoldMpc<S>::OnManifoldMpc(S system, const Settings& settings)
   sol_.setup(N, 0);
   solver_.setSettings(set_.solver);
   solver_.setup(N, 0);
-  lin_.resize(N);
   xdBuf_.assign(N + 1, sys_.manifold().identity());
   udBuf_.assign(N + 1, Input::Zero());
   res_.predicted.assign(N + 1, sys_.manifold().identity());

@@ -117,11 +117,30 @@ void transportBlock(const Mi& mi, const typename Mi::Point& base, const typename
 
 }  // namespace detail
 
+/// Linearizes stage k of the error system along (x^d_k, u^d_k) → x^d_{k+1} into A, B, c (the
+/// controller writes straight into its QP's stage arrays).
+template <System S>
+void linearizeStage(const S& sys, const typename S::State::Point& xd, const typename S::Input& ud,
+                    const typename S::State::Point& xdNext, double dt, DefectHandling defect,
+                    Eigen::Matrix<double, S::State::kDim, S::State::kDim>& A,
+                    Eigen::Matrix<double, S::State::kDim, S::kInputDim>& B,
+                    Eigen::Matrix<double, S::State::kDim, 1>& c,
+                    JacobianMethod method = JacobianMethod::Best);
+
 /// Linearizes stage k of the error system along (x^d_k, u^d_k) → x^d_{k+1}.
 template <System S>
 void linearizeStage(const S& sys, const typename S::State::Point& xd, const typename S::Input& ud,
                     const typename S::State::Point& xdNext, double dt, DefectHandling defect,
                     StageLinearization<S>& out, JacobianMethod method = JacobianMethod::Best) {
+  linearizeStage(sys, xd, ud, xdNext, dt, defect, out.A, out.B, out.c, method);
+}
+
+template <System S>
+void linearizeStage(const S& sys, const typename S::State::Point& xd, const typename S::Input& ud,
+                    const typename S::State::Point& xdNext, double dt, DefectHandling defect,
+                    Eigen::Matrix<double, S::State::kDim, S::State::kDim>& A,
+                    Eigen::Matrix<double, S::State::kDim, S::kInputDim>& B,
+                    Eigen::Matrix<double, S::State::kDim, 1>& c, JacobianMethod method) {
   using M = typename S::State;
   const M& man = sys.manifold();
   typename M::Flow f;
@@ -141,30 +160,30 @@ void linearizeStage(const S& sys, const typename S::State::Point& xd, const type
   const typename M::Flow v = dt * f;
   typename M::Point y;
   if constexpr (detail::IsProduct<M>::value) {
-    out.A.setZero();
+    A.setZero();
     detail::forIndex<M::kCount>([&](auto I) {
       const typename M::template Component<I>::Flow vi = man.template flowSegment<I>(v);
       y.template get<I>() = detail::linearizeBlock(
           man.template component<I>(), xd.template get<I>(), vi, dt, Jx, Ju,
-          man.template tangentOffset<I>(), man.template flowOffset<I>(), out.A, out.B);
+          man.template tangentOffset<I>(), man.template flowOffset<I>(), A, B);
     });
   } else {
-    out.A.setZero();
-    y = detail::linearizeBlock(man, xd, v, dt, Jx, Ju, 0, 0, out.A, out.B);
+    A.setZero();
+    y = detail::linearizeBlock(man, xd, v, dt, Jx, Ju, 0, 0, A, B);
   }
   if (defect == DefectHandling::Exact) {
-    out.c = man.boxminus(y, xdNext);
+    c = man.boxminus(y, xdNext);
     if constexpr (detail::IsProduct<M>::value) {
       detail::forIndex<M::kCount>([&](auto I) {
-        const typename M::template Component<I>::Tangent ci = man.template segment<I>(out.c);
+        const typename M::template Component<I>::Tangent ci = man.template segment<I>(c);
         detail::transportBlock(man.template component<I>(), xdNext.template get<I>(), ci,
-                               man.template tangentOffset<I>(), out.A, out.B);
+                               man.template tangentOffset<I>(), A, B);
       });
     } else {
-      detail::transportBlock(man, xdNext, out.c, 0, out.A, out.B);
+      detail::transportBlock(man, xdNext, c, 0, A, B);
     }
   } else {
-    out.c.setZero();
+    c.setZero();
   }
 }
 

@@ -208,7 +208,8 @@ class Riccati {
             for (int j = 0; j < NX; ++j) {
               for (int i = j; i < NX; ++i) {
                 double v = 0.0;
-                for (int t = 0; t < sp->nA[i]; ++t) v += A(sp->rowA[i][t], i) * PA(sp->rowA[i][t], j);
+                for (int t = 0; t < sp->nA[i]; ++t)
+                  v += A(sp->rowA[i][t], i) * PA(sp->rowA[i][t], j);
                 Hxx(i, j) = v;
               }
             }
