@@ -120,8 +120,8 @@ class Riccati {
     P_.assign(n + 1, MatXX::Zero());
     Hxx_.assign(n, MatXX::Zero());
     Huu_.assign(n, MatUU::Zero());
-    Hux_.assign(n, MatUX::Zero());
-    K_.assign(n, MatUX::Zero());
+    Hxu_.assign(n, MatXU::Zero());
+    Kt_.assign(n, MatXU::Zero());
     L_.assign(n, MatUU::Identity());
     dinv_.assign(n, VecU::Ones());
     kff_.assign(n, VecU::Zero());
@@ -152,86 +152,14 @@ class Riccati {
       const unsigned m = masks ? masks[k] : 0u;
       mask_[k] = m;
       MatUU& Huu = Huu_[k];
-      MatUX& Hux = Hux_[k];
-      if (!(hxxValid && k == kTop)) {
-        const MatXX& P1 = P_[k + 1];
-        const MatXX& A = s.A[k];
-        const MatXU& B = s.B[k];
-        const StagePattern<NX, NU>* sp = s.pattern && s.pattern->sparse ? s.pattern : nullptr;
-        MatXU PB;
-        if (sp) {
-          // PB = P B over the nonzeros of B, Huu = B'PB, Hux = PB'A over those of A.
-          for (int j = 0; j < NU; ++j) {
-            PB.col(j).setZero();
-            for (int t = 0; t < sp->nB[j]; ++t) {
-              const int r = sp->rowB[j][t];
-              PB.col(j).noalias() += B(r, j) * P1.col(r);
-            }
-          }
-          for (int i = 0; i < NU; ++i) {
-            for (int j = 0; j <= i; ++j) {
-              double v = 0.0;
-              for (int t = 0; t < sp->nB[i]; ++t) v += B(sp->rowB[i][t], i) * PB(sp->rowB[i][t], j);
-              Huu(i, j) = v;
-              Huu(j, i) = v;
-            }
-          }
-          for (int j = 0; j < NX; ++j) {
-            for (int i = 0; i < NU; ++i) {
-              double v = 0.0;
-              for (int t = 0; t < sp->nA[j]; ++t) v += PB(sp->rowA[j][t], i) * A(sp->rowA[j][t], j);
-              Hux(i, j) = v;
-            }
-          }
-        } else {
-          PB.noalias() = (P1).lazyProduct(B);
-          Huu.noalias() = (B.transpose()).lazyProduct(PB);
-          Hux.noalias() = (PB.transpose()).lazyProduct(A);
-        }
-        if (s.diagR)
-          Huu.diagonal() += s.R[k].diagonal();
-        else
-          Huu += s.R[k];
-        if (s.S) Hux += s.S[k];
-        if (k > 0) {
-          MatXX PA;
-          MatXX& Hxx = Hxx_[k];
-          if (sp) {
-            for (int j = 0; j < NX; ++j) {
-              PA.col(j).setZero();
-              for (int t = 0; t < sp->nA[j]; ++t) {
-                const int r = sp->rowA[j][t];
-                PA.col(j).noalias() += A(r, j) * P1.col(r);
-              }
-            }
-            // Hxx = A'PA + Q is symmetric: only its lower triangle is formed (and used).
-            for (int j = 0; j < NX; ++j) {
-              for (int i = j; i < NX; ++i) {
-                double v = 0.0;
-                for (int t = 0; t < sp->nA[i]; ++t)
-                  v += A(sp->rowA[i][t], i) * PA(sp->rowA[i][t], j);
-                Hxx(i, j) = v;
-              }
-            }
-          } else {
-            PA.noalias() = (P1).lazyProduct(A);
-            for (int j = 0; j < NX; ++j)
-              for (int i = j; i < NX; ++i) Hxx(i, j) = A.col(i).dot(PA.col(j));
-          }
-          const MatXX& Q = s.Q[k];
-          for (int j = 0; j < NX; ++j) {
-            if (s.diagQ) {
-              Hxx(j, j) += Q(j, j);
-            } else {
-              for (int i = j; i < NX; ++i) Hxx(i, j) += 0.5 * (Q(i, j) + Q(j, i));
-            }
-          }
-        }
-      }
-      MatUX& K = K_[k];
+      MatXU& Hxu = Hxu_[k];
+      if (!(hxxValid && k == kTop)) formStage(s, k);
+      MatXU& Kt = Kt_[k];
       MatUU& L = L_[k];
       VecU& dinv = dinv_[k];
-      MatUX V = Hux;  // becomes L^{-1} Hxm
+      // Column j of Vt (= V') holds row j of V = L^{-1} Hxm; the transposed storage makes every
+      // substitution below a 9-long column axpy instead of a strided row update.
+      MatXU Vt = Hxu;
       L = Huu;
       if (m != 0u) {
         for (int i = 0; i < NU; ++i) {
@@ -239,25 +167,27 @@ class Riccati {
             L.row(i).setZero();
             L.col(i).setZero();
             L(i, i) = 1.0;
-            V.row(i).setZero();
+            Vt.col(i).setZero();
           }
         }
       }
       // Hm = L D L' (L unit lower; no square roots on the critical path of the recursion).
       if (!ldlt(L, dinv)) return false;
-      // V = L^{-1} Hxm (forward substitution, row-wise), Y = D^{-1} V
+      // V = L^{-1} Hxm (forward substitution), Y = D^{-1} V
       for (int i = 0; i < NU; ++i)
-        for (int j = 0; j < i; ++j) V.row(i) -= L(i, j) * V.row(j);
-      MatUX Y;
-      for (int i = 0; i < NU; ++i) Y.row(i) = dinv[i] * V.row(i);
-      // K = -L^{-T} Y (backward substitution)
-      K = Y;
+        for (int j = 0; j < i; ++j) Vt.col(i) -= L(i, j) * Vt.col(j);
+      MatXU Yt;
+      for (int i = 0; i < NU; ++i) Yt.col(i) = dinv[i] * Vt.col(i);
+      // K = -L^{-T} Y (backward substitution), stored transposed
+      Kt = Yt;
       for (int i = NU - 1; i >= 0; --i)
-        for (int j = i + 1; j < NU; ++j) K.row(i) -= L(j, i) * K.row(j);
-      K = -K;
+        for (int j = i + 1; j < NU; ++j) Kt.col(i) -= L(j, i) * Kt.col(j);
+      Kt = -Kt;
       if (k > 0) {
-        // P = Hxx - Hxm' Hm^{-1} Hxm = Hxx - V'Y (formed exactly symmetric)
+        // P = Hxx - Hxm' Hm^{-1} Hxm = Hxx - V'Y, its lower triangle mirrored (exactly
+        // symmetric)
         MatXX& P = P_[k];
+        const MatUX V = Vt.transpose(), Y = Yt.transpose();
         const MatXX& Hxx = Hxx_[k];
         for (int j = 0; j < NX; ++j) {
           for (int i = j; i < NX; ++i) {
@@ -269,6 +199,94 @@ class Riccati {
       }
     }
     return true;
+  }
+
+  /// Stage k's Hessian blocks from P_{k+1}: Huu = B'PB + R, Hxu = A'PB (+ S'), and for k > 0
+  /// Hxx = A'PA + Q. With a sparse pattern every product runs over the nonzeros of A and B as
+  /// column axpys: G = PA, then with Gt = G' (= A'P, P symmetric) Hxx = Gt A and Hxu = Gt B.
+  void formStage(const Stages& s, int k) {
+    MatUU& Huu = Huu_[k];
+    MatXU& Hxu = Hxu_[k];
+    const MatXX& P1 = P_[k + 1];
+    const MatXX& A = s.A[k];
+    const MatXU& B = s.B[k];
+    const StagePattern<NX, NU>* sp = s.pattern && s.pattern->sparse ? s.pattern : nullptr;
+    MatXU PB;
+    if (sp) {
+      for (int j = 0; j < NU; ++j) {
+        PB.col(j).setZero();
+        for (int t = 0; t < sp->nB[j]; ++t) {
+          const int r = sp->rowB[j][t];
+          PB.col(j).noalias() += B(r, j) * P1.col(r);
+        }
+      }
+      for (int i = 0; i < NU; ++i) {
+        for (int j = 0; j <= i; ++j) {
+          double v = 0.0;
+          for (int t = 0; t < sp->nB[i]; ++t) v += B(sp->rowB[i][t], i) * PB(sp->rowB[i][t], j);
+          Huu(i, j) = v;
+          Huu(j, i) = v;
+        }
+      }
+      if (k > 0) {
+        MatXX G;
+        for (int j = 0; j < NX; ++j) {
+          G.col(j).setZero();
+          for (int t = 0; t < sp->nA[j]; ++t) {
+            const int r = sp->rowA[j][t];
+            G.col(j).noalias() += A(r, j) * P1.col(r);
+          }
+        }
+        const MatXX Gt = G.transpose();
+        MatXX& Hxx = Hxx_[k];
+        for (int j = 0; j < NX; ++j) {
+          VecX h = VecX::Zero();
+          for (int t = 0; t < sp->nA[j]; ++t)
+            h.noalias() += A(sp->rowA[j][t], j) * Gt.col(sp->rowA[j][t]);
+          Hxx.col(j) = h;
+        }
+        for (int j = 0; j < NU; ++j) {
+          VecX h = VecX::Zero();
+          for (int t = 0; t < sp->nB[j]; ++t)
+            h.noalias() += B(sp->rowB[j][t], j) * Gt.col(sp->rowB[j][t]);
+          Hxu.col(j) = h;
+        }
+      } else {
+        // stage 0 needs no Hxx: Hxu = A'PB as sparse dots
+        for (int j = 0; j < NX; ++j) {
+          for (int i = 0; i < NU; ++i) {
+            double v = 0.0;
+            for (int t = 0; t < sp->nA[j]; ++t) v += PB(sp->rowA[j][t], i) * A(sp->rowA[j][t], j);
+            Hxu(j, i) = v;
+          }
+        }
+      }
+    } else {
+      PB.noalias() = P1.lazyProduct(B);
+      Huu.noalias() = B.transpose().lazyProduct(PB);
+      Hxu.noalias() = A.transpose().lazyProduct(PB);
+      if (k > 0) {
+        const MatXX G = P1.lazyProduct(A);
+        MatXX& Hxx = Hxx_[k];
+        for (int j = 0; j < NX; ++j)  // lower triangle only (all that is used)
+          for (int i = j; i < NX; ++i) Hxx(i, j) = A.col(i).dot(G.col(j));
+      }
+    }
+    if (s.diagR)
+      Huu.diagonal() += s.R[k].diagonal();
+    else
+      Huu += s.R[k];
+    if (s.S) Hxu += s.S[k].transpose();
+    if (k > 0) {
+      MatXX& Hxx = Hxx_[k];
+      if (s.diagQ) {
+        Hxx.diagonal() += s.Q[k].diagonal();
+      } else {
+        const MatXX& Q = s.Q[k];
+        for (int j = 0; j < NX; ++j)
+          for (int i = j; i < NX; ++i) Hxx(i, j) += 0.5 * (Q(i, j) + Q(j, i));
+      }
+    }
   }
 
   /// Vector part and forward simulation.  c may be null (no affine term).  fixedVal[k] holds
@@ -308,13 +326,13 @@ class Riccati {
           sp->addAt(s.A[k], pc, p);
         else
           p.noalias() += (s.A[k].transpose()).lazyProduct(pc);
-        p.noalias() += (Hux_[k].transpose()).lazyProduct(kf);
+        p.noalias() += (Hxu_[k]).lazyProduct(kf);
       }
     }
     x_[0] = x0;
     for (int k = 0; k < N; ++k) {
       u_[k] = kff_[k];
-      u_[k].noalias() += (K_[k]).lazyProduct(x_[k]);
+      u_[k].noalias() += (Kt_[k].transpose()).lazyProduct(x_[k]);
       VecX& xn = x_[k + 1];
       if (sp) {
         xn.setZero();
@@ -339,7 +357,7 @@ class Riccati {
   VecU inputGradient(int k) const {
     VecU g = hu_[k];
     g.noalias() += (Huu_[k]).lazyProduct(u_[k]);
-    g.noalias() += (Hux_[k]).lazyProduct(x_[k]);
+    g.noalias() += (Hxu_[k].transpose()).lazyProduct(x_[k]);
     return g;
   }
 
@@ -385,7 +403,8 @@ class Riccati {
   int N_ = 0;
   std::vector<MatXX> P_, Hxx_;
   std::vector<MatUU> Huu_;
-  std::vector<MatUX> Hux_, K_;
+  std::vector<MatXU> Hxu_;  ///< A'PB + S' (the transposed cross Hessian)
+  std::vector<MatXU> Kt_;   ///< feedback gains K, transposed
   std::vector<MatUU> L_;    ///< LDL' factors (unit lower L) of the reduced Huu
   std::vector<VecU> dinv_;  ///< 1 / diag(D)
   std::vector<VecU> kff_, hu_;
