@@ -60,6 +60,46 @@ TEST(QpInvalid, Nan) {
   }
 }
 
+// The active-set solver learns whether A_k, B_k are finite from the sums |A_k| it forms for the
+// sparsity pattern; the message must still name the data, wherever the bad entry sits.
+TEST(QpInvalid, MessageNamesTheData) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (SolverKind kind : {SolverKind::ActiveSet, SolverKind::InteriorPoint}) {
+    SolverSettings st;
+    st.kind = kind;
+    auto q = base(0);
+    Solver<3, 2> solver(q.N(), 0, st);
+    Solution<3, 2> sol(q.N(), 0);
+    for (int k : {0, 5}) {
+      q = base(0);
+      q.A[k](2, 0) = nan;
+      EXPECT_EQ(solver.solve(q, sol), Status::InvalidInput);
+      EXPECT_NE(std::strstr(sol.info.message, "A_k"), nullptr) << sol.info.message;
+      q = base(0);
+      q.B[k](1, 1) = -inf;
+      EXPECT_EQ(solver.solve(q, sol), Status::InvalidInput);
+      EXPECT_NE(std::strstr(sol.info.message, "B_k"), nullptr) << sol.info.message;
+      q = base(0);
+      q.Q[k](1, 1) = inf;
+      EXPECT_EQ(solver.solve(q, sol), Status::InvalidInput);
+      EXPECT_NE(std::strstr(sol.info.message, "Q_k"), nullptr) << sol.info.message;
+      q = base(0);
+      q.structure.hasAffine = true;
+      q.c[k][0] = nan;
+      EXPECT_EQ(solver.solve(q, sol), Status::InvalidInput);
+      EXPECT_NE(std::strstr(sol.info.message, "c_k"), nullptr) << sol.info.message;
+    }
+    // Finite entries whose sum over the stages overflows are data, not an error.
+    q = base(0);
+    q.A[1](0, 0) = 1.5e308;
+    q.A[2](0, 0) = 1.5e308;
+    const Status s = solver.solve(q, sol);
+    EXPECT_NE(s, Status::InvalidInput) << sol.info.message;
+    for (const auto& u : sol.u) EXPECT_TRUE(u.allFinite());
+  }
+}
+
 TEST(QpInvalid, BoundsCrossed) {
   for (SolverKind kind : {SolverKind::ActiveSet, SolverKind::InteriorPoint}) {
     auto q = base(0);

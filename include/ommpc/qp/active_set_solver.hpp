@@ -239,8 +239,14 @@ Status ActiveSetSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
   sol.info.iterations = 0;
   const int N = N_;
   if (N <= 0) return fail(sol, Status::InvalidInput, "solver not set up (N must be >= 1)");
+  // The sparsity pattern's Σ|A_k|, Σ|B_k| also tells whether A and B are finite.
+  if (qp.N() == N && qp.A.size() >= static_cast<std::size_t>(N) &&
+      qp.B.size() >= static_cast<std::size_t>(N))
+    pattern_.detect(qp.A.data(), qp.B.data(), N);
+  else
+    pattern_.finite = false;
   if (settings.validateInput) {
-    if (const char* msg = detail::validate(qp, N, qp.ngMax()))
+    if (const char* msg = detail::validate(qp, N, qp.ngMax(), pattern_.finite))
       return fail(sol, Status::InvalidInput, msg);
   }
   if (detail::hasNonInputConstraints(qp))
@@ -256,7 +262,6 @@ Status ActiveSetSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
   st.R = qp.R.data();
   st.diagQ = qp.structure.diagonalQ;
   st.diagR = qp.structure.diagonalR;
-  pattern_.detect(qp.A.data(), qp.B.data(), N);
   st.pattern = &pattern_;
   const VecX* c = qp.structure.hasAffine ? qp.c.data() : nullptr;
 

@@ -29,27 +29,31 @@ inline double nonFinite(const M& m) {
 }
 
 /// Single cheap pass over the data of an input-bounds-only QP: true when all checked data is
-/// finite and the input bounds are valid.  False means "run the detailed checks".
+/// finite and the input bounds are valid.  False means "run the detailed checks".  Only the
+/// diagonals of Q_k / R_k are read when the structure flags them diagonal (the solvers ignore
+/// the rest); A_k, B_k are skipped when the caller already knows them finite (abFinite).
 template <int NX, int NU>
-bool quickValid(const OcpQp<NX, NU>& qp, int N) {
+bool quickValid(const OcpQp<NX, NU>& qp, int N, bool abFinite) {
   const QpStructure& s = qp.structure;
   double acc = nonFinite(qp.x0);
   bool ok = true;
   for (int k = 0; k < N; ++k) {
-    acc += nonFinite(qp.Q[k]) + nonFinite(qp.q[k]) + nonFinite(qp.A[k]) + nonFinite(qp.B[k]) +
-           nonFinite(qp.R[k]) + nonFinite(qp.r[k]);
+    acc += (s.diagonalQ ? nonFinite(qp.Q[k].diagonal()) : nonFinite(qp.Q[k])) +
+           (s.diagonalR ? nonFinite(qp.R[k].diagonal()) : nonFinite(qp.R[k])) +
+           nonFinite(qp.q[k]) + nonFinite(qp.r[k]);
+    if (!abFinite) acc += nonFinite(qp.A[k]) + nonFinite(qp.B[k]);
     if (s.hasAffine) acc += nonFinite(qp.c[k]);
     if (s.hasCrossTerm) acc += nonFinite(qp.S[k]);
     ok = ok && boundsOk(qp.lbu[k], qp.ubu[k]);
   }
-  acc += nonFinite(qp.Q[N]) + nonFinite(qp.q[N]);
+  acc += (s.diagonalQ ? nonFinite(qp.Q[N].diagonal()) : nonFinite(qp.Q[N])) + nonFinite(qp.q[N]);
   return ok && acc == 0.0;
 }
 
 /// Returns nullptr when the QP is valid for a solver set up with (N, ngMax), else a static
-/// message.  Allocation free.
+/// message.  Allocation free.  abFinite: the caller has checked that every A_k, B_k is finite.
 template <int NX, int NU>
-const char* validate(const OcpQp<NX, NU>& qp, int N, int ngMax) {
+const char* validate(const OcpQp<NX, NU>& qp, int N, int ngMax, bool abFinite = false) {
   if (qp.N() != N) return "horizon N of the QP differs from the solver setup";
   const auto n = static_cast<std::size_t>(N);
   const QpStructure& s = qp.structure;
@@ -59,10 +63,12 @@ const char* validate(const OcpQp<NX, NU>& qp, int N, int ngMax) {
       qp.ubx.size() != n + 1 || qp.ng.size() != n + 1 || qp.C.size() != n + 1 ||
       qp.D.size() != n + 1 || qp.d.size() != n + 1)
     return "stage array sizes inconsistent with N (resized after setup?)";
-  if (!s.hasStateBounds && !s.hasGeneralConstraints && quickValid(qp, N)) return nullptr;
+  if (!s.hasStateBounds && !s.hasGeneralConstraints && quickValid(qp, N, abFinite))
+    return nullptr;
   if (!qp.x0.allFinite()) return "x0 is not finite";
   for (int k = 0; k <= N; ++k) {
-    if (!qp.Q[k].allFinite() || !qp.q[k].allFinite()) return "Q_k or q_k is not finite";
+    const bool qFinite = s.diagonalQ ? qp.Q[k].diagonal().allFinite() : qp.Q[k].allFinite();
+    if (!qFinite || !qp.q[k].allFinite()) return "Q_k or q_k is not finite";
     if (k >= 1 && s.hasStateBounds && !boundsOk(qp.lbx[k], qp.ubx[k]))
       return "state bounds invalid (NaN, lbx > ubx, lbx = +inf or ubx = -inf)";
     if (s.hasGeneralConstraints) {
@@ -79,7 +85,8 @@ const char* validate(const OcpQp<NX, NU>& qp, int N, int ngMax) {
     if (k == N) break;
     if (!qp.A[k].allFinite() || !qp.B[k].allFinite()) return "A_k or B_k is not finite";
     if (s.hasAffine && !qp.c[k].allFinite()) return "c_k is not finite";
-    if (!qp.R[k].allFinite() || !qp.r[k].allFinite()) return "R_k or r_k is not finite";
+    const bool rFinite = s.diagonalR ? qp.R[k].diagonal().allFinite() : qp.R[k].allFinite();
+    if (!rFinite || !qp.r[k].allFinite()) return "R_k or r_k is not finite";
     if (s.hasCrossTerm && !qp.S[k].allFinite()) return "S_k is not finite";
     if (!boundsOk(qp.lbu[k], qp.ubu[k]))
       return "input bounds invalid (NaN, lbu > ubu, lbu = +inf or ubu = -inf)";

@@ -18,6 +18,7 @@ template <int NX, int NU>
 struct StagePattern {
   static constexpr double kMaxFill = 0.6;
   bool sparse = false;
+  bool finite = false;  ///< every entry of every A_k, B_k finite (Σ|.| finite: no NaN, no ±inf)
   int nA[NX] = {};        ///< nonzero rows in column j of A
   int rowA[NX][NX] = {};  ///< their indices
   int nB[NU] = {};
@@ -45,6 +46,8 @@ struct StagePattern {
       nnz += nB[j];
     }
     sparse = nnz <= kMaxFill * NX * (NX + NU);
+    // (a sum that overflows to inf only sends the caller to its entry-wise checks)
+    finite = (sa.array() * 0.0).sum() + (sb.array() * 0.0).sum() == 0.0;
   }
 
   /// y += A x, y += A' x, y += B u, y += B' x (over the nonzeros when sparse).
