@@ -16,36 +16,49 @@ Eigen::Vector3d vee(const Eigen::Matrix3d& W) {
   return 0.5 * Eigen::Vector3d(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
 }
 
-Eigen::Quaterniond expQuaternion(const Eigen::Vector3d& w) {
-  const double t2 = w.squaredNorm();
-  double c, s;  // c = cos(θ/2), s = sin(θ/2)/θ
-  if (t2 < 1e-12) {
-    c = 1.0 - t2 / 8.0;
-    s = 0.5 - t2 / 48.0;
+namespace {
+// Below θ² = kSeriesT2 (θ < 0.1: every rotation an MPC step or a small error produces) the
+// trigonometric coefficients come from their Taylor series in θ², truncated where the first
+// omitted term is below 3e-18 of the sum (no sin/cos: a few fused multiply-adds instead).
+constexpr double kSeriesT2 = 1e-2;
+
+// cos(θ/2) and sin(θ/2)/θ.
+void halfAngle(double t2, double& c, double& s) {
+  if (t2 < kSeriesT2) {
+    c = 1.0 + t2 * (-1.0 / 8.0 + t2 * (1.0 / 384.0 + t2 * (-1.0 / 46080.0 + t2 / 10321920.0)));
+    s = 0.5 + t2 * (-1.0 / 48.0 + t2 * (1.0 / 3840.0 + t2 * (-1.0 / 645120.0 + t2 / 185794560.0)));
   } else {
     const double t = std::sqrt(t2);
+    const double sh = std::sin(0.5 * t);
     c = std::cos(0.5 * t);
-    s = std::sin(0.5 * t) / t;
+    s = sh / t;
   }
-  return Eigen::Quaterniond(c, s * w.x(), s * w.y(), s * w.z());
 }
 
-namespace {
-// a = sin θ / θ, b = (1 − cos θ) / θ², d = (θ − sin θ) / θ³, each with a Taylor branch.
+// a = sin θ / θ, b = (1 − cos θ) / θ², d = (θ − sin θ) / θ³.
 struct Coefficients {
   double a, b, d;
 };
+Coefficients seriesCoefficients(double t2) {
+  return {1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 / 362880.0))),
+          0.5 + t2 * (-1.0 / 24.0 + t2 * (1.0 / 720.0 + t2 * (-1.0 / 40320.0 + t2 / 3628800.0))),
+          1.0 / 6.0 +
+              t2 * (-1.0 / 120.0 + t2 * (1.0 / 5040.0 + t2 * (-1.0 / 362880.0 + t2 / 39916800.0)))};
+}
 Coefficients coefficients(double t2) {
-  if (t2 < 1e-6) {  // θ < 1e-3: truncation error below 1e-19
-    return {1.0 - t2 / 6.0 + t2 * t2 / 120.0, 0.5 - t2 / 24.0 + t2 * t2 / 720.0,
-            1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0};
-  }
+  if (t2 < kSeriesT2) return seriesCoefficients(t2);
   const double t = std::sqrt(t2);
   const double s = std::sin(t);
   const double h = std::sin(0.5 * t);
   return {s / t, 2.0 * h * h / t2, (t - s) / (t2 * t)};
 }
 }  // namespace
+
+Eigen::Quaterniond expQuaternion(const Eigen::Vector3d& w) {
+  double c, s;  // c = cos(θ/2), s = sin(θ/2)/θ
+  halfAngle(w.squaredNorm(), c, s);
+  return Eigen::Quaterniond(c, s * w.x(), s * w.y(), s * w.z());
+}
 
 Eigen::Matrix3d expMatrix(const Eigen::Vector3d& w) {
   const Coefficients k = coefficients(w.squaredNorm());
@@ -60,9 +73,13 @@ Eigen::Vector3d logQuaternion(const Eigen::Quaterniond& q) {
   const Eigen::Vector3d v = sign * q.vec();
   const double n2 = v.squaredNorm();
   double scale;  // θ / |v|
-  if (n2 < 1e-16) {
-    // θ = 2 atan(n / w) = 2 n / w (1 − n² / (3 w²) + ...), w ≈ 1 here.
-    scale = 2.0 / w * (1.0 - n2 / (3.0 * w * w));
+  if (n2 < 1e-3 * w * w) {
+    // θ = 2 atan(z) with z = n / w (z² < 1e-3, θ < 0.064): scale = (2 / w) atan(z) / z, series
+    // in z² to z^10 (first omitted term below 1e-19).
+    const double z2 = n2 / (w * w);
+    scale = 2.0 / w *
+            (1.0 + z2 * (-1.0 / 3.0 +
+                         z2 * (1.0 / 5.0 + z2 * (-1.0 / 7.0 + z2 * (1.0 / 9.0 - z2 / 11.0)))));
   } else {
     const double n = std::sqrt(n2);
     scale = 2.0 * std::atan2(n, w) / n;
@@ -87,8 +104,11 @@ Eigen::Matrix3d leftJacobian(const Eigen::Vector3d& w) {
 Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& w) {
   const double t2 = w.squaredNorm();
   double e;  // 1/θ² − cot(θ/2) / (2θ)
-  if (t2 < 1e-6) {
-    e = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0;
+  if (t2 < kSeriesT2) {
+    // Series of (1 − (θ/2) cot(θ/2)) / θ² (no sin/cos for the small defects the MPC transports);
+    // the first omitted term is below 1e-18 of the sum for θ < 0.1.
+    e = 1.0 / 12.0 +
+        t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)));
   } else {
     const double t = std::sqrt(t2);
     e = 1.0 / t2 - std::cos(0.5 * t) / (2.0 * t * std::sin(0.5 * t));
@@ -106,10 +126,9 @@ void expWithRightJacobian(const Eigen::Vector3d& w, Eigen::Quaterniond& q, Eigen
   const double t2 = w.squaredNorm();
   double c, s;  // quaternion: cos(θ/2), sin(θ/2)/θ
   Coefficients k;
-  if (t2 < 1e-6) {
-    c = 1.0 - t2 / 8.0 + t2 * t2 / 384.0;
-    s = 0.5 - t2 / 48.0 + t2 * t2 / 3840.0;
-    k = coefficients(t2);
+  if (t2 < kSeriesT2) {
+    halfAngle(t2, c, s);
+    k = seriesCoefficients(t2);
   } else {
     const double t = std::sqrt(t2);
     const double sh = std::sin(0.5 * t), ch = std::cos(0.5 * t);

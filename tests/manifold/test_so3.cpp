@@ -100,6 +100,73 @@ TEST(SO3, JacobiansAgreeWithDefinitionsAndInverses) {
   }
 }
 
+// J_r⁻¹ switches to its series below θ = 0.1 (the size of a typical defect): on both sides of the
+// switch it must be the inverse of J_r to round-off, not just to the 1e-10 above (a series cut
+// one term short would be off by ~3e-11 at the switch).
+TEST(SO3, RightJacobianInverseIsExactAcrossItsSeriesSwitch) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(1e-5, 0.2);
+  for (int i = 0; i < 2000; ++i) {
+    const double angle = i < 2 ? 0.1 * (1.0 + (i == 0 ? -1e-12 : 1e-12)) : u(rng);
+    const Eigen::Vector3d w = angle * randomUnit(rng);
+    const Eigen::Matrix3d E = so3::rightJacobian(w) * so3::rightJacobianInverse(w);
+    EXPECT_LT((E - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-15) << "angle " << angle;
+  }
+}
+
+// Below θ = 0.1 Exp, Log and J_r use Taylor series instead of sin/cos/atan2: on both sides of
+// that switch they must agree with the closed forms evaluated in long double to round-off.
+TEST(SO3, SeriesBranchesMatchLongDoubleClosedForms) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(1e-6, 0.2);
+  double eq = 0.0, eR = 0.0, eJ = 0.0, eLog = 0.0;
+  for (int i = 0; i < 4000; ++i) {
+    const double angle = i < 2 ? 0.1 * (1.0 + (i == 0 ? -1e-12 : 1e-12)) : u(rng);
+    const Eigen::Vector3d w = angle * randomUnit(rng);
+    const long double t = std::sqrt(static_cast<long double>(w.squaredNorm()));
+    const long double c = std::cos(t / 2), sh = std::sin(t / 2);
+    // (b as 2 sin²(θ/2)/θ²: 1 − cos θ would cancel; the cancellation in θ − sin θ is harmless
+    // here, d multiplies θ²)
+    const long double a = std::sin(t) / t, b = 2 * sh * sh / (t * t),
+                      d = (t - std::sin(t)) / (t * t * t);
+    const Eigen::Quaterniond q = so3::expQuaternion(w);
+    eq = std::max(eq, std::abs(static_cast<double>(q.w() - c)));
+    for (int j = 0; j < 3; ++j)
+      eq = std::max(eq, std::abs(static_cast<double>(q.vec()[j] - sh / t * w[j])) / angle);
+    const Eigen::Matrix3d W = so3::hat(w), W2 = W * W;
+    Eigen::Matrix3d Rref, Jref;
+    for (int r = 0; r < 3; ++r) {
+      for (int k = 0; k < 3; ++k) {
+        const long double id = r == k ? 1 : 0;
+        Rref(r, k) = static_cast<double>(id + a * W(r, k) + b * W2(r, k));
+        Jref(r, k) = static_cast<double>(id - b * W(r, k) + d * W2(r, k));
+      }
+    }
+    eR = std::max(eR, (so3::expMatrix(w) - Rref).cwiseAbs().maxCoeff());
+    eJ = std::max(eJ, (so3::rightJacobian(w) - Jref).cwiseAbs().maxCoeff());
+    Eigen::Quaterniond qf;
+    Eigen::Matrix3d Rf, Jf;
+    so3::expWithRightJacobian(w, qf, Rf, Jf);
+    eR = std::max(eR, (Rf - Rref).cwiseAbs().maxCoeff());
+    eJ = std::max(eJ, (Jf - Jref).cwiseAbs().maxCoeff());
+    eq = std::max(eq, (qf.coeffs() - q.coeffs()).cwiseAbs().maxCoeff());
+    // Log of a (slightly non-hemispheric, non-unit-scaled) quaternion against 2 atan2 in long
+    // double.
+    const Eigen::Quaterniond ql(std::cos(angle / 2), std::sin(angle / 2) * w.x() / angle,
+                                std::sin(angle / 2) * w.y() / angle,
+                                std::sin(angle / 2) * w.z() / angle);
+    const long double n = std::sqrt(static_cast<long double>(ql.vec().squaredNorm()));
+    const long double scale = 2 * std::atan2(n, static_cast<long double>(ql.w())) / n;
+    const Eigen::Vector3d lg = so3::logQuaternion(ql);
+    for (int j = 0; j < 3; ++j)
+      eLog = std::max(eLog, std::abs(static_cast<double>(lg[j] - scale * ql.vec()[j])) / angle);
+  }
+  EXPECT_LT(eq, 4e-16);
+  EXPECT_LT(eR, 5e-16);
+  EXPECT_LT(eJ, 5e-16);
+  EXPECT_LT(eLog, 4e-16);
+}
+
 TEST(SO3, PaperEq24MatchesRightJacobianTransposed) {
   // A(θ) of eq. (24), written out independently.
   auto A = [](const Eigen::Vector3d& t) {

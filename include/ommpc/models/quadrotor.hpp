@@ -78,8 +78,10 @@ class Quadrotor {
   /// f and its Jacobians in one pass (what the linearization calls).
   void flowAndJacobians(const Point& x, const Input& u, Flow& f, Eigen::Matrix<double, 9, 9>& Jx,
                         Eigen::Matrix<double, 9, 4>& Ju) const {
-    f = flow(x, u);
     flowJacobians(x, u, Jx, Ju);
+    f.segment<3>(0) = x.get<"v">();
+    f.segment<3>(3) = g_ + u[0] * Ju.block<3, 1>(3, 0);  // Ju(3:6, 0) = s R e3
+    f.segment<3>(6) = u.tail<3>();
   }
 
   /// f(x ⊞ δx, u) for a generic scalar (automatic differentiation).

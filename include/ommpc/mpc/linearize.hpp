@@ -78,40 +78,48 @@ Eigen::Matrix<double, M::kDim, M::kDim> boxplusJacobianInverse(const M& m,
   }
 }
 
-/// Rows of A = G_x + dt G_f J_x and B = dt G_f J_u belonging to one primitive (rows r.., flow
-/// rows fr..), and that primitive's part of y = x ⊕ v. R^n blocks need no G's at all.
-template <Manifold Mi, class MX, class MU, class JX, class JU>
-typename Mi::Point linearizeBlock(const Mi& mi, const typename Mi::Point& xi,
-                                  const typename Mi::Flow& vi, double dt, const JX& Jx,
-                                  const JU& Ju, int r, int fr, MX& A, MU& B) {
+/// Stage rows of one primitive (rows r.., flow rows fr..): its part y_i of y = x ⊕ v, its defect
+/// c_i = y_i ⊟ x^d_{k+1,i} and its rows of A = T (G_x + dt G_f J_x), B = dt T G_f J_u, with the
+/// chart transport T folded into G_x and G_f before the products (T = I, c_i = 0 without the
+/// defect). R^n blocks need no G's and no T. Flow rows of J_x that are all zero (a flow that does
+/// not depend on the state, as the quadrotor's ω) skip their product.
+template <Manifold Mi, class MX, class MU, class VC, class JX, class JU>
+void linearizeBlock(const Mi& mi, const typename Mi::Point& xi, const typename Mi::Flow& vi,
+                    const typename Mi::Point& xNext, double dt, bool exact, const JX& Jx,
+                    const JU& Ju, int r, int fr, MX& A, MU& B, VC& c) {
   constexpr int ni = Mi::kDim, li = Mi::kFlowDim;
   auto Ar = A.template middleRows<ni>(r);
   auto Br = B.template middleRows<ni>(r);
+  auto ci = c.template segment<ni>(r);
+  const auto Jxr = Jx.template middleRows<li>(fr);
+  const auto Jur = Ju.template middleRows<li>(fr);
   if constexpr (IsRn<Mi>::value) {
-    Ar = dt * Jx.template middleRows<li>(fr);
+    Ar = dt * Jxr;
     Ar.template middleCols<ni>(r) += Eigen::Matrix<double, ni, ni>::Identity();
-    Br = dt * Ju.template middleRows<li>(fr);
-    return xi + vi;
+    Br = dt * Jur;
+    if (exact)
+      ci = mi.boxminus(typename Mi::Point(xi + vi), xNext);
+    else
+      ci.setZero();
   } else {
     Eigen::Matrix<double, ni, ni> Gx;
     Eigen::Matrix<double, ni, li> Gf;
-    typename Mi::Point yi = oplusWithJacobians(mi, xi, vi, Gx, Gf);
-    Ar.noalias() = dt * (Gf * Jx.template middleRows<li>(fr));
+    const typename Mi::Point yi = oplusWithJacobians(mi, xi, vi, Gx, Gf);
+    if (exact) {
+      ci = mi.boxminus(yi, xNext);
+      const Eigen::Matrix<double, ni, ni> T = boxplusJacobianInverse(mi, xNext, ci);
+      Gx = (T * Gx).eval();
+      Gf = (T * Gf).eval();
+    } else {
+      ci.setZero();
+    }
+    if ((Jxr.array() == 0.0).all()) {  // NaN compares unequal: it takes the product
+      Ar.setZero();
+    } else {
+      Ar.noalias() = dt * (Gf * Jxr);
+    }
     Ar.template middleCols<ni>(r) += Gx;
-    Br.noalias() = dt * (Gf * Ju.template middleRows<li>(fr));
-    return yi;
-  }
-}
-
-/// Left-multiplies rows of A and B by the chart transport T (identity for R^n: skipped).
-template <Manifold Mi, class MX, class MU>
-void transportBlock(const Mi& mi, const typename Mi::Point& base, const typename Mi::Tangent& ci,
-                    int r, MX& A, MU& B) {
-  if constexpr (!IsRn<Mi>::value) {
-    constexpr int ni = Mi::kDim;
-    const Eigen::Matrix<double, ni, ni> T = boxplusJacobianInverse(mi, base, ci);
-    A.template middleRows<ni>(r) = (T * A.template middleRows<ni>(r)).eval();
-    B.template middleRows<ni>(r) = (T * B.template middleRows<ni>(r)).eval();
+    Br.noalias() = dt * (Gf * Jur);
   }
 }
 
@@ -158,32 +166,16 @@ void linearizeStage(const S& sys, const typename S::State::Point& xd, const type
     flowJacobians(sys, xd, ud, Jx, Ju, method);
   }
   const typename M::Flow v = dt * f;
-  typename M::Point y;
+  const bool exact = defect == DefectHandling::Exact;
   if constexpr (detail::IsProduct<M>::value) {
-    A.setZero();
     detail::forIndex<M::kCount>([&](auto I) {
       const typename M::template Component<I>::Flow vi = man.template flowSegment<I>(v);
-      y.template get<I>() = detail::linearizeBlock(
-          man.template component<I>(), xd.template get<I>(), vi, dt, Jx, Ju,
-          man.template tangentOffset<I>(), man.template flowOffset<I>(), A, B);
+      detail::linearizeBlock(
+          man.template component<I>(), xd.template get<I>(), vi, xdNext.template get<I>(), dt,
+          exact, Jx, Ju, man.template tangentOffset<I>(), man.template flowOffset<I>(), A, B, c);
     });
   } else {
-    A.setZero();
-    y = detail::linearizeBlock(man, xd, v, dt, Jx, Ju, 0, 0, A, B);
-  }
-  if (defect == DefectHandling::Exact) {
-    c = man.boxminus(y, xdNext);
-    if constexpr (detail::IsProduct<M>::value) {
-      detail::forIndex<M::kCount>([&](auto I) {
-        const typename M::template Component<I>::Tangent ci = man.template segment<I>(c);
-        detail::transportBlock(man.template component<I>(), xdNext.template get<I>(), ci,
-                               man.template tangentOffset<I>(), A, B);
-      });
-    } else {
-      detail::transportBlock(man, xdNext, c, 0, A, B);
-    }
-  } else {
-    c.setZero();
+    detail::linearizeBlock(man, xd, v, xdNext, dt, exact, Jx, Ju, 0, 0, A, B, c);
   }
 }
 

@@ -156,10 +156,19 @@ class ActiveSetSolver {
           pres, (v - ux[k]).cwiseAbs().maxCoeff() / std::max(1.0, ux[k].cwiseAbs().maxCoeff()));
       sol.u[k] = v;
       sol.x[k] = xx[k];
-      sol.lam[k] = ric_.lambda(k);
       setBoundMultipliers(qp, sol, k, mask_[k] ? gh_[k] : VecU::Zero());
     }
     sol.x[N] = xx[N];
+    // Dynamics multipliers from stationarity in x (the adjoint recursion, over the nonzeros of
+    // A_k): lam_{N-1} = Q_N x_N + q_N, lam_{k-1} = Q_k x_k + q_k + S_k'u_k + A_k'lam_k. Equal to
+    // the Riccati form p_{k+1} + P_{k+1} x_{k+1} in exact arithmetic, without its dense P x.
+    sol.lam[N - 1] = Ops::Qx(qp, N, xx[N]) + qp.q[N];
+    for (int k = N - 1; k >= 1; --k) {
+      VecX l = Ops::Qx(qp, k, xx[k]) + qp.q[k];
+      pattern_.addAt(qp.A[k], sol.lam[k], l);
+      if (qp.structure.hasCrossTerm) l.noalias() += (qp.S[k].transpose()).lazyProduct(ux[k]);
+      sol.lam[k - 1] = l;
+    }
     finishInfo(qp, sol, it, pres, dualRes);
   }
 

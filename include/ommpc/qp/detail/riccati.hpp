@@ -18,7 +18,7 @@ template <int NX, int NU>
 struct StagePattern {
   static constexpr double kMaxFill = 0.6;
   bool sparse = false;
-  bool finite = false;  ///< every entry of every A_k, B_k finite (Σ|.| finite: no NaN, no ±inf)
+  bool finite = false;    ///< every entry of every A_k, B_k finite (Σ|.| finite: no NaN, no ±inf)
   int nA[NX] = {};        ///< nonzero rows in column j of A
   int rowA[NX][NX] = {};  ///< their indices
   int nB[NU] = {};
@@ -26,11 +26,18 @@ struct StagePattern {
 
   template <class MatA, class MatB>
   void detect(const MatA* A, const MatB* B, int N) {
-    Eigen::Matrix<double, NX, NX> sa = Eigen::Matrix<double, NX, NX>::Zero();
-    Eigen::Matrix<double, NX, NU> sb = Eigen::Matrix<double, NX, NU>::Zero();
-    for (int k = 0; k < N; ++k) {
-      sa += A[k].cwiseAbs();
-      sb += B[k].cwiseAbs();
+    // Column by column, so that each column's running sum stays in registers.
+    Eigen::Matrix<double, NX, NX> sa;
+    Eigen::Matrix<double, NX, NU> sb;
+    for (int j = 0; j < NX; ++j) {
+      Eigen::Matrix<double, NX, 1> s = Eigen::Matrix<double, NX, 1>::Zero();
+      for (int k = 0; k < N; ++k) s += A[k].col(j).cwiseAbs();
+      sa.col(j) = s;
+    }
+    for (int j = 0; j < NU; ++j) {
+      Eigen::Matrix<double, NX, 1> s = Eigen::Matrix<double, NX, 1>::Zero();
+      for (int k = 0; k < N; ++k) s += B[k].col(j).cwiseAbs();
+      sb.col(j) = s;
     }
     int nnz = 0;
     for (int j = 0; j < NX; ++j) {
