@@ -224,28 +224,28 @@ class Riccati {
     MatXU PB;
     if (sp) {
       for (int j = 0; j < NU; ++j) {
-        PB.col(j).setZero();
-        for (int t = 0; t < sp->nB[j]; ++t) {
-          const int r = sp->rowB[j][t];
-          PB.col(j).noalias() += B(r, j) * P1.col(r);
-        }
+        VecX h = VecX::Zero();
+        for (int t = 0; t < sp->nB[j]; ++t)
+          h.noalias() += B(sp->rowB[j][t], j) * P1.col(sp->rowB[j][t]);
+        PB.col(j) = h;
       }
-      for (int i = 0; i < NU; ++i) {
-        for (int j = 0; j <= i; ++j) {
-          double v = 0.0;
-          for (int t = 0; t < sp->nB[i]; ++t) v += B(sp->rowB[i][t], i) * PB(sp->rowB[i][t], j);
-          Huu(i, j) = v;
-          Huu(j, i) = v;
-        }
+      // Huu = B'PB column by column from PBt = (PB)' = B'P: Huu(:, j) = sum_r B(r, j) PBt(:, r)
+      const MatUX PBt = PB.transpose();
+      for (int j = 0; j < NU; ++j) {
+        VecU h = VecU::Zero();
+        for (int t = 0; t < sp->nB[j]; ++t)
+          h.noalias() += B(sp->rowB[j][t], j) * PBt.col(sp->rowB[j][t]);
+        Huu.col(j) = h;
       }
+      for (int j = 0; j < NU; ++j)  // exactly symmetric: the lower triangle mirrored
+        for (int i = j + 1; i < NU; ++i) Huu(j, i) = Huu(i, j);
       if (k > 0) {
         MatXX G;
         for (int j = 0; j < NX; ++j) {
-          G.col(j).setZero();
-          for (int t = 0; t < sp->nA[j]; ++t) {
-            const int r = sp->rowA[j][t];
-            G.col(j).noalias() += A(r, j) * P1.col(r);
-          }
+          VecX h = VecX::Zero();
+          for (int t = 0; t < sp->nA[j]; ++t)
+            h.noalias() += A(sp->rowA[j][t], j) * P1.col(sp->rowA[j][t]);
+          G.col(j) = h;
         }
         const MatXX Gt = G.transpose();
         MatXX& Hxx = Hxx_[k];
@@ -262,14 +262,15 @@ class Riccati {
           Hxu.col(j) = h;
         }
       } else {
-        // stage 0 needs no Hxx: Hxu = A'PB as sparse dots
+        // stage 0 needs no Hxx: Hxu' = PBt A, column by column
+        MatUX Hux;
         for (int j = 0; j < NX; ++j) {
-          for (int i = 0; i < NU; ++i) {
-            double v = 0.0;
-            for (int t = 0; t < sp->nA[j]; ++t) v += PB(sp->rowA[j][t], i) * A(sp->rowA[j][t], j);
-            Hxu(j, i) = v;
-          }
+          VecU h = VecU::Zero();
+          for (int t = 0; t < sp->nA[j]; ++t)
+            h.noalias() += A(sp->rowA[j][t], j) * PBt.col(sp->rowA[j][t]);
+          Hux.col(j) = h;
         }
+        Hxu = Hux.transpose();
       }
     } else {
       PB.noalias() = P1.lazyProduct(B);
