@@ -13,7 +13,7 @@ namespace {
 
 // Receding-horizon sequence: time-invariant system, x0 of the next QP = x_1 of the previous
 // solution (plus a small disturbance); warm start shifts the previous solution by one stage.
-void sequence(SolverKind kind, double& coldMean, double& warmMean) {
+void sequence(SolverKind kind, double& coldMean, double& warmMean, bool stateBounds = false) {
   std::mt19937_64 rng(31);
   qptest::RandomQpOptions o;
   o.N = 25;
@@ -28,6 +28,13 @@ void sequence(SolverKind kind, double& coldMean, double& warmMean) {
     qp.ubu[k] = qp.ubu[0];
   }
   for (int k = 0; k < o.N; ++k) qp.A[k] *= 0.9;
+  if (stateBounds) {  // loose state boxes: the facade must run (and warm-start) the IPM
+    qp.structure.hasStateBounds = true;
+    for (int k = 1; k <= o.N; ++k) {
+      qp.lbx[k].setConstant(-1e3);
+      qp.ubx[k].setConstant(1e3);
+    }
+  }
   SolverSettings st;
   st.kind = kind;
   Solver<3, 2> cold(o.N, 0, st), warm(o.N, 0, st);
@@ -38,6 +45,9 @@ void sequence(SolverKind kind, double& coldMean, double& warmMean) {
   for (int t = 0; t < steps; ++t) {
     ASSERT_EQ(cold.solve(qp, sc), Status::Solved);
     ASSERT_EQ(warm.solve(qp, sw), Status::Solved);
+    ASSERT_EQ(sw.info.solver, stateBounds || kind == SolverKind::InteriorPoint
+                                  ? SolverKind::InteriorPoint
+                                  : SolverKind::ActiveSet);
     ASSERT_LE((qptest::DenseBuilder<3, 2>::check(qp, sw).max()), 1e-8);
     ASSERT_LE((sc.u[0] - sw.u[0]).cwiseAbs().maxCoeff(), 1e-6);
     itc += sc.info.iterations;
@@ -62,5 +72,13 @@ TEST(QpWarmStart, InteriorPointNotWorse) {
   // IPM warm start only reuses the primal/dynamics-dual guess; it must not hurt.
   double c = 0, w = 0;
   sequence(SolverKind::InteriorPoint, c, w);
+  EXPECT_LE(w, c + 0.5) << "cold " << c << " warm " << w;
+}
+
+TEST(QpWarmStart, AutoWithStateBoundsWarmStartsTheInteriorPoint) {
+  // Auto on QPs with state bounds runs the interior point every step (asserted in sequence());
+  // the facade warm-starts that solver, and every warm solution matches the cold one.
+  double c = 0, w = 0;
+  sequence(SolverKind::Auto, c, w, true);
   EXPECT_LE(w, c + 0.5) << "cold " << c << " warm " << w;
 }

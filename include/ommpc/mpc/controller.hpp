@@ -199,6 +199,7 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Poi
   }
   const qp::Status st = solver_.solve(qp_, sol_);
   const auto t3 = Clock::now();
+  sol_.info.solveTimeNs = ns(t2, t3);  // the solver's own clock is off (one pair of reads less)
 
   res_.status = st;
   res_.message = sol_.info.message;
@@ -230,7 +231,9 @@ OnManifoldMpc<S>::OnManifoldMpc(S system, const Settings& settings)
   const int N = set_.horizon;
   qp_.setup(N, 0);
   sol_.setup(N, 0);
-  solver_.setSettings(set_.solver);
+  qp::SolverSettings solverSettings = set_.solver;
+  solverSettings.measureTime = false;  // step() times the solve itself
+  solver_.setSettings(solverSettings);
   solver_.setup(N, 0);
   xdBuf_.assign(N + 1, sys_.manifold().identity());
   udBuf_.assign(N + 1, Input::Zero());

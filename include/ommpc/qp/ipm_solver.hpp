@@ -70,11 +70,11 @@ class InteriorPointSolver {
   void coldStart() { haveGuess_ = false; }
 
   Status solve(const Qp& qp, Sol& sol) {
-    const std::int64_t t0 = detail::nowNs();
+    const std::int64_t t0 = settings.measureTime ? detail::nowNs() : 0;
     const Status st = solveImpl(qp, sol);
     sol.info.status = st;
     sol.info.solver = SolverKind::InteriorPoint;
-    sol.info.solveTimeNs = detail::nowNs() - t0;
+    sol.info.solveTimeNs = settings.measureTime ? detail::nowNs() - t0 : 0;
     return st;
   }
 

@@ -196,6 +196,9 @@ struct SolverSettings {
   int maxIterations = 100;    ///< IPM iterations / active-set Newton iterations
   double tolerance = 1e-9;    ///< on every scaled KKT measure
   bool validateInput = true;  ///< finite data, lb <= ub, dimensions
+  /// Fill SolveInfo::solveTimeNs (two clock reads per solve, ~30 ns each on a VM). A caller that
+  /// times the solve itself (the MPC controller) turns it off; solveTimeNs is then 0.
+  bool measureTime = true;
 };
 
 }  // namespace ommpc::qp

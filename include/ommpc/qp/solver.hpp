@@ -43,12 +43,17 @@ class Solver {
   Status solve(const Qp& qp, Sol& sol) {
     const bool useAs = settings_.kind != SolverKind::InteriorPoint &&
                        !(qp.N() == N_ && detail::hasNonInputConstraints(qp));
+    last_ = useAs ? SolverKind::ActiveSet : SolverKind::InteriorPoint;
     return useAs ? as_.solve(qp, sol) : ipm_.solve(qp, sol);
   }
-  /// Next solve() starts from `prev` shifted by `shift` stages (receding horizon).
+  /// Next solve() starts from `prev` shifted by `shift` stages (receding horizon). Only the
+  /// solver that will run is warm-started: the interior point when the settings name it, else
+  /// the one that ran last (both before the first solve) — in a receding-horizon loop the next
+  /// QP has the same constraint structure, so it runs the same solver.
   void warmStart(const Sol& prev, int shift = 1) {
-    ipm_.warmStart(prev, shift);
-    as_.warmStart(prev, shift);
+    const bool ipmOnly = settings_.kind == SolverKind::InteriorPoint;
+    if (ipmOnly || last_ != SolverKind::ActiveSet) ipm_.warmStart(prev, shift);
+    if (!ipmOnly && last_ != SolverKind::InteriorPoint) as_.warmStart(prev, shift);
   }
   void coldStart() {
     ipm_.coldStart();
@@ -64,6 +69,7 @@ class Solver {
     as_.settings = settings_;
   }
   SolverSettings settings_;
+  SolverKind last_ = SolverKind::Auto;  ///< the solver of the last solve() (Auto: none yet)
   int N_ = 0, ngMax_ = 0;
   InteriorPointSolver<NX, NU> ipm_;
   ActiveSetSolver<NX, NU> as_;

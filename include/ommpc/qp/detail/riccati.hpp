@@ -39,18 +39,25 @@ struct StagePattern {
       for (int k = 0; k < N; ++k) s += B[k].col(j).cwiseAbs();
       sb.col(j) = s;
     }
+    // Branch-free compaction (the outcome pattern is too long for a branch predictor).
     int nnz = 0;
     for (int j = 0; j < NX; ++j) {
-      nA[j] = 0;
-      for (int i = 0; i < NX; ++i)
-        if (sa(i, j) != 0.0) rowA[j][nA[j]++] = i;  // NaN counts as nonzero
-      nnz += nA[j];
+      int n = 0;
+      for (int i = 0; i < NX; ++i) {
+        rowA[j][n] = i;
+        n += sa(i, j) != 0.0;  // NaN counts as nonzero
+      }
+      nA[j] = n;
+      nnz += n;
     }
     for (int j = 0; j < NU; ++j) {
-      nB[j] = 0;
-      for (int i = 0; i < NX; ++i)
-        if (sb(i, j) != 0.0) rowB[j][nB[j]++] = i;
-      nnz += nB[j];
+      int n = 0;
+      for (int i = 0; i < NX; ++i) {
+        rowB[j][n] = i;
+        n += sb(i, j) != 0.0;
+      }
+      nB[j] = n;
+      nnz += n;
     }
     sparse = nnz <= kMaxFill * NX * (NX + NU);
     // (a sum that overflows to inf only sends the caller to its entry-wise checks)
@@ -327,18 +334,32 @@ class Riccati {
         for (int i = 0; i < NU; ++i)
           if (m & (1u << i)) hm[i] = -b[i];
       }
-      VecU& kf = kff_[k];
-      cholSolve(L_[k], dinv_[k], hm);
-      kf = -hm;
       if (k > 0) {
+        // p = q + A'pc + Hxu kf with Hxu kf = K'hm_free + Hxu b (K = -Hm^{-1} Hux vanishes on
+        // the fixed components): the substitutions for kf stay off the recursion's critical path.
         VecX& p = p_[k];
         p = q[k];
         if (sp)
           sp->addAt(s.A[k], pc, p);
         else
           p.noalias() += (s.A[k].transpose()).lazyProduct(pc);
-        p.noalias() += (Hxu_[k]).lazyProduct(kf);
+        if (m == 0u) {
+          p.noalias() += (Kt_[k]).lazyProduct(hu);
+        } else {
+          VecU hf = hm, b = VecU::Zero();
+          for (int i = 0; i < NU; ++i) {
+            if (m & (1u << i)) {
+              hf[i] = 0.0;
+              b[i] = fixedVal[k][i];
+            }
+          }
+          p.noalias() += (Kt_[k]).lazyProduct(hf);
+          p.noalias() += (Hxu_[k]).lazyProduct(b);
+        }
       }
+      VecU& kf = kff_[k];
+      cholSolve(L_[k], dinv_[k], hm);
+      kf = -hm;
     }
     x_[0] = x0;
     for (int k = 0; k < N; ++k) {
