@@ -17,7 +17,20 @@ Eigen::Vector3d vee(const Eigen::Matrix3d& W) {
 }
 
 namespace {
-// Below θ² = kSeriesT2 (θ < 0.1: every rotation an MPC step or a small error produces) the
+// c0 I + c1 ⌊w⌋ + c2 ⌊w⌋² with ⌊w⌋² = w wᵀ − |w|² I (t2 = |w|²): no 3×3 product.
+Eigen::Matrix3d hatPolynomial(const Eigen::Vector3d& w, double t2, double c0, double c1,
+                              double c2) {
+  const double x = w.x(), y = w.y(), z = w.z();
+  const double xy = c2 * x * y, xz = c2 * x * z, yz = c2 * y * z;
+  const double d = c0 - c2 * t2;
+  Eigen::Matrix3d M;
+  M << d + c2 * x * x, xy - c1 * z, xz + c1 * y,  //
+      xy + c1 * z, d + c2 * y * y, yz - c1 * x,   //
+      xz - c1 * y, yz + c1 * x, d + c2 * z * z;
+  return M;
+}
+
+// Below θ² = kSeriesT2 (θ < 0.1: the rotation of an MPC step and a small error usually are) the
 // trigonometric coefficients come from their Taylor series in θ², truncated where the first
 // omitted term is below 3e-18 of the sum (no sin/cos: a few fused multiply-adds instead).
 constexpr double kSeriesT2 = 1e-2;
@@ -62,8 +75,7 @@ Eigen::Quaterniond expQuaternion(const Eigen::Vector3d& w) {
 
 Eigen::Matrix3d expMatrix(const Eigen::Vector3d& w) {
   const Coefficients k = coefficients(w.squaredNorm());
-  const Eigen::Matrix3d W = hat(w);
-  return Eigen::Matrix3d::Identity() + k.a * W + k.b * W * W;
+  return hatPolynomial(w, w.squaredNorm(), 1.0, k.a, k.b);
 }
 
 Eigen::Vector3d logQuaternion(const Eigen::Quaterniond& q) {
@@ -93,8 +105,7 @@ Eigen::Vector3d logMatrix(const Eigen::Matrix3d& R) {
 
 Eigen::Matrix3d rightJacobian(const Eigen::Vector3d& w) {
   const Coefficients k = coefficients(w.squaredNorm());
-  const Eigen::Matrix3d W = hat(w);
-  return Eigen::Matrix3d::Identity() - k.b * W + k.d * W * W;
+  return hatPolynomial(w, w.squaredNorm(), 1.0, -k.b, k.d);
 }
 
 Eigen::Matrix3d leftJacobian(const Eigen::Vector3d& w) {
@@ -113,8 +124,7 @@ Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& w) {
     const double t = std::sqrt(t2);
     e = 1.0 / t2 - std::cos(0.5 * t) / (2.0 * t * std::sin(0.5 * t));
   }
-  const Eigen::Matrix3d W = hat(w);
-  return Eigen::Matrix3d::Identity() + 0.5 * W + e * W * W;
+  return hatPolynomial(w, t2, 1.0, 0.5, e);
 }
 
 Eigen::Matrix3d leftJacobianInverse(const Eigen::Vector3d& w) {
@@ -138,10 +148,8 @@ void expWithRightJacobian(const Eigen::Vector3d& w, Eigen::Quaterniond& q, Eigen
     k = {st / t, 2.0 * sh * sh / t2, (t - st) / (t2 * t)};
   }
   q = Eigen::Quaterniond(c, s * w.x(), s * w.y(), s * w.z());
-  const Eigen::Matrix3d W = hat(w);
-  const Eigen::Matrix3d W2 = W * W;
-  R = Eigen::Matrix3d::Identity() + k.a * W + k.b * W2;
-  Jr = Eigen::Matrix3d::Identity() - k.b * W + k.d * W2;
+  R = hatPolynomial(w, t2, 1.0, k.a, k.b);
+  Jr = hatPolynomial(w, t2, 1.0, -k.b, k.d);
 }
 
 }  // namespace so3

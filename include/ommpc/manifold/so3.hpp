@@ -23,12 +23,14 @@ Eigen::Matrix3d hat(const Eigen::Vector3d& w);
 /// Inverse of hat for a skew-symmetric matrix (uses the antisymmetric part).
 Eigen::Vector3d vee(const Eigen::Matrix3d& W);
 
-/// Exp(w) as a unit quaternion; exact, with a Taylor branch for |w| < 1e-6.
+/// Exp(w) as a unit quaternion; Taylor series in |w|² below |w| = 0.1 (exact to round-off),
+/// sin/cos above.
 Eigen::Quaterniond expQuaternion(const Eigen::Vector3d& w);
-/// Exp(w) as a rotation matrix (Rodrigues), Taylor branch for small |w|.
+/// Exp(w) as a rotation matrix (Rodrigues), Taylor series below |w| = 0.1.
 Eigen::Matrix3d expMatrix(const Eigen::Vector3d& w);
 /// Log(q) ∈ R³ with |Log(q)| ∈ [0, π]. Uses 2·atan2(|q_v|, |q_w|) on the hemisphere w >= 0,
-/// so it is accurate at θ → 0 and at θ → π (no acos). q must be a unit quaternion.
+/// so it is accurate at θ → 0 and at θ → π (no acos); the Taylor series of atan(z)/z when
+/// z = |q_v|/|q_w| < 0.032. q must be a unit quaternion.
 Eigen::Vector3d logQuaternion(const Eigen::Quaterniond& q);
 /// Log(R) for a rotation matrix, via a robust matrix → quaternion conversion.
 Eigen::Vector3d logMatrix(const Eigen::Matrix3d& R);
@@ -37,7 +39,8 @@ Eigen::Vector3d logMatrix(const Eigen::Matrix3d& R);
 Eigen::Matrix3d rightJacobian(const Eigen::Vector3d& w);
 /// Inverse of the right Jacobian: Log(Exp(w) Exp(δ)) ≈ w + J_r⁻¹(w) δ. Valid for |w| < 2π.
 Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& w);
-/// Exp(w) as quaternion and matrix together with J_r(w), from one sin/cos of θ/2.
+/// Exp(w) as quaternion and matrix together with J_r(w), from one sin/cos of θ/2 (or the
+/// series below |w| = 0.1).
 void expWithRightJacobian(const Eigen::Vector3d& w, Eigen::Quaterniond& q, Eigen::Matrix3d& R,
                           Eigen::Matrix3d& Jr);
 /// Left Jacobian J_l(w) = J_r(−w) = J_r(w)ᵀ = A(w) of the paper's eq. (24).
