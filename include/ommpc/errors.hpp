@@ -42,12 +42,16 @@ class ConfigError : public Error {
 };
 
 namespace detail {
+/// The throw of requireFinite, kept out of line so that the check itself inlines.
+[[noreturn, gnu::cold, gnu::noinline]] inline void throwNonFinite(const char* what) {
+  throw NonFiniteError(std::string(what) + " contains a non-finite value (NaN or infinity)");
+}
+
 /// Throws NonFiniteError("<what> contains a non-finite value") unless all coefficients are finite.
 template <class Derived>
 inline void requireFinite(const Derived& v, const char* what) {
-  if (!v.allFinite()) [[unlikely]] {
-    throw NonFiniteError(std::string(what) + " contains a non-finite value (NaN or infinity)");
-  }
+  if (!v.allFinite()) [[unlikely]]
+    throwNonFinite(what);
 }
 }  // namespace detail
 
