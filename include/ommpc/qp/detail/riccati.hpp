@@ -64,6 +64,17 @@ struct StagePattern {
     finite = (sa.array() * 0.0).sum() + (sb.array() * 0.0).sum() == 0.0;
   }
 
+  /// Out = S A and Out = S B over the nonzeros of A, B (sparse patterns only): column j of Out
+  /// is the combination of the columns of S picked by column j's nonzeros, summed in registers.
+  template <class MatA, class MatS, class MatO>
+  void rightMulA(const MatS& S, const MatA& A, MatO& Out) const {
+    rightMul<NX>(S, A, nA, rowA, Out);
+  }
+  template <class MatB, class MatS, class MatO>
+  void rightMulB(const MatS& S, const MatB& B, MatO& Out) const {
+    rightMul<NU>(S, B, nB, rowB, Out);
+  }
+
   /// y += A x, y += A' x, y += B u, y += B' x (over the nonzeros when sparse).
   template <class MatA, class V, class W>
   void addA(const MatA& A, const V& x, W& y) const {
@@ -105,6 +116,18 @@ struct StagePattern {
       double v = 0.0;
       for (int t = 0; t < nB[j]; ++t) v += B(rowB[j][t], j) * x[rowB[j][t]];
       y[j] += v;
+    }
+  }
+
+ private:
+  template <int Cols, class MatS, class MatM, class MatO>
+  static void rightMul(const MatS& S, const MatM& M, const int* n, const int (*rows)[NX],
+                       MatO& Out) {
+    using Col = Eigen::Matrix<double, MatS::RowsAtCompileTime, 1>;
+    for (int j = 0; j < Cols; ++j) {
+      Col h = Col::Zero();
+      for (int t = 0; t < n[j]; ++t) h.noalias() += M(rows[j][t], j) * S.col(rows[j][t]);
+      Out.col(j) = h;
     }
   }
 };
@@ -230,53 +253,21 @@ class Riccati {
     const StagePattern<NX, NU>* sp = s.pattern && s.pattern->sparse ? s.pattern : nullptr;
     MatXU PB;
     if (sp) {
-      for (int j = 0; j < NU; ++j) {
-        VecX h = VecX::Zero();
-        for (int t = 0; t < sp->nB[j]; ++t)
-          h.noalias() += B(sp->rowB[j][t], j) * P1.col(sp->rowB[j][t]);
-        PB.col(j) = h;
-      }
-      // Huu = B'PB column by column from PBt = (PB)' = B'P: Huu(:, j) = sum_r B(r, j) PBt(:, r)
+      sp->rightMulB(P1, B, PB);
+      // Huu = B'PB from PBt = (PB)' = B'P, its lower triangle mirrored (exactly symmetric)
       const MatUX PBt = PB.transpose();
-      for (int j = 0; j < NU; ++j) {
-        VecU h = VecU::Zero();
-        for (int t = 0; t < sp->nB[j]; ++t)
-          h.noalias() += B(sp->rowB[j][t], j) * PBt.col(sp->rowB[j][t]);
-        Huu.col(j) = h;
-      }
-      for (int j = 0; j < NU; ++j)  // exactly symmetric: the lower triangle mirrored
+      sp->rightMulB(PBt, B, Huu);
+      for (int j = 0; j < NU; ++j)
         for (int i = j + 1; i < NU; ++i) Huu(j, i) = Huu(i, j);
       if (k > 0) {
         MatXX G;
-        for (int j = 0; j < NX; ++j) {
-          VecX h = VecX::Zero();
-          for (int t = 0; t < sp->nA[j]; ++t)
-            h.noalias() += A(sp->rowA[j][t], j) * P1.col(sp->rowA[j][t]);
-          G.col(j) = h;
-        }
-        const MatXX Gt = G.transpose();
-        MatXX& Hxx = Hxx_[k];
-        for (int j = 0; j < NX; ++j) {
-          VecX h = VecX::Zero();
-          for (int t = 0; t < sp->nA[j]; ++t)
-            h.noalias() += A(sp->rowA[j][t], j) * Gt.col(sp->rowA[j][t]);
-          Hxx.col(j) = h;
-        }
-        for (int j = 0; j < NU; ++j) {
-          VecX h = VecX::Zero();
-          for (int t = 0; t < sp->nB[j]; ++t)
-            h.noalias() += B(sp->rowB[j][t], j) * Gt.col(sp->rowB[j][t]);
-          Hxu.col(j) = h;
-        }
-      } else {
-        // stage 0 needs no Hxx: Hxu' = PBt A, column by column
+        sp->rightMulA(P1, A, G);
+        const MatXX Gt = G.transpose();  // = A'P
+        sp->rightMulA(Gt, A, Hxx_[k]);
+        sp->rightMulB(Gt, B, Hxu);
+      } else {  // stage 0 needs no Hxx: Hxu' = PBt A
         MatUX Hux;
-        for (int j = 0; j < NX; ++j) {
-          VecU h = VecU::Zero();
-          for (int t = 0; t < sp->nA[j]; ++t)
-            h.noalias() += A(sp->rowA[j][t], j) * PBt.col(sp->rowA[j][t]);
-          Hux.col(j) = h;
-        }
+        sp->rightMulA(PBt, A, Hux);
         Hxu = Hux.transpose();
       }
     } else {
