@@ -102,7 +102,7 @@ TEST(SO3, JacobiansAgreeWithDefinitionsAndInverses) {
 
 // J_r⁻¹ switches to its series below θ = 0.1 (the size of a typical defect): on both sides of the
 // switch it must be the inverse of J_r to round-off, not just to the 1e-10 above (a series cut
-// one term short would be off by ~3e-11 at the switch).
+// two terms short is off by ~8e-15 near the switch; its last term alone is below round-off).
 TEST(SO3, RightJacobianInverseIsExactAcrossItsSeriesSwitch) {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(1e-5, 0.2);
@@ -150,16 +150,21 @@ TEST(SO3, SeriesBranchesMatchLongDoubleClosedForms) {
     eR = std::max(eR, (Rf - Rref).cwiseAbs().maxCoeff());
     eJ = std::max(eJ, (Jf - Jref).cwiseAbs().maxCoeff());
     eq = std::max(eq, (qf.coeffs() - q.coeffs()).cwiseAbs().maxCoeff());
-    // Log of a (slightly non-hemispheric, non-unit-scaled) quaternion against 2 atan2 in long
-    // double.
+    // Log of the unit quaternion (and of its negative, the other hemisphere) against 2 atan2 in
+    // long double.
     const Eigen::Quaterniond ql(std::cos(angle / 2), std::sin(angle / 2) * w.x() / angle,
                                 std::sin(angle / 2) * w.y() / angle,
                                 std::sin(angle / 2) * w.z() / angle);
     const long double n = std::sqrt(static_cast<long double>(ql.vec().squaredNorm()));
     const long double scale = 2 * std::atan2(n, static_cast<long double>(ql.w())) / n;
     const Eigen::Vector3d lg = so3::logQuaternion(ql);
-    for (int j = 0; j < 3; ++j)
-      eLog = std::max(eLog, std::abs(static_cast<double>(lg[j] - scale * ql.vec()[j])) / angle);
+    const Eigen::Vector3d lgNeg =
+        so3::logQuaternion(Eigen::Quaterniond(-ql.w(), -ql.x(), -ql.y(), -ql.z()));
+    for (int j = 0; j < 3; ++j) {
+      const long double ref = scale * ql.vec()[j];
+      eLog = std::max(eLog, std::abs(static_cast<double>(lg[j] - ref)) / angle);
+      eLog = std::max(eLog, std::abs(static_cast<double>(lgNeg[j] - ref)) / angle);
+    }
   }
   EXPECT_LT(eq, 4e-16);
   EXPECT_LT(eR, 5e-16);

@@ -90,6 +90,22 @@ TEST(QpInvalid, MessageNamesTheData) {
       EXPECT_EQ(solver.solve(q, sol), Status::InvalidInput);
       EXPECT_NE(std::strstr(sol.info.message, "c_k"), nullptr) << sol.info.message;
     }
+    // An off-diagonal NaN of Q counts when Q is not flagged diagonal, and is ignored (like every
+    // off-diagonal entry) when it is.
+    q = base(0);
+    q.Q[2](0, 1) = q.Q[2](1, 0) = 0.1;
+    q.detectStructure();
+    ASSERT_FALSE(q.structure.diagonalQ);
+    EXPECT_EQ(solver.solve(q, sol), Status::Solved) << sol.info.message;
+    q.Q[2](0, 1) = nan;
+    EXPECT_EQ(solver.solve(q, sol), Status::InvalidInput);
+    EXPECT_NE(std::strstr(sol.info.message, "Q_k"), nullptr) << sol.info.message;
+    q = base(0);
+    ASSERT_TRUE(q.structure.diagonalQ);
+    q.R[3](1, 0) = nan;
+    q.structure.diagonalR = true;
+    EXPECT_EQ(solver.solve(q, sol), Status::Solved) << sol.info.message;
+    for (const auto& u : sol.u) EXPECT_TRUE(u.allFinite());
     // Finite entries whose sum over the stages overflows are data, not an error.
     q = base(0);
     q.A[1](0, 0) = 1.5e308;

@@ -75,9 +75,11 @@ TEST(QpWarmStart, InteriorPointNotWorse) {
   EXPECT_LE(w, c + 0.5) << "cold " << c << " warm " << w;
 }
 
-TEST(QpWarmStart, AutoWithStateBoundsWarmStartsTheInteriorPoint) {
-  // Auto on QPs with state bounds runs the interior point every step (asserted in sequence());
-  // the facade warm-starts that solver, and every warm solution matches the cold one.
+TEST(QpWarmStart, AutoWithStateBoundsRunsTheInteriorPointAndMatchesCold) {
+  // Auto on QPs with state bounds runs the interior point every step (asserted in sequence()),
+  // warm-started through the facade; every warm solution passes the KKT check and matches the
+  // cold one. (The IPM's warm start barely changes its iteration count, so this checks that it
+  // does no harm, not that it happened.)
   double c = 0, w = 0;
   sequence(SolverKind::Auto, c, w, true);
   EXPECT_LE(w, c + 0.5) << "cold " << c << " warm " << w;

@@ -174,7 +174,7 @@ class Riccati {
   int N() const { return N_; }
 
   /// Matrix part for stages kTop..0 (stages above kTop must be valid from a previous call;
-  /// kTop = N-1 does everything).  If hxxValid, the stored Hxx/Huu/Hux of stage kTop are reused
+  /// kTop = N-1 does everything).  If hxxValid, the stored Hxx/Huu/Hxu of stage kTop are reused
   /// (only its fixed set changed).  masks[k] bit i set = u_k[i] fixed.  Returns false when a
   /// reduced Hessian is not positive definite.
   bool factor(const Stages& s, const unsigned* masks, int kTop, bool hxxValid = false) {
@@ -185,7 +185,7 @@ class Riccati {
         P_[N_].setZero();
         P_[N_].diagonal() = s.Q[N_].diagonal();
       } else {
-        P_[N_] = s.Q[N_];
+        P_[N_] = 0.5 * (s.Q[N_] + s.Q[N_].transpose());  // the products rely on P symmetric
       }
     }
     for (int k = kTop; k >= 0; --k) {
@@ -326,7 +326,7 @@ class Riccati {
           if (m & (1u << i)) hm[i] = -b[i];
       }
       if (k > 0) {
-        // p = q + A'pc + Hxu kf with Hxu kf = K'hm_free + Hxu b (K = -Hm^{-1} Hux vanishes on
+        // p = q + A'pc + Hxu kf with Hxu kf = K'hm_free + Hxu b (K = -Hm^{-1} Hxu' vanishes on
         // the fixed components): the substitutions for kf stay off the recursion's critical path.
         VecX& p = p_[k];
         p = q[k];
