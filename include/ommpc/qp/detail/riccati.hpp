@@ -39,7 +39,7 @@ struct StagePattern {
       for (int k = 0; k < N; ++k) s += B[k].col(j).cwiseAbs();
       sb.col(j) = s;
     }
-    // Branch-free compaction (the outcome pattern is too long for a branch predictor).
+    // Branch-free compaction (117 data-dependent branches otherwise).
     int nnz = 0;
     for (int j = 0; j < NX; ++j) {
       int n = 0;
