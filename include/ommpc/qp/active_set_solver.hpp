@@ -93,22 +93,29 @@ class ActiveSetSolver {
     }
   }
 
+  // Dynamics multipliers at (x, u) from stationarity in x (the adjoint recursion, over the
+  // nonzeros of A_k): lam_{N-1} = Q_N x_N + q_N, lam_{k-1} = Q_k x_k + q_k + S_k'u_k + A_k'lam_k.
+  // At the Riccati point this equals p_{k+1} + P_{k+1} x_{k+1} without its dense P x.
+  void multipliers(const Qp& qp, const std::vector<VecX>& x, const std::vector<VecU>& u,
+                   std::vector<VecX>& lam) const {
+    const int N = N_;
+    lam[N - 1] = Ops::Qx(qp, N, x[N]) + qp.q[N];
+    for (int k = N - 1; k >= 1; --k) {
+      VecX l = Ops::Qx(qp, k, x[k]) + qp.q[k];
+      pattern_.addAt(qp.A[k], lam[k], l);
+      if (qp.structure.hasCrossTerm) l.noalias() += (qp.S[k].transpose()).lazyProduct(u[k]);
+      lam[k - 1] = l;
+    }
+  }
+
   // Gradient of the reduced cost at (x_, u_) and dynamics multipliers.
   void adjoint(const Qp& qp) {
-    const int N = N_;
-    VecX l = Ops::Qx(qp, N, x_[N]) + qp.q[N];
-    for (int k = N - 1; k >= 0; --k) {
-      lam_[k] = l;
+    multipliers(qp, x_, u_, lam_);
+    for (int k = 0; k < N_; ++k) {
       VecU g = Ops::Ru(qp, k, u_[k]) + qp.r[k];
-      pattern_.addBt(qp.B[k], l, g);
+      pattern_.addBt(qp.B[k], lam_[k], g);
       if (qp.structure.hasCrossTerm) g.noalias() += (qp.S[k]).lazyProduct(x_[k]);
       g_[k] = g;
-      if (k > 0) {
-        VecX ln = Ops::Qx(qp, k, x_[k]) + qp.q[k];
-        pattern_.addAt(qp.A[k], l, ln);
-        if (qp.structure.hasCrossTerm) ln.noalias() += (qp.S[k].transpose()).lazyProduct(u_[k]);
-        l = ln;
-      }
     }
   }
 
@@ -159,16 +166,7 @@ class ActiveSetSolver {
       setBoundMultipliers(qp, sol, k, mask_[k] ? gh_[k] : VecU::Zero());
     }
     sol.x[N] = xx[N];
-    // Dynamics multipliers from stationarity in x (the adjoint recursion, over the nonzeros of
-    // A_k): lam_{N-1} = Q_N x_N + q_N, lam_{k-1} = Q_k x_k + q_k + S_k'u_k + A_k'lam_k. Equal to
-    // the Riccati form p_{k+1} + P_{k+1} x_{k+1} in exact arithmetic, without its dense P x.
-    sol.lam[N - 1] = Ops::Qx(qp, N, xx[N]) + qp.q[N];
-    for (int k = N - 1; k >= 1; --k) {
-      VecX l = Ops::Qx(qp, k, xx[k]) + qp.q[k];
-      pattern_.addAt(qp.A[k], sol.lam[k], l);
-      if (qp.structure.hasCrossTerm) l.noalias() += (qp.S[k].transpose()).lazyProduct(ux[k]);
-      sol.lam[k - 1] = l;
-    }
+    multipliers(qp, xx, ux, sol.lam);
     finishInfo(qp, sol, it, pres, dualRes);
   }
 

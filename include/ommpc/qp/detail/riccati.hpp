@@ -78,48 +78,44 @@ struct StagePattern {
   /// y += A x, y += A' x, y += B u, y += B' x (over the nonzeros when sparse).
   template <class MatA, class V, class W>
   void addA(const MatA& A, const V& x, W& y) const {
-    if (!sparse) {
-      y.noalias() += A.lazyProduct(x);
-      return;
-    }
-    for (int j = 0; j < NX; ++j)
-      for (int t = 0; t < nA[j]; ++t) y[rowA[j][t]] += A(rowA[j][t], j) * x[j];
+    add<NX>(A, nA, rowA, x, y);
   }
   template <class MatA, class V, class W>
   void addAt(const MatA& A, const V& x, W& y) const {
-    if (!sparse) {
-      y.noalias() += A.transpose().lazyProduct(x);
-      return;
-    }
-    for (int j = 0; j < NX; ++j) {
-      double v = 0.0;
-      for (int t = 0; t < nA[j]; ++t) v += A(rowA[j][t], j) * x[rowA[j][t]];
-      y[j] += v;
-    }
+    addT<NX>(A, nA, rowA, x, y);
   }
   template <class MatB, class V, class W>
   void addB(const MatB& B, const V& u, W& y) const {
-    if (!sparse) {
-      y.noalias() += B.lazyProduct(u);
-      return;
-    }
-    for (int j = 0; j < NU; ++j)
-      for (int t = 0; t < nB[j]; ++t) y[rowB[j][t]] += B(rowB[j][t], j) * u[j];
+    add<NU>(B, nB, rowB, u, y);
   }
   template <class MatB, class V, class W>
   void addBt(const MatB& B, const V& x, W& y) const {
-    if (!sparse) {
-      y.noalias() += B.transpose().lazyProduct(x);
-      return;
-    }
-    for (int j = 0; j < NU; ++j) {
-      double v = 0.0;
-      for (int t = 0; t < nB[j]; ++t) v += B(rowB[j][t], j) * x[rowB[j][t]];
-      y[j] += v;
-    }
+    addT<NU>(B, nB, rowB, x, y);
   }
 
  private:
+  // y += M x and y += M' x for M = A (Cols = NX) or B (Cols = NU), with M's column lists.
+  template <int Cols, class MatM, class V, class W>
+  void add(const MatM& M, const int* n, const int (*rows)[NX], const V& x, W& y) const {
+    if (!sparse) {
+      y.noalias() += M.lazyProduct(x);
+      return;
+    }
+    for (int j = 0; j < Cols; ++j)
+      for (int t = 0; t < n[j]; ++t) y[rows[j][t]] += M(rows[j][t], j) * x[j];
+  }
+  template <int Cols, class MatM, class V, class W>
+  void addT(const MatM& M, const int* n, const int (*rows)[NX], const V& x, W& y) const {
+    if (!sparse) {
+      y.noalias() += M.transpose().lazyProduct(x);
+      return;
+    }
+    for (int j = 0; j < Cols; ++j) {
+      double v = 0.0;
+      for (int t = 0; t < n[j]; ++t) v += M(rows[j][t], j) * x[rows[j][t]];
+      y[j] += v;
+    }
+  }
   template <int Cols, class MatS, class MatM, class MatO>
   static void rightMul(const MatS& S, const MatM& M, const int* n, const int (*rows)[NX],
                        MatO& Out) {
