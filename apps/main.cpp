@@ -11,6 +11,21 @@
 // ~8 s of compile time per file that includes it).
 namespace ommpc::app {
 
+namespace {
+// Options shared by the closed-loop verbs (sim quadrotor, sim ugv, compare).
+template <class Opt>
+void addPlantOption(CLI::App* c, Opt& opt) {
+  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
+      ->check(CLI::IsMember({"ideal", "realistic"}));
+}
+template <class Opt>
+void addSimOutputFlags(CLI::App* c, Opt& opt) {
+  c->add_flag("--plot", opt.plot, "write PNG figures (needs python3-matplotlib) into --out");
+  c->add_flag("--json", opt.json, "print the summary as JSON instead of a table");
+  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
+}
+}  // namespace
+
 void addCheckCommand(CLI::App& app, CheckOptions& opt) {
   CLI::App* c = app.add_subcommand(
       "check", "check the manifold axioms and the Jacobians G_x, G_f against finite differences");
@@ -39,15 +54,12 @@ void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt) {
       ->check(CLI::ExistingFile);
   c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim)")
       ->check(CLI::ExistingFile);
-  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
-      ->check(CLI::IsMember({"ideal", "realistic"}));
+  addPlantOption(c, opt);
   c->add_option("--seed", opt.seed, "random seed of the plant's noise (overrides sim.seed)")
       ->check(CLI::NonNegativeNumber);
   c->add_option("-o,--out", opt.out,
                 "write <trajectory>.csv logs, config.yaml (resolved) and summary.json here");
-  c->add_flag("--plot", opt.plot, "write PNG figures (needs python3-matplotlib) into --out");
-  c->add_flag("--json", opt.json, "print the summary as JSON instead of a table");
-  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
+  addSimOutputFlags(c, opt);
 }
 
 void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt) {
@@ -64,14 +76,11 @@ void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt) {
       ->check(CLI::PositiveNumber);
   c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim, surface)")
       ->check(CLI::ExistingFile);
-  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
-      ->check(CLI::IsMember({"ideal", "realistic"}));
+  addPlantOption(c, opt);
   c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)")
       ->check(CLI::NonNegativeNumber);
   c->add_option("-o,--out", opt.out, "write the CSV log, config.yaml and summary.json here");
-  c->add_flag("--plot", opt.plot, "write PNG figures (needs python3-matplotlib) into --out");
-  c->add_flag("--json", opt.json, "print the summary as JSON instead of a table");
-  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
+  addSimOutputFlags(c, opt);
 }
 
 void addCompareCommand(CLI::App& app, CompareOptions& opt) {
@@ -85,8 +94,7 @@ void addCompareCommand(CLI::App& app, CompareOptions& opt) {
       ->delimiter(',');
   c->add_option("-c,--config", opt.config, "YAML configuration (as for sim quadrotor)")
       ->check(CLI::ExistingFile);
-  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
-      ->check(CLI::IsMember({"ideal", "realistic"}));
+  addPlantOption(c, opt);
   c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)")
       ->check(CLI::NonNegativeNumber);
   c->add_option("-o,--out", opt.out, "report directory (report.md, report.html, figures, logs)");

@@ -109,24 +109,20 @@ TEST(QpKktRandom, SparsityPatternDetection) {
     p.detect(qp.A.data(), qp.B.data(), qp.N());
     // every nonzero of every stage is listed in its column, and nothing else
     int nnz = 0;
-    for (int j = 0; j < 9; ++j) {
-      for (int i = 0; i < 9; ++i) {
-        bool any = false;
-        for (int k = 0; k < qp.N(); ++k) any = any || qp.A[k](i, j) != 0.0;
-        const bool listed = std::find(p.rowA[j], p.rowA[j] + p.nA[j], i) != p.rowA[j] + p.nA[j];
-        ASSERT_EQ(any, listed) << "A(" << i << ", " << j << ")";
+    const auto checkColumns = [&](const auto& M, const int* n, const int(*rows)[9], int cols,
+                                  const char* name) {
+      for (int j = 0; j < cols; ++j) {
+        for (int i = 0; i < 9; ++i) {
+          bool any = false;
+          for (int k = 0; k < qp.N(); ++k) any = any || M[k](i, j) != 0.0;
+          const bool listed = std::find(rows[j], rows[j] + n[j], i) != rows[j] + n[j];
+          EXPECT_EQ(any, listed) << name << "(" << i << ", " << j << ")";
+        }
+        nnz += n[j];
       }
-      nnz += p.nA[j];
-    }
-    for (int j = 0; j < 4; ++j) {
-      for (int i = 0; i < 9; ++i) {
-        bool any = false;
-        for (int k = 0; k < qp.N(); ++k) any = any || qp.B[k](i, j) != 0.0;
-        const bool listed = std::find(p.rowB[j], p.rowB[j] + p.nB[j], i) != p.rowB[j] + p.nB[j];
-        ASSERT_EQ(any, listed) << "B(" << i << ", " << j << ")";
-      }
-      nnz += p.nB[j];
-    }
+    };
+    checkColumns(qp.A, p.nA, p.rowA, 9, "A");
+    checkColumns(qp.B, p.nB, p.rowB, 4, "B");
     const bool expectSparse = nnz <= detail::StagePattern<9, 4>::kMaxFill * 9 * 13;
     EXPECT_EQ(p.sparse, expectSparse);
     sparseSeen += p.sparse;
