@@ -49,6 +49,16 @@ void QuadrotorMpcConfig::resolveWeights(const std::string& trajectory, Vec9& Q, 
 void QuadrotorMpcConfig::validate() const {
   if (horizon < 1) throw ConfigError("mpc.horizon must be >= 1");
   if (!(dt > 0.0)) throw ConfigError("mpc.dt must be positive");
+  if (!(rate == 0.0 || (rate >= 1.0 && rate <= 10000.0)))
+    throw ConfigError("mpc.rate must be 0 (one solve per dt) or lie in [1, 10000] Hz");
+  if (rate > 0.0 && period() > dt * (1.0 + 1e-9))
+    throw ConfigError("mpc.rate: the control period 1/rate must not exceed mpc.dt");
+  if (discretization != "euler" && discretization != "midpoint")
+    throw ConfigError("mpc.discretization must be euler or midpoint");
+  if (model != "kinematic" && model != "rate-loop")
+    throw ConfigError("mpc.model must be kinematic or rate-loop");
+  if (!(tauRate > 0.0 && tauThrust > 0.0))
+    throw ConfigError("mpc.tau_rate and mpc.tau_thrust must be positive");
   if (!(thrustMin < thrustMax)) throw ConfigError("mpc.thrust_min must be below mpc.thrust_max");
   if (!(rateMax > 0.0)) throw ConfigError("mpc.rate_max must be positive");
   if (weights == "custom" &&
@@ -60,11 +70,17 @@ void QuadrotorMpcConfig::validate() const {
 void QuadrotorMpcConfig::read(const config::Reader& s) {
   s.get("horizon", horizon, 1, 400);
   s.get("dt", dt, 1e-4, 1.0);
+  s.get("rate", rate, 0.0, 10000.0);
+  s.get("discretization", discretization, {"euler", "midpoint"});
+  s.get("model", model, {"kinematic", "rate-loop"});
+  s.get("tau_rate", tauRate, 1e-3, 1.0);
+  s.get("tau_thrust", tauThrust, 1e-3, 1.0);
   s.get("weights", weights, {"auto", "paper-ab", "paper-c", "custom"});
   Eigen::VectorXd tmp;
   if (s.getVector("q", tmp, 9, 1e-9, 1e12)) q = tmp;
   if (s.getVector("r", tmp, 4, 1e-9, 1e12)) r = tmp;
   if (s.getVector("p", tmp, 9, 1e-9, 1e12)) p = tmp;
+  if (s.getVector("q_inner", tmp, 4, 1e-9, 1e12)) qInner = tmp;
   s.get("defect", defect);
   s.get("latency_compensation", latencyCompensation);
   s.get("thrust_min", thrustMin, 0.0, 200.0);
@@ -77,10 +93,16 @@ void QuadrotorMpcConfig::read(const config::Reader& s) {
 void QuadrotorMpcConfig::write(config::Writer& w) const {
   w.set("horizon", horizon);
   w.set("dt", dt);
+  w.set("rate", rate);
+  w.set("discretization", discretization);
+  w.set("model", model);
+  w.set("tau_rate", tauRate);
+  w.set("tau_thrust", tauThrust);
   w.set("weights", weights);
   w.set("q", Eigen::VectorXd(q));
   w.set("r", Eigen::VectorXd(r));
   w.set("p", Eigen::VectorXd(p));
+  w.set("q_inner", Eigen::VectorXd(qInner));
   w.set("defect", defect);
   w.set("latency_compensation", latencyCompensation);
   w.set("thrust_min", thrustMin);
@@ -129,23 +151,50 @@ models::Quadrotor vehicleModel(const QuadrotorSimConfig& cfg) {
   return models::Quadrotor(vp);
 }
 
+namespace {
+
+template <class MpcSettings>
+void commonSettings(const QuadrotorMpcConfig& c, MpcSettings& ms) {
+  ms.horizon = c.horizon;
+  ms.dt = c.dt;
+  ms.defect = c.defect ? DefectHandling::Exact : DefectHandling::Off;
+  ms.discretization =
+      c.discretization == "midpoint" ? Discretization::Midpoint : Discretization::Euler;
+}
+
+}  // namespace
+
 control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cfg,
                                                     const models::Quadrotor& model,
                                                     const std::string& trajectory) {
-  cfg.mpc.validate();
-  control::OmmpcController::Mpc::Settings ms;
-  ms.horizon = cfg.mpc.horizon;
-  ms.dt = cfg.mpc.dt;
+  const QuadrotorMpcConfig& c = cfg.mpc;
+  c.validate();
   Vec9 Q, P;
   Eigen::Vector4d R;
-  cfg.mpc.resolveWeights(trajectory, Q, R, P);
+  c.resolveWeights(trajectory, Q, R, P);
+  if (c.model == "rate-loop") {
+    using Ctrl = control::OmmpcRateLoopController;
+    const Ctrl::Model lagged(model, models::RateLoopParams{c.tauRate, c.tauThrust});
+    Ctrl::Mpc::Settings ms;
+    commonSettings(c, ms);
+    Eigen::Matrix<double, 13, 1> q13, p13;
+    q13 << Q, c.qInner;
+    p13 << P, c.qInner;
+    ms.Q = q13.asDiagonal();
+    ms.P = p13.asDiagonal();
+    ms.R = R.asDiagonal();
+    ms.uMin = model.inputLowerBound();
+    ms.uMax = model.inputUpperBound();
+    return std::make_unique<Ctrl>(lagged, ms, c.period());
+  }
+  control::OmmpcController::Mpc::Settings ms;
+  commonSettings(c, ms);
   ms.Q = Q.asDiagonal();
   ms.R = R.asDiagonal();
   ms.P = P.asDiagonal();
   ms.uMin = model.inputLowerBound();
   ms.uMax = model.inputUpperBound();
-  ms.defect = cfg.mpc.defect ? DefectHandling::Exact : DefectHandling::Off;
-  return std::make_unique<control::OmmpcController>(model, ms);
+  return std::make_unique<control::OmmpcController>(model, ms, c.period());
 }
 
 QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
@@ -185,6 +234,8 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
   const int ticks = static_cast<int>(std::ceil(T / kMetricPeriod - 1e-9));
   const double latency = cfg.plant == PlantMode::Realistic ? cfg.plantParams.latency : 0.0;
   const bool compensate = cfg.mpc.latencyCompensation && latency > 0.0;
+  const bool own = ctrl.compensatesLatency();  // predicts its own state over the latency
+  if (own) ctrl.setCommandLatency(compensate ? latency : 0.0);
 
   QuadrotorSummary s;
   s.trajectory = ref.trajectory().name();
@@ -238,8 +289,8 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
         if (tc > plant.time() + 1e-12) plant.advance(tc - plant.time());
         const auto c0 = Clock::now();
         Point xh = plant.estimate();
-        if (compensate) xh = predictor.predict(model, xh, tc);
-        out = ctrl.step(tc + (compensate ? latency : 0.0), xh, ref);
+        if (compensate && !own) xh = predictor.predict(model, xh, tc);
+        out = ctrl.step(tc + (compensate && !own ? latency : 0.0), xh, ref);
         lastUs = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
         stepUs.push_back(lastUs);
         if (!out.ok) {

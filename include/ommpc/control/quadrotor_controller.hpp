@@ -40,6 +40,13 @@ class QuadrotorController {
                              const reference::QuadrotorReference& ref) = 0;
   /// Forget internal state (warm starts, integrators) before a new run.
   virtual void reset() {}
+  /// A controller whose prediction model has states only it knows (the rate-loop and thrust
+  /// lags of an inner-loop-aware MPC) predicts its own estimate over the command latency: it
+  /// returns true here, the closed loop calls setCommandLatency(L) before a run and hands it the
+  /// estimate at the measurement time t (not predicted, not shifted by L). Others get the
+  /// estimate predicted over L with the kinematic model at t + L.
+  virtual bool compensatesLatency() const { return false; }
+  virtual void setCommandLatency(double /*seconds*/) {}
 };
 
 using QuadrotorControllerPtr = std::unique_ptr<QuadrotorController>;

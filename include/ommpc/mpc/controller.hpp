@@ -13,9 +13,10 @@
 /// DomainError): it is an error, not a command.
 ///
 /// Safe command. When the QP is not solved (status other than Solved) the result has
-/// `fallback = true` and the command is the previous successful plan's next input, u_1 of the
-/// last solved step (the plan shifted by one step, as a receding-horizon controller would apply
-/// it), clipped to [u_min, u_max]; when there is no previous plan, u^d_0 clipped to the bounds.
+/// `fallback = true` and the command is the previous successful plan's input at the elapsed time
+/// (u_1 of the last solved step when one step Δt has passed, interpolated between stages when the
+/// control period is a fraction of Δt), clipped to [u_min, u_max]; when there is no previous
+/// plan, u^d_0 clipped to the bounds.
 /// The command is always finite.
 ///
 /// Real time. All buffers are allocated at construction; `step` does not touch the heap (a test
@@ -60,6 +61,9 @@ class OnManifoldMpc {
     Input uMax = Input::Constant(qp::kInf);
     DefectHandling defect = DefectHandling::Exact;
     JacobianMethod jacobians = JacobianMethod::Best;
+    /// The discrete model of the prediction: the paper's x ⊕ Δt f (Euler) or the second-order
+    /// midpoint rule on the manifold (system.hpp).
+    Discretization discretization = Discretization::Euler;
     qp::SolverSettings solver{};
     bool warmStart = true;
     void validate() const;  ///< throws ConfigError
@@ -104,6 +108,7 @@ class OnManifoldMpc {
   void reset() {
     solver_.coldStart();
     havePlan_ = false;
+    haveT0_ = false;
   }
 
   /// One control step with a reference window: N + 1 states and at least N inputs.
@@ -113,16 +118,32 @@ class OnManifoldMpc {
       throw ConfigError("OnManifoldMpc::step: the reference window needs N + 1 = " +
                         std::to_string(N + 1) + " states and N = " + std::to_string(N) + " inputs");
     }
-    return solveWindow(x, xd.data(), ud.data());
+    return solveWindow(x, xd.data(), ud.data(), 1.0);
   }
 
   /// One control step with a reference given as a callable ref(t, Point& xd, Input& ud),
-  /// sampled at t0 + kΔt, k = 0..N.
+  /// sampled at t0 + kΔt, k = 0..N. The control period may differ from Δt (a controller at
+  /// 400 Hz predicting with Δt = 10 ms): the warm start and the safe command are the previous
+  /// plan shifted by the elapsed time (t0 − t0_prev)/Δt stages, a fraction of a stage included.
   template <class F>
   requires std::invocable<F&, double, Point&, Input&>
   const Result& step(const Point& x, double t0, F&& ref) {
     for (int k = 0; k <= set_.horizon; ++k) ref(t0 + k * set_.dt, xdBuf_[k], udBuf_[k]);
-    return solveWindow(x, xdBuf_.data(), udBuf_.data());
+    const double shift = haveT0_ ? (t0 - lastT0_) / set_.dt : 1.0;
+    lastT0_ = t0;
+    haveT0_ = std::isfinite(t0);
+    return solveWindow(x, xdBuf_.data(), udBuf_.data(), shift);
+  }
+
+  /// The last plan's input at `stages` stages from its start (linear between stages, clamped
+  /// to [0, N − 1]): what the safe command and the warm start use.
+  Input planAt(double stages) const {
+    const int N = set_.horizon;
+    const double s = std::isfinite(stages) ? std::clamp(stages, 0.0, N - 1.0) : 0.0;
+    const int j = std::min(static_cast<int>(s), N - 1);
+    const int j1 = std::min(j + 1, N - 1);
+    const double a = s - j;
+    return (1.0 - a) * res_.plan[j] + a * res_.plan[j1];
   }
 
   const Qp& lastQp() const { return qp_; }
@@ -155,7 +176,7 @@ class OnManifoldMpc {
     qp_.structure.hasGeneralConstraints = false;
   }
 
-  const Result& solveWindow(const Point& x, const Point* xd, const Input* ud);
+  const Result& solveWindow(const Point& x, const Point* xd, const Input* ud, double shift);
 
   S sys_;
   Settings set_;
@@ -166,12 +187,15 @@ class OnManifoldMpc {
   std::vector<Input> udBuf_;
   Result res_;
   bool havePlan_ = false;
+  bool haveT0_ = false;
+  double lastT0_ = 0.0;
 };
 
 template <System S>
 const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Point& x,
                                                                        const Point* xd,
-                                                                       const Input* ud) {
+                                                                       const Input* ud,
+                                                                       double shift) {
   const auto t0 = Clock::now();
   const auto& M = sys_.manifold();
   const int N = set_.horizon;
@@ -181,7 +205,7 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Poi
 
   for (int k = 0; k < N; ++k) {
     linearizeStage(sys_, xd[k], ud[k], xd[k + 1], set_.dt, set_.defect, qp_.A[k], qp_.B[k],
-                   qp_.c[k], set_.jacobians);
+                   qp_.c[k], set_.jacobians, set_.discretization);
   }
   const auto t1 = Clock::now();
 
@@ -193,7 +217,7 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Poi
   const auto t2 = Clock::now();
 
   if (set_.warmStart && havePlan_) {
-    solver_.warmStart(sol_, 1);
+    solver_.warmStart(sol_, shift);
   } else {
     solver_.coldStart();
   }
@@ -214,7 +238,7 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Poi
   } else {
     res_.fallback = true;
     if (st == qp::Status::Solved) res_.status = qp::Status::NumericalFailure;
-    const Input safe = havePlan_ && N > 1 ? res_.plan[1] : ud[0];
+    const Input safe = havePlan_ ? planAt(shift) : ud[0];
     res_.u = safe.cwiseMax(set_.uMin).cwiseMin(set_.uMax);
     for (int k = 0; k <= N; ++k) res_.predicted[k] = xd[k];
     havePlan_ = false;
@@ -270,8 +294,10 @@ void OnManifoldMpc<S>::Settings::validate() const {
 // controller, its solvers and its three Jacobian paths again.
 #include "ommpc/models/ground_vehicle.hpp"
 #include "ommpc/models/quadrotor.hpp"
+#include "ommpc/models/quadrotor_rate_loop.hpp"
 
 namespace ommpc {
 extern template class OnManifoldMpc<models::Quadrotor>;
+extern template class OnManifoldMpc<models::QuadrotorRateLoop>;
 extern template class OnManifoldMpc<models::GroundVehicle>;
 }  // namespace ommpc

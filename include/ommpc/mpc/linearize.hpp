@@ -133,14 +133,66 @@ void linearizeStage(const S& sys, const typename S::State::Point& xd, const type
                     Eigen::Matrix<double, S::State::kDim, S::State::kDim>& A,
                     Eigen::Matrix<double, S::State::kDim, S::kInputDim>& B,
                     Eigen::Matrix<double, S::State::kDim, 1>& c,
-                    JacobianMethod method = JacobianMethod::Best);
+                    JacobianMethod method = JacobianMethod::Best,
+                    Discretization scheme = Discretization::Euler);
 
 /// Linearizes stage k of the error system along (x^d_k, u^d_k) → x^d_{k+1}.
 template <System S>
 void linearizeStage(const S& sys, const typename S::State::Point& xd, const typename S::Input& ud,
                     const typename S::State::Point& xdNext, double dt, DefectHandling defect,
-                    StageLinearization<S>& out, JacobianMethod method = JacobianMethod::Best) {
-  linearizeStage(sys, xd, ud, xdNext, dt, defect, out.A, out.B, out.c, method);
+                    StageLinearization<S>& out, JacobianMethod method = JacobianMethod::Best,
+                    Discretization scheme = Discretization::Euler) {
+  linearizeStage(sys, xd, ud, xdNext, dt, defect, out.A, out.B, out.c, method, scheme);
+}
+
+namespace detail {
+
+/// f(x, u) and its Jacobians J_x, J_u by `method` (the system's fused call when it has one).
+template <System S>
+void flowWithJacobians(const S& sys, const typename S::State::Point& x, const typename S::Input& u,
+                       typename S::State::Flow& f, FlowJacobianX<S>& Jx, FlowJacobianU<S>& Ju,
+                       JacobianMethod method) {
+  if constexpr (requires { sys.flowAndJacobians(x, u, f, Jx, Ju); }) {
+    if (method == JacobianMethod::Best || method == JacobianMethod::Analytic) {
+      sys.flowAndJacobians(x, u, f, Jx, Ju);
+      return;
+    }
+  }
+  f = sys.flow(x, u);
+  flowJacobians(sys, x, u, Jx, Ju, method);
+}
+
+}  // namespace detail
+
+/// The mean flow f̄ of one step of `scheme` (x_{k+1} = x ⊕ Δt f̄(x, u), see discreteStep) and
+/// its Jacobians J̄_x = ∂f̄(x ⊞ δx, u)/∂δx, J̄_u = ∂f̄/∂δu. Euler: f̄ = f. Midpoint, with
+/// h = Δt/2, x_m = x ⊕ h f(x, u):  f̄ = f(x_m, u),
+///   J̄_x = J_x(x_m) (G_x(x, h f) + h G_f(x, h f) J_x(x)),
+///   J̄_u = J_x(x_m) h G_f(x, h f) J_u(x) + J_u(x_m),
+/// the chain rule through the half step (its error-state Jacobians, eqs. 10–11).
+template <System S>
+void meanFlowAndJacobians(const S& sys, const typename S::State::Point& x,
+                          const typename S::Input& u, double dt, Discretization scheme,
+                          typename S::State::Flow& f, FlowJacobianX<S>& Jx, FlowJacobianU<S>& Ju,
+                          JacobianMethod method = JacobianMethod::Best) {
+  detail::flowWithJacobians(sys, x, u, f, Jx, Ju, method);
+  if (scheme == Discretization::Euler) return;
+  using M = typename S::State;
+  const M& man = sys.manifold();
+  const double h = 0.5 * dt;
+  const typename M::Flow vh = h * f;
+  const Eigen::Matrix<double, M::kDim, M::kDim> Gx = man.Gx(x, vh);
+  const Eigen::Matrix<double, M::kDim, M::kFlowDim> Gf = man.Gf(x, vh);
+  const typename M::Point xm = man.oplus(x, vh);
+  // Half-step error Jacobians (F_x, F_u of the half step).
+  const Eigen::Matrix<double, M::kDim, M::kDim> Fx = Gx + h * (Gf * Jx);
+  const Eigen::Matrix<double, M::kDim, S::kInputDim> Fu = h * (Gf * Ju);
+  FlowJacobianX<S> JxM;
+  FlowJacobianU<S> JuM;
+  detail::flowWithJacobians(sys, xm, u, f, JxM, JuM, method);
+  Jx.noalias() = JxM * Fx;
+  Ju = JuM;
+  Ju.noalias() += JxM * Fu;
 }
 
 template <System S>
@@ -148,23 +200,14 @@ void linearizeStage(const S& sys, const typename S::State::Point& xd, const type
                     const typename S::State::Point& xdNext, double dt, DefectHandling defect,
                     Eigen::Matrix<double, S::State::kDim, S::State::kDim>& A,
                     Eigen::Matrix<double, S::State::kDim, S::kInputDim>& B,
-                    Eigen::Matrix<double, S::State::kDim, 1>& c, JacobianMethod method) {
+                    Eigen::Matrix<double, S::State::kDim, 1>& c, JacobianMethod method,
+                    Discretization scheme) {
   using M = typename S::State;
   const M& man = sys.manifold();
   typename M::Flow f;
   FlowJacobianX<S> Jx;
   FlowJacobianU<S> Ju;
-  if constexpr (requires { sys.flowAndJacobians(xd, ud, f, Jx, Ju); }) {
-    if (method == JacobianMethod::Best || method == JacobianMethod::Analytic) {
-      sys.flowAndJacobians(xd, ud, f, Jx, Ju);
-    } else {
-      f = sys.flow(xd, ud);
-      flowJacobians(sys, xd, ud, Jx, Ju, method);
-    }
-  } else {
-    f = sys.flow(xd, ud);
-    flowJacobians(sys, xd, ud, Jx, Ju, method);
-  }
+  meanFlowAndJacobians(sys, xd, ud, dt, scheme, f, Jx, Ju, method);
   const typename M::Flow v = dt * f;
   const bool exact = defect == DefectHandling::Exact;
   if constexpr (detail::IsProduct<M>::value) {

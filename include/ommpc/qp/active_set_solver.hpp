@@ -61,7 +61,9 @@ class ActiveSetSolver {
 
   /// Use the active set of `prev` (bound multipliers > 0), shifted by `shift` stages (the last
   /// stage repeated), as the initial working set of the next solve().
-  void warmStart(const Sol& prev, int shift = 1);
+  /// Guess the active set from `prev` shifted by `shift` stages (fractional: the nearest stage,
+  /// since an active set does not interpolate).
+  void warmStart(const Sol& prev, double shift = 1.0);
   void coldStart() { haveGuess_ = false; }
 
   Status solve(const Qp& qp, Sol& sol) {
@@ -220,15 +222,16 @@ class ActiveSetSolver {
 };
 
 template <int NX, int NU>
-void ActiveSetSolver<NX, NU>::warmStart(const Sol& prev, int shift) {
-  if (prev.N() != N_ || N_ <= 0) return;
+void ActiveSetSolver<NX, NU>::warmStart(const Sol& prev, double shift) {
+  if (prev.N() != N_ || N_ <= 0 || !std::isfinite(shift)) return;
   double lmax = 0.0;
   for (int k = 0; k < N_; ++k)
     lmax = std::max(
         {lmax, prev.lam_lbu[k].cwiseAbs().maxCoeff(), prev.lam_ubu[k].cwiseAbs().maxCoeff()});
   const double thr = 1e-7 * std::max(1.0, lmax);
   for (int k = 0; k < N_; ++k) {
-    const int j = std::clamp(k + shift, 0, N_ - 1);
+    const int j = std::clamp(static_cast<int>(std::lround(std::clamp(k + shift, -1.0, 1.0 * N_))),
+                             0, N_ - 1);
     unsigned lo = 0u, hi = 0u;
     for (int i = 0; i < NU; ++i) {
       if (prev.lam_lbu[j][i] > thr) lo |= 1u << i;

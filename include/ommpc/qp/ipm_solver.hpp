@@ -66,7 +66,9 @@ class InteriorPointSolver {
 
   /// Start the next solve() from `prev` shifted by `shift` stages (last stage repeated):
   /// primal x, u and dynamics multipliers; slacks and bound multipliers are re-centred.
-  void warmStart(const Sol& prev, int shift = 1);
+  /// Start from `prev` shifted by `shift` stages, linearly interpolated between stages for a
+  /// fractional shift (clamped at the ends).
+  void warmStart(const Sol& prev, double shift = 1.0);
   void coldStart() { haveGuess_ = false; }
 
   Status solve(const Qp& qp, Sol& sol) {
@@ -528,15 +530,18 @@ class InteriorPointSolver {
 };
 
 template <int NX, int NU>
-void InteriorPointSolver<NX, NU>::warmStart(const Sol& prev, int shift) {
-  if (prev.N() != N_ || N_ <= 0) return;
+void InteriorPointSolver<NX, NU>::warmStart(const Sol& prev, double shift) {
+  if (prev.N() != N_ || N_ <= 0 || !std::isfinite(shift)) return;
   for (int k = 0; k <= N_; ++k) {
-    const int j = std::clamp(k + shift, 0, N_);
-    guessX_[k] = prev.x[j];
+    const double s = std::clamp(k + shift, 0.0, 1.0 * N_);
+    const int j = std::min(static_cast<int>(s), N_);
+    const int j1 = std::min(j + 1, N_);
+    const double a = s - j;
+    guessX_[k] = (1.0 - a) * prev.x[j] + a * prev.x[j1];
     if (k < N_) {
-      const int ju = std::min(j, N_ - 1);
-      guessU_[k] = prev.u[ju];
-      guessLam_[k] = prev.lam[ju];
+      const int ju = std::min(j, N_ - 1), ju1 = std::min(j1, N_ - 1);
+      guessU_[k] = (1.0 - a) * prev.u[ju] + a * prev.u[ju1];
+      guessLam_[k] = (1.0 - a) * prev.lam[ju] + a * prev.lam[ju1];
     }
   }
   haveGuess_ = true;

@@ -50,7 +50,7 @@ class Solver {
   /// solver that will run is warm-started: the interior point when the settings name it, else
   /// the one that ran last (both before the first solve) — in a receding-horizon loop the next
   /// QP has the same constraint structure, so it runs the same solver.
-  void warmStart(const Sol& prev, int shift = 1) {
+  void warmStart(const Sol& prev, double shift = 1.0) {
     const bool ipmOnly = settings_.kind == SolverKind::InteriorPoint;
     if (ipmOnly || last_ != SolverKind::ActiveSet) ipm_.warmStart(prev, shift);
     if (!ipmOnly && last_ != SolverKind::InteriorPoint) as_.warmStart(prev, shift);
@@ -81,6 +81,9 @@ namespace ommpc::qp {
 extern template class InteriorPointSolver<9, 4>;
 extern template class ActiveSetSolver<9, 4>;
 extern template class Solver<9, 4>;
+extern template class InteriorPointSolver<13, 4>;
+extern template class ActiveSetSolver<13, 4>;
+extern template class Solver<13, 4>;
 extern template class InteriorPointSolver<3, 2>;
 extern template class ActiveSetSolver<3, 2>;
 extern template class Solver<3, 2>;

@@ -32,6 +32,19 @@ namespace ommpc::sim {
 struct QuadrotorMpcConfig {
   int horizon = 8;
   double dt = 0.01;
+  /// Control rate, Hz: how often the MPC is solved (0: 1/dt, one solve per prediction step).
+  double rate = 0.0;
+  /// "euler" (the paper's x ⊕ Δt f) or "midpoint" (second order on the manifold).
+  std::string discretization = "euler";
+  /// "kinematic" (the paper's model, commands applied at once) or "rate-loop" (plans through
+  /// the first-order rate-loop and thrust lags tau_rate, tau_thrust).
+  std::string model = "kinematic";
+  double tauRate = 0.03;
+  double tauThrust = 0.02;
+  /// Weights on the lag states' errors (δω_x, δω_y, δω_z, δa_T) of the rate-loop model.
+  Eigen::Vector4d qInner = Eigen::Vector4d(1.0, 1.0, 1.0, 1.0);
+  /// The control period, s (1/rate, or dt when rate is 0).
+  double period() const { return rate > 0.0 ? 1.0 / rate : dt; }
   /// "auto": the paper's trajectory-(c) weights on the smooth upright trajectories
   /// (accelerating-circle, polynomial, min-snap) and its (a)/(b) weights on everything else
   /// (flips, hover, step, files); "paper-ab", "paper-c": those sets; "custom": q, r, p below.

@@ -46,11 +46,30 @@ concept HasLocalFlow = System<S> &&
   { s.template flowLocal<double>(x, dx, u) } -> std::convertible_to<typename S::State::Flow>;
 };
 
-/// One step of the canonical discrete model (eq. 4): x ⊕ Δt f(x, u).
+/// The discrete model of the prediction.
+///  * `Euler`: the paper's canonical form (eq. 4), x_{k+1} = x_k ⊕ Δt f(x_k, u_k), first order.
+///  * `Midpoint`: the explicit midpoint rule on the manifold (second-order Runge–Kutta–Munthe-Kaas
+///    / Crouch–Grossman; for order 2 the two coincide and need no dexp⁻¹ correction):
+///    x_{k+1} = x_k ⊕ Δt f(x_k ⊕ (Δt/2) f(x_k, u_k), u_k). Its local error is O(Δt³); on the
+///    quadrotor it integrates p exactly for a constant thrust direction (p + Δt v + ½Δt² a).
+enum class Discretization { Euler, Midpoint };
+
+/// The mean flow f̄ of one step: x_{k+1} = x_k ⊕ Δt f̄(x_k, u_k).
+template <System S>
+typename S::State::Flow meanFlow(const S& s, const typename S::State::Point& x,
+                                 const typename S::Input& u, double dt,
+                                 Discretization scheme = Discretization::Euler) {
+  const typename S::State::Flow f = s.flow(x, u);
+  if (scheme == Discretization::Euler) return f;
+  return s.flow(s.manifold().oplus(x, (0.5 * dt * f).eval()), u);
+}
+
+/// One step of the discrete model: x ⊕ Δt f̄(x, u) (Euler: eq. 4).
 template <System S>
 typename S::State::Point discreteStep(const S& s, const typename S::State::Point& x,
-                                      const typename S::Input& u, double dt) {
-  return s.manifold().oplus(x, (dt * s.flow(x, u)).eval());
+                                      const typename S::Input& u, double dt,
+                                      Discretization scheme = Discretization::Euler) {
+  return s.manifold().oplus(x, (dt * meanFlow(s, x, u, dt, scheme)).eval());
 }
 
 }  // namespace ommpc
