@@ -5,6 +5,8 @@
 
 #include "commands.hpp"
 #include "mpc_cases.hpp"
+#include "ommpc/reference/registry.hpp"
+#include "ommpc/sim/quadrotor_scenario.hpp"
 #include "qp_family.hpp"
 
 namespace ommpc::app {
@@ -31,6 +33,36 @@ int runBench(const BenchOptions& opt) {
     rows.push_back({"quadrotor-step/N=" + std::to_string(N), s.median_us, s.p99_us, s.max_us,
                     s.iters_mean, s.failures});
   }
+  // The full controller step of the closed loop (reference window sampling, latency prediction,
+  // linearization, QP) as `ommpc sim quadrotor` runs it on helix-flips, realistic plant: the
+  // default configuration, then one piece swapped at a time.
+  {
+    struct Variant {
+      const char* name;
+      const char* discretization;
+      const char* model;
+      int horizon;
+      double rate;
+    };
+    const Variant variants[] = {
+        {"controller/default", "midpoint", "auto", 20, 400.0},
+        {"controller/euler", "euler", "auto", 20, 400.0},
+        {"controller/kinematic", "midpoint", "kinematic", 20, 400.0},
+        {"controller/paper", "euler", "kinematic", 8, 0.0},
+    };
+    const auto traj = reference::makeTrajectory("helix-flips");
+    for (const Variant& v : variants) {
+      sim::QuadrotorSimConfig cfg;
+      cfg.mpc.discretization = v.discretization;
+      cfg.mpc.model = v.model;
+      cfg.mpc.horizon = v.horizon;
+      cfg.mpc.rate = v.rate;
+      if (std::string(v.name) == "controller/paper") cfg.mpc.weights = "paper";
+      const sim::QuadrotorSummary s = sim::runQuadrotorSimulation(cfg, traj);
+      rows.push_back({std::string(v.name) + "/N=" + std::to_string(v.horizon), s.stepUsMedian,
+                      s.stepUsP99, s.stepUsMax, 0.0, s.solverFailures + (s.diverged ? 1 : 0)});
+    }
+  }
   {
     const auto s = bench::runGroundVehicleStepCase(45, opt.steps);
     rows.push_back(
@@ -47,15 +79,16 @@ int runBench(const BenchOptions& opt) {
     }
     std::printf("]\n");
   } else {
-    std::printf("%-22s %10s %10s %10s %10s %9s\n", "case", "median_us", "p99_us", "max_us", "iters",
+    std::printf("%-30s %10s %10s %10s %10s %9s\n", "case", "median_us", "p99_us", "max_us", "iters",
                 "failures");
     for (const Row& r : rows) {
-      std::printf("%-22s %10.2f %10.2f %10.2f %10.2f %9d\n", r.name.c_str(), r.median, r.p99, r.max,
+      std::printf("%-30s %10.2f %10.2f %10.2f %10.2f %9d\n", r.name.c_str(), r.median, r.p99, r.max,
                   r.iters, r.failures);
     }
     std::printf(
         "\nqp-family: %d QPs per case (docs/qp.md); step cases: %d closed-loop steps "
-        "(linearize + build + solve).\n",
+        "(linearize + build + solve); controller/*: every step of a helix-flips flight on the "
+        "realistic plant (period 2.5 ms at 400 Hz, 10 ms for paper).\n",
         opt.qps, opt.steps);
   }
   int failures = 0;

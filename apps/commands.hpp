@@ -51,4 +51,25 @@ struct CompareOptions {
 void addCompareCommand(CLI::App& app, CompareOptions& opt);
 int runCompare(const CompareOptions& opt);
 
+// `ommpc tune` and `ommpc ablation`: studies over trajectories and seeds (apps/study.cpp).
+struct StudyOptions {
+  std::vector<std::string> trajectories, controllers;
+  std::string config, plant, out;
+  std::vector<unsigned long long> seeds;  ///< empty: the command's default
+  int sweeps = 3;
+  bool json = false, quiet = false;
+};
+void addTuneCommand(CLI::App& app, StudyOptions& opt);
+int runTune(const StudyOptions& opt);
+void addAblationCommand(CLI::App& app, StudyOptions& opt);
+int runAblation(const StudyOptions& opt);
+void addSeedsCommand(CLI::App& app, StudyOptions& opt);
+struct IdentifyOptions {
+  std::string log;
+  double maxDelay = 0.05;
+};
+void addIdentifyCommand(CLI::App& app, IdentifyOptions& opt);
+int runIdentify(const IdentifyOptions& opt);
+int runSeeds(const StudyOptions& opt);
+
 }  // namespace ommpc::app

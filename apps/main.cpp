@@ -104,6 +104,55 @@ void addCompareCommand(CLI::App& app, CompareOptions& opt) {
   c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
 }
 
+namespace {
+void addStudyOptions(CLI::App* c, StudyOptions& opt, const char* seedsHelp) {
+  c->add_option("-t,--trajectories", opt.trajectories,
+                "library names or CSV trajectory files (default: the five tracking trajectories)")
+      ->delimiter(',');
+  c->add_option("-c,--config", opt.config, "YAML configuration (as for sim quadrotor)")
+      ->check(CLI::ExistingFile);
+  addPlantOption(c, opt);
+  c->add_option("--seeds", opt.seeds, seedsHelp)->delimiter(',');
+  c->add_flag("-q,--quiet", opt.quiet, "no progress lines");
+}
+}  // namespace
+
+void addTuneCommand(CLI::App& app, StudyOptions& opt) {
+  CLI::App* c = app.add_subcommand(
+      "tune", "search the MPC's diagonal weights that minimize the mean tracking error");
+  addStudyOptions(c, opt, "seeds to average over (default 1,2)");
+  c->add_option("--sweeps", opt.sweeps, "coordinate-search passes over the weight groups")
+      ->check(CLI::PositiveNumber);
+  c->add_option("-o,--out", opt.out, "write the tuned mpc: section as YAML here");
+}
+
+void addAblationCommand(CLI::App& app, StudyOptions& opt) {
+  CLI::App* c = app.add_subcommand(
+      "ablation", "what each piece of the default ommpc buys: variants from the paper's set-up");
+  addStudyOptions(c, opt, "seeds to average over (default 1,2,3,4,5)");
+  c->add_option("-o,--out", opt.out, "write the Markdown table here");
+}
+
+void addSeedsCommand(CLI::App& app, StudyOptions& opt) {
+  CLI::App* c = app.add_subcommand(
+      "study", "every controller's mean errors over trajectories and seeds (Markdown table)");
+  addStudyOptions(c, opt, "seeds to average over (default 1,2,3,4,5)");
+  c->add_option("--controllers", opt.controllers,
+                "ommpc, euler-mpc, attitude-mpc, geometric (default: all)")
+      ->delimiter(',');
+  c->add_flag("--json", opt.json, "print a JSON array instead of the table");
+  c->add_option("-o,--out", opt.out, "write the Markdown table here");
+}
+
+void addIdentifyCommand(CLI::App& app, IdentifyOptions& opt) {
+  CLI::App* c = app.add_subcommand(
+      "identify", "fit the rate-loop and thrust time constants (mpc.tau_rate, mpc.tau_thrust) "
+                  "from a CSV flight log of sim quadrotor --out");
+  c->add_option("log", opt.log, "the CSV log")->required()->check(CLI::ExistingFile);
+  c->add_option("--max-delay", opt.maxDelay, "largest command delay searched, s")
+      ->check(CLI::Range(0.0, 1.0));
+}
+
 }  // namespace ommpc::app
 
 int main(int argc, char** argv) {
@@ -122,6 +171,12 @@ int main(int argc, char** argv) {
   ommpc::app::addSimUgvCommand(*sim, simUgv);
   ommpc::app::CompareOptions compare;
   ommpc::app::addCompareCommand(app, compare);
+  ommpc::app::StudyOptions tune, ablation, study;
+  ommpc::app::addTuneCommand(app, tune);
+  ommpc::app::addAblationCommand(app, ablation);
+  ommpc::app::addSeedsCommand(app, study);
+  ommpc::app::IdentifyOptions identify;
+  ommpc::app::addIdentifyCommand(app, identify);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("check")) return ommpc::app::runCheck(check);
@@ -129,6 +184,10 @@ int main(int argc, char** argv) {
     if (sim->got_subcommand("quadrotor")) return ommpc::app::runSimQuadrotor(simQuad);
     if (sim->got_subcommand("ugv")) return ommpc::app::runSimUgv(simUgv);
     if (app.got_subcommand("compare")) return ommpc::app::runCompare(compare);
+    if (app.got_subcommand("tune")) return ommpc::app::runTune(tune);
+    if (app.got_subcommand("ablation")) return ommpc::app::runAblation(ablation);
+    if (app.got_subcommand("study")) return ommpc::app::runSeeds(study);
+    if (app.got_subcommand("identify")) return ommpc::app::runIdentify(identify);
   } catch (const std::exception& e) {
     std::cerr << "ommpc: error: " << e.what() << "\n";
     return 1;

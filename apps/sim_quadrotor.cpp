@@ -38,6 +38,23 @@ void printTable(const std::vector<sim::QuadrotorSummary>& rows) {
       std::printf("%s: diverged: %s\n", s.trajectory.c_str(), s.divergeReason.c_str());
 }
 
+// Warnings on stderr: a trajectory that ends in motion, a step time too close to the period.
+void warnAbout(const sim::QuadrotorSummary& s) {
+  if (s.finalReferenceSpeed > sim::kEndInMotionSpeed)
+    std::fprintf(stderr,
+                 "ommpc: warning: trajectory %s ends in motion: its last sample (t = %.3f s) has "
+                 "speed %.3f m/s; the held reference then stops dead and the %.2f s after it "
+                 "measure the stop, not tracking (metrics span [0, %.3f] s; end the trajectory "
+                 "at rest, e.g. with a braking segment)\n",
+                 s.trajectory.c_str(), s.trajectoryDuration, s.finalReferenceSpeed,
+                 s.metricsEnd - s.trajectoryDuration, s.metricsEnd);
+  if (s.controlPeriod > 0.0 && s.stepUsP99 * 1e-6 > 0.5 * s.controlPeriod)
+    std::fprintf(stderr,
+                 "ommpc: warning: %s: the p99 control step (%.0f us) exceeds 50 %% of the "
+                 "control period (%.0f us): lower mpc.rate or mpc.horizon for this machine\n",
+                 s.trajectory.c_str(), s.stepUsP99, s.controlPeriod * 1e6);
+}
+
 std::string safeFileName(const std::string& name) {
   std::string out = std::filesystem::path(name).stem().string();
   for (char& ch : out)
@@ -77,6 +94,7 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
         sim::runQuadrotorSimulation(cfg, traj, outDir.empty() ? nullptr : &log, progress);
     if (tty) std::fprintf(stderr, "\r%60s\r", "");
     anyDiverged = anyDiverged || s.diverged;
+    warnAbout(s);
     if (!outDir.empty()) {
       const std::string file = outDir + "/" + safeFileName(traj->name()) + ".csv";
       std::ofstream os(file);

@@ -1,13 +1,21 @@
 # The default configuration of `ommpc sim quadrotor` (docs/cli.md): the controller (mpc:), the run
 # (sim:) and the realistic plant (plant:). Any subset may be given in a --config file.
 mpc:
-  horizon: 8               # N
-  dt: 0.01                 # s: the MPC runs at 100 Hz
-  weights: auto            # auto | paper-ab | paper-c | custom (auto: paper-c on accelerating-circle,
-                           # polynomial and min-snap, paper-ab elsewhere)
+  horizon: 20              # N: prediction steps (docs/tracking.md: why 20 x 10 ms)
+  dt: 0.01                 # s: the prediction step
+  rate: 400.0              # Hz: the control rate (0: one solve per dt, the paper's 100 Hz)
+  discretization: midpoint # euler (the paper's x + dt f) | midpoint (second order on the manifold)
+  model: auto              # auto | kinematic | rate-loop (auto: rate-loop on the realistic plant,
+                           # kinematic on the ideal one)
+  tau_rate: 0.03           # s: rate-loop time constant of the rate-loop model (ommpc identify)
+  tau_thrust: 0.02         # s: collective-thrust time constant of the rate-loop model
+  weights: default         # default | paper | paper-ab | paper-c | custom (paper: the paper's
+                           # choice per trajectory, paper-c on accelerating-circle, polynomial
+                           # and min-snap, paper-ab elsewhere; default: found by ommpc tune)
   q: [15000.0, 15000.0, 15000.0, 40.0, 40.0, 40.0, 80.0, 80.0, 80.0]  # with weights: custom
   r: [0.5, 0.6, 0.6, 0.6]
   p: [15000.0, 15000.0, 15000.0, 40.0, 40.0, 40.0, 80.0, 80.0, 80.0]
+  q_inner: [1.0, 1.0, 1.0, 1.0]  # with weights: custom, on (omega_x, omega_y, omega_z, a_T) errors
   defect: true             # handle the reference defect c_k (false: the paper's QP exactly)
   latency_compensation: true  # predict the estimate over plant.latency with the commands in flight
   thrust_min: 0.5          # m/s^2: bounds of the QP on a_T

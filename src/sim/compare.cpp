@@ -21,15 +21,22 @@ control::QuadrotorControllerPtr makeComparisonController(const std::string& name
                                                          const models::Quadrotor& model,
                                                          const std::string& trajectory) {
   if (name == "ommpc") return makeOmmpcController(cfg, model, trajectory);
-  if (name == "euler-mpc") {  // the same weights, bounds and horizon as OMMPC
+  if (name == "euler-mpc") {
+    // The paper's OMMPC set-up (its weights, N, Δt, bounds), which this Euler-angle MPC was
+    // built to mirror: the default ommpc's longer horizon and tuned weights belong to its
+    // rate-loop model; on this kinematic model they destabilize the loop (as they do OMMPC's
+    // own kinematic variant, docs/tracking.md).
     control::EulerMpcParams p;
     Eigen::Matrix<double, 9, 1> Q, P;
     Eigen::Vector4d R;
-    cfg.mpc.resolveWeights(trajectory, Q, R, P);
+    QuadrotorMpcConfig paper = cfg.mpc;
+    if (paper.weights == "default") paper.weights = "paper";
+    if (cfg.mpc.resolvedModel(cfg.plant) == "rate-loop") paper.horizon = 8;
+    paper.resolveWeights(trajectory, Q, R, P);
     p.q = Q;
     p.r = R;
     p.p = P;
-    p.horizon = cfg.mpc.horizon;
+    p.horizon = paper.horizon;
     p.dt = cfg.mpc.dt;
     p.thrustMin = cfg.mpc.thrustMin;
     p.thrustMax = cfg.mpc.thrustMax;

@@ -26,22 +26,43 @@ Vec9 paperQc() {
   return (Vec9() << 100000, 100000, 25000, 80, 80, 80, 200, 200, 100).finished();
 }
 
+// The default weights: `ommpc tune --seeds 1,2 --sweeps 3` on the realistic plant with the default
+// model (rate-loop, N = 20, dt = 10 ms, 400 Hz, midpoint) from the paper's (a)/(b) set, rounded to
+// three digits (docs/tracking.md).
+Vec9 defaultQ() {
+  return (Vec9() << 19000, 19000, 34100, 17.6, 17.6, 17.6, 35.1, 35.1, 63.2).finished();
+}
+Eigen::Vector4d defaultR() {
+  return Eigen::Vector4d(0.22, 0.854, 0.854, 0.675);
+}
+Eigen::Vector4d defaultQInner() {
+  return Eigen::Vector4d(0.556, 0.556, 0.556, 0.439);
+}
+
 }  // namespace
 
 void QuadrotorMpcConfig::resolveWeights(const std::string& trajectory, Vec9& Q, Eigen::Vector4d& R,
-                                        Vec9& P) const {
+                                        Vec9& P, Eigen::Vector4d* qIn) const {
   R = models::paperInputWeight().diagonal();
+  if (qIn) *qIn = defaultQInner();
   if (weights == "custom") {
     Q = q;
     R = r;
     P = p;
+    if (qIn) *qIn = qInner;
     return;
   }
-  // auto: the paper's trajectory-(c) weights ("a higher position tracking accuracy") on the
-  // smooth upright trajectories, its (a)/(b) weights on flips, steps, hover and files.
+  if (weights == "default") {
+    Q = defaultQ();
+    R = defaultR();
+    P = Q;
+    return;
+  }
+  // paper: its trajectory-(c) weights ("a higher position tracking accuracy") on the smooth
+  // upright trajectories, its (a)/(b) weights on flips, steps, hover and files.
   const bool upright =
       trajectory == "accelerating-circle" || trajectory == "polynomial" || trajectory == "min-snap";
-  const bool c = weights == "paper-c" || (weights == "auto" && upright);
+  const bool c = weights == "paper-c" || (weights == "paper" && upright);
   Q = c ? paperQc() : paperQab();
   P = Q;
 }
@@ -55,8 +76,8 @@ void QuadrotorMpcConfig::validate() const {
     throw ConfigError("mpc.rate: the control period 1/rate must not exceed mpc.dt");
   if (discretization != "euler" && discretization != "midpoint")
     throw ConfigError("mpc.discretization must be euler or midpoint");
-  if (model != "kinematic" && model != "rate-loop")
-    throw ConfigError("mpc.model must be kinematic or rate-loop");
+  if (model != "auto" && model != "kinematic" && model != "rate-loop")
+    throw ConfigError("mpc.model must be auto, kinematic or rate-loop");
   if (!(tauRate > 0.0 && tauThrust > 0.0))
     throw ConfigError("mpc.tau_rate and mpc.tau_thrust must be positive");
   if (!(thrustMin < thrustMax)) throw ConfigError("mpc.thrust_min must be below mpc.thrust_max");
@@ -72,10 +93,10 @@ void QuadrotorMpcConfig::read(const config::Reader& s) {
   s.get("dt", dt, 1e-4, 1.0);
   s.get("rate", rate, 0.0, 10000.0);
   s.get("discretization", discretization, {"euler", "midpoint"});
-  s.get("model", model, {"kinematic", "rate-loop"});
+  s.get("model", model, {"auto", "kinematic", "rate-loop"});
   s.get("tau_rate", tauRate, 1e-3, 1.0);
   s.get("tau_thrust", tauThrust, 1e-3, 1.0);
-  s.get("weights", weights, {"auto", "paper-ab", "paper-c", "custom"});
+  s.get("weights", weights, {"default", "paper", "paper-ab", "paper-c", "custom"});
   Eigen::VectorXd tmp;
   if (s.getVector("q", tmp, 9, 1e-9, 1e12)) q = tmp;
   if (s.getVector("r", tmp, 4, 1e-9, 1e12)) r = tmp;
@@ -170,16 +191,16 @@ control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cf
   const QuadrotorMpcConfig& c = cfg.mpc;
   c.validate();
   Vec9 Q, P;
-  Eigen::Vector4d R;
-  c.resolveWeights(trajectory, Q, R, P);
-  if (c.model == "rate-loop") {
+  Eigen::Vector4d R, qIn;
+  c.resolveWeights(trajectory, Q, R, P, &qIn);
+  if (c.resolvedModel(cfg.plant) == "rate-loop") {
     using Ctrl = control::OmmpcRateLoopController;
     const Ctrl::Model lagged(model, models::RateLoopParams{c.tauRate, c.tauThrust});
     Ctrl::Mpc::Settings ms;
     commonSettings(c, ms);
     Eigen::Matrix<double, 13, 1> q13, p13;
-    q13 << Q, c.qInner;
-    p13 << P, c.qInner;
+    q13 << Q, qIn;
+    p13 << P, qIn;
     ms.Q = q13.asDiagonal();
     ms.P = p13.asDiagonal();
     ms.R = R.asDiagonal();
@@ -337,6 +358,15 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
     s.simTime = tEnd;
     tick(static_cast<double>(k) / ticks);
   }
+  s.metricsEnd = samples > 0 ? (samples - 1) * kMetricPeriod : 0.0;
+  s.trajectoryDuration = ref.duration();
+  s.controlPeriod = Tc;
+  {
+    Point xe;
+    Input ue;
+    ref.sample(ref.duration(), xe, ue);
+    s.finalReferenceSpeed = xe.get<"v">().norm();
+  }
   if (samples > 0) {
     s.posErrMean = sumErr / samples;
     s.posErrRms = std::sqrt(sumErr2 / samples);
@@ -396,7 +426,10 @@ std::string quadrotorSummaryJson(const QuadrotorSummary& s) {
     << ", \"step_us_p99\": " << s.stepUsP99 << ", \"step_us_max\": " << s.stepUsMax
     << ", \"solver_failures\": " << s.solverFailures
     << ", \"diverged\": " << (s.diverged ? "true" : "false") << ", \"sim_time_s\": " << s.simTime
-    << ", \"wall_time_s\": " << s.wallTime << "}";
+    << ", \"wall_time_s\": " << s.wallTime << ", \"metrics_span_s\": [0, " << s.metricsEnd
+    << "], \"trajectory_duration_s\": " << s.trajectoryDuration
+    << ", \"final_reference_speed_mps\": " << s.finalReferenceSpeed
+    << ", \"control_period_s\": " << s.controlPeriod << "}";
   return o.str();
 }
 

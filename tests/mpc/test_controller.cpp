@@ -182,5 +182,43 @@ TEST(Controller, FailedSolveGivesTheDocumentedSafeCommand) {
   EXPECT_LT((r.u - expected).norm(), 1e-15);
 }
 
+TEST(Controller, ControlPeriodAFractionOfTheStep) {
+  // At 400 Hz with Δt = 10 ms: the window is sampled from the current time, the warm start is the
+  // previous plan shifted by a quarter stage (it must not change the optimum: the commands equal
+  // a cold-started controller's), and planAt interpolates the plan between stages.
+  const Quadrotor q;
+  auto s = paperSettings(q, 12);
+  Mpc warm(q, s);
+  s.warmStart = false;
+  Mpc cold(q, s);
+  const double dt = 0.01, Tc = 0.0025;
+  const Reference ref = flipReference(q, 400, dt);
+  auto sample = [&](double t, Quadrotor::Point& xd, Quadrotor::Input& ud) {
+    const double kf = t / dt;
+    const int k = std::min(static_cast<int>(kf), 398);
+    const double a = kf - k;
+    xd = q.manifold().boxplus(ref.x[k], a * q.manifold().boxminus(ref.x[k + 1], ref.x[k]));
+    ud = (1 - a) * ref.u[k] + a * ref.u[k + 1];
+  };
+  Quadrotor::Point x = q.manifold().boxplus(ref.x[0], Eigen::Matrix<double, 9, 1>::Constant(0.1));
+  double err = 0.0;
+  for (int i = 0; i < 800; ++i) {
+    const double t = i * Tc;
+    const auto& rw = warm.step(x, t, sample);
+    const auto& rc = cold.step(x, t, sample);
+    ASSERT_EQ(rw.status, qp::Status::Solved) << "t = " << t;
+    ASSERT_LT((rw.u - rc.u).norm(), 1e-7 * (1.0 + rc.u.norm())) << "t = " << t;
+    // planAt: linear between stages
+    const Quadrotor::Input mid = warm.planAt(0.25);
+    ASSERT_LT((mid - (0.75 * rw.plan[0] + 0.25 * rw.plan[1])).norm(), 1e-12);
+    x = discreteStep(q, x, rw.u, Tc, Discretization::Midpoint);
+    Quadrotor::Point xr;
+    Quadrotor::Input ur;
+    sample(t + Tc, xr, ur);
+    err = q.manifold().boxminus(x, xr).head<3>().norm();
+  }
+  EXPECT_LT(err, 0.03);  // from 0.17 m
+}
+
 }  // namespace
 }  // namespace ommpc

@@ -30,25 +30,33 @@ namespace ommpc::sim {
 
 /// The MPC's settings (section `mpc:` of the configuration).
 struct QuadrotorMpcConfig {
-  int horizon = 8;
+  int horizon = 20;
   double dt = 0.01;
   /// Control rate, Hz: how often the MPC is solved (0: 1/dt, one solve per prediction step).
-  double rate = 0.0;
+  double rate = 400.0;
   /// "euler" (the paper's x ⊕ Δt f) or "midpoint" (second order on the manifold).
-  std::string discretization = "euler";
-  /// "kinematic" (the paper's model, commands applied at once) or "rate-loop" (plans through
-  /// the first-order rate-loop and thrust lags tau_rate, tau_thrust).
-  std::string model = "kinematic";
+  std::string discretization = "midpoint";
+  /// "kinematic" (the paper's model, commands applied at once), "rate-loop" (plans through
+  /// the first-order rate-loop and thrust lags tau_rate, tau_thrust) or "auto": rate-loop on
+  /// the realistic plant, kinematic on the ideal one (whose inner loop is instantaneous).
+  std::string model = "auto";
+  /// The model `model` names on `plant`.
+  std::string resolvedModel(PlantMode plant) const {
+    if (model != "auto") return model;
+    return plant == PlantMode::Realistic ? "rate-loop" : "kinematic";
+  }
   double tauRate = 0.03;
   double tauThrust = 0.02;
-  /// Weights on the lag states' errors (δω_x, δω_y, δω_z, δa_T) of the rate-loop model.
+  /// Weights on the lag states' errors (δω_x, δω_y, δω_z, δa_T) of the rate-loop model
+  /// (with weights: custom; the presets have their own).
   Eigen::Vector4d qInner = Eigen::Vector4d(1.0, 1.0, 1.0, 1.0);
   /// The control period, s (1/rate, or dt when rate is 0).
   double period() const { return rate > 0.0 ? 1.0 / rate : dt; }
-  /// "auto": the paper's trajectory-(c) weights on the smooth upright trajectories
-  /// (accelerating-circle, polynomial, min-snap) and its (a)/(b) weights on everything else
-  /// (flips, hover, step, files); "paper-ab", "paper-c": those sets; "custom": q, r, p below.
-  std::string weights = "auto";
+  /// "default": one set for every trajectory, found by `ommpc tune` (docs/tracking.md);
+  /// "paper": the paper's choice per trajectory (its trajectory-(c) weights on
+  /// accelerating-circle, polynomial and min-snap, its (a)/(b) weights elsewhere); "paper-ab",
+  /// "paper-c": those sets; "custom": q, r, p and q_inner below.
+  std::string weights = "default";
   Eigen::Matrix<double, 9, 1> q = models::paperStateWeight().diagonal();
   Eigen::Vector4d r = models::paperInputWeight().diagonal();
   Eigen::Matrix<double, 9, 1> p = models::paperStateWeight().diagonal();
@@ -57,9 +65,10 @@ struct QuadrotorMpcConfig {
   double thrustMin = 0.5;           ///< input bounds, m/s² and rad/s
   double thrustMax = 39.0;
   double rateMax = 12.0;
-  /// The weights actually used for a trajectory name.
+  /// The weights actually used for a trajectory name (q_inner: the lag states' weights).
   void resolveWeights(const std::string& trajectory, Eigen::Matrix<double, 9, 1>& Q,
-                      Eigen::Vector4d& R, Eigen::Matrix<double, 9, 1>& P) const;
+                      Eigen::Vector4d& R, Eigen::Matrix<double, 9, 1>& P,
+                      Eigen::Vector4d* qInner = nullptr) const;
   void read(const config::Reader& section);
   void write(config::Writer& w) const;
   void validate() const;
@@ -105,7 +114,18 @@ struct QuadrotorSummary {
   bool diverged = false;
   std::string divergeReason;
   double simTime = 0, wallTime = 0;
+  /// The metrics are taken on [0, metricsEnd] (the trajectory, then sim.settle with the
+  /// reference held; shorter when the run diverged).
+  double metricsEnd = 0;
+  double trajectoryDuration = 0;
+  /// |v| of the reference at its end: a trajectory that ends in motion makes the held reference
+  /// stop dead, which the vehicle cannot (the settle time then measures the crash).
+  double finalReferenceSpeed = 0;
+  double controlPeriod = 0;  ///< s, the controller's
 };
+
+/// The speed above which a trajectory counts as ending in motion, m/s.
+inline constexpr double kEndInMotionSpeed = 0.05;
 
 /// Metrics and log rows are taken every kMetricPeriod seconds, whatever the controller's rate.
 inline constexpr double kMetricPeriod = 0.01;

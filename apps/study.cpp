@@ -1,0 +1,192 @@
+// `ommpc tune`, `ommpc ablation` and `ommpc study`: closed-loop studies over trajectories and
+// seeds (sim/study.hpp).
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "ommpc/config/reader.hpp"
+#include "ommpc/errors.hpp"
+#include "ommpc/sim/compare.hpp"
+#include "ommpc/sim/identify.hpp"
+#include "ommpc/sim/study.hpp"
+
+namespace ommpc::app {
+
+namespace {
+
+sim::QuadrotorSimConfig studyConfig(const StudyOptions& opt) {
+  sim::QuadrotorSimConfig cfg =
+      opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);
+  if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
+  return cfg;
+}
+
+std::vector<std::uint64_t> seedsOr(const StudyOptions& opt, std::vector<std::uint64_t> dflt) {
+  if (opt.seeds.empty()) return dflt;
+  return {opt.seeds.begin(), opt.seeds.end()};
+}
+
+std::vector<std::string> trajectoriesOf(const StudyOptions& opt) {
+  return opt.trajectories.empty() ? sim::trackingTrajectories() : opt.trajectories;
+}
+
+std::string seedList(const std::vector<std::uint64_t>& seeds) {
+  std::ostringstream o;
+  for (std::size_t i = 0; i < seeds.size(); ++i) o << (i ? "," : "") << seeds[i];
+  return o.str();
+}
+
+std::string jsonEscape(const std::string& s) {
+  std::string o;
+  for (const char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      o += '\\';
+      o += ch;
+    } else if (u < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", u);
+      o += buf;
+    } else {
+      o += ch;
+    }
+  }
+  return o;
+}
+
+std::string cell(const sim::StudyCell& c) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4f / %.2f%s", c.posErrMean, c.attErrMeanDeg,
+                c.failedRuns ? " (failed)" : "");
+  return buf;
+}
+
+// Writes `text` to `path` through a temporary file renamed into place (never a half file).
+void writeFile(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream os(tmp, std::ios::binary);
+    os << text;
+    os.flush();
+    if (!os) throw Error("cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw Error("cannot rename " + tmp);
+}
+
+}  // namespace
+
+int runTune(const StudyOptions& opt) {
+  const sim::QuadrotorSimConfig cfg = studyConfig(opt);
+  sim::TuneOptions t;
+  t.sweeps = opt.sweeps;
+  t.seeds = seedsOr(opt, {1, 2});
+  t.trajectories = trajectoriesOf(opt);
+  const sim::TuneResult r = sim::tuneWeights(cfg, t, [&](const std::string& line) {
+    if (!opt.quiet) std::cerr << line << "\n";
+  });
+  config::Writer w;
+  r.best.write(w.child("mpc"));
+  std::ostringstream head;
+  head << "ommpc tune: cost " << r.initialCost << " -> " << r.bestCost << " in " << r.evaluations
+       << " evaluations (seeds " << seedList(t.seeds) << ", plant " << toString(cfg.plant) << ")";
+  const std::string yaml = w.str(head.str());
+  if (!opt.out.empty()) writeFile(opt.out, yaml);
+  std::cout << yaml;
+  return 0;
+}
+
+int runAblation(const StudyOptions& opt) {
+  sim::QuadrotorSimConfig cfg = studyConfig(opt);
+  const std::vector<std::uint64_t> seeds = seedsOr(opt, {1, 2, 3, 4, 5});
+  const std::vector<std::string> trajs = trajectoriesOf(opt);
+  const auto variants = sim::ablationVariants(cfg.mpc);
+  std::vector<std::vector<sim::StudyCell>> results;
+  for (const auto& v : variants) {
+    if (!opt.quiet) std::cerr << "ablation: " << v.name << "\n";
+    sim::QuadrotorSimConfig c = cfg;
+    c.mpc = v.mpc;
+    results.push_back(sim::evaluateController(c, "ommpc", trajs, seeds));
+  }
+  std::ostringstream md;
+  md << "Mean position error (m) / mean attitude error (°), " << toString(cfg.plant)
+     << " plant, mean over seeds " << seedList(seeds) << ".\n\n| trajectory |";
+  for (const auto& v : variants) md << ' ' << v.name << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < variants.size(); ++i) md << "---|";
+  md << '\n';
+  for (std::size_t t = 0; t < trajs.size(); ++t) {
+    md << "| " << results[0][t].trajectory << " |";
+    for (const auto& r : results) md << ' ' << cell(r[t]) << " |";
+    md << '\n';
+  }
+  md << "\nVariants:\n\n";
+  for (const auto& v : variants) md << "- **" << v.name << "**: " << v.description << "\n";
+  if (!opt.out.empty()) writeFile(opt.out, md.str());
+  std::cout << md.str();
+  return 0;
+}
+
+int runSeeds(const StudyOptions& opt) {
+  const sim::QuadrotorSimConfig cfg = studyConfig(opt);
+  const std::vector<std::uint64_t> seeds = seedsOr(opt, {1, 2, 3, 4, 5});
+  const std::vector<std::string> trajs = trajectoriesOf(opt);
+  const std::vector<std::string> ctrls =
+      opt.controllers.empty() ? sim::comparisonControllers() : opt.controllers;
+  std::vector<std::vector<sim::StudyCell>> results;
+  for (const auto& c : ctrls) {
+    if (!opt.quiet) std::cerr << "study: " << c << "\n";
+    results.push_back(sim::evaluateController(cfg, c, trajs, seeds));
+  }
+  std::ostringstream out;
+  if (opt.json) {
+    out << "[\n";
+    bool first = true;
+    for (const auto& r : results)
+      for (const auto& c : r) {
+        out << (first ? "" : ",\n") << "  {\"controller\": \"" << c.controller
+            << "\", \"trajectory\": \"" << jsonEscape(c.trajectory)
+            << "\", \"pos_err_mean_m\": " << c.posErrMean
+            << ", \"att_err_mean_deg\": " << c.attErrMeanDeg << ", \"runs\": " << c.runs
+            << ", \"failed_runs\": " << c.failedRuns << ", \"step_us_p99_max\": " << c.stepUsP99
+            << "}";
+        first = false;
+      }
+    out << "\n]\n";
+  } else {
+    out << "Mean position error (m) / mean attitude error (°), " << toString(cfg.plant)
+        << " plant, mean over seeds " << seedList(seeds) << ".\n\n| trajectory |";
+    for (const auto& c : ctrls) out << ' ' << c << " |";
+    out << "\n|---|";
+    for (std::size_t i = 0; i < ctrls.size(); ++i) out << "---|";
+    out << '\n';
+    for (std::size_t t = 0; t < trajs.size(); ++t) {
+      out << "| " << results[0][t].trajectory << " |";
+      for (const auto& r : results) out << ' ' << cell(r[t]) << " |";
+      out << '\n';
+    }
+  }
+  if (!opt.out.empty()) writeFile(opt.out, out.str());
+  std::cout << out.str();
+  return 0;
+}
+
+int runIdentify(const IdentifyOptions& opt) {
+  std::ifstream in(opt.log);
+  if (!in) throw Error("cannot open " + opt.log);
+  const sim::InnerLoopFit f = sim::identifyInnerLoop(in, opt.log, opt.maxDelay);
+  std::printf("%-8s %10s %10s %12s %8s\n", "lag", "tau_s", "delay_s", "rms_resid", "samples");
+  const auto row = [](const char* n, const sim::LagFit& l) {
+    std::printf("%-8s %10.4f %10.4f %12.4g %8d\n", n, l.tau, l.delay, l.rmsResidual, l.samples);
+  };
+  row("rate", f.rate);
+  row("yaw", f.yaw);
+  row("thrust", f.thrust);
+  std::printf("mpc:\n  tau_rate: %.4f\n  tau_thrust: %.4f\n", f.rate.tau, f.thrust.tau);
+  return 0;
+}
+
+}  // namespace ommpc::app

@@ -1,0 +1,71 @@
+// The quadrotor with its rate loop: analytic Jacobians against automatic differentiation and
+// finite differences, the lag responses, the reference command, parameter validation.
+#include <gtest/gtest.h>
+
+#include <ommpc/models/quadrotor_rate_loop.hpp>
+#include <ommpc/system/jacobians.hpp>
+#include <random>
+
+namespace ommpc::models {
+namespace {
+
+static_assert(System<QuadrotorRateLoop>);
+static_assert(HasAnalyticJacobians<QuadrotorRateLoop>);
+static_assert(HasLocalFlow<QuadrotorRateLoop>);
+
+TEST(QuadrotorRateLoop, AnalyticEqualsAutoDiffAndFiniteDifferences) {
+  for (auto frame : {FrameConvention::EnuFlu, FrameConvention::NedFrd}) {
+    QuadrotorParams p;
+    p.frame = frame;
+    const QuadrotorRateLoop q(Quadrotor(p), RateLoopParams{0.035, 0.018});
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> a(0.5, 39.0), w(-14.0, 14.0);
+    for (int i = 0; i < 300; ++i) {
+      const auto x = q.manifold().random(rng);
+      const QuadrotorRateLoop::Input u(a(rng), w(rng), w(rng), w(rng));
+      FlowJacobianX<QuadrotorRateLoop> Ja, Jd, Jn;
+      FlowJacobianU<QuadrotorRateLoop> Ua, Ud, Un;
+      flowJacobians(q, x, u, Ja, Ua, JacobianMethod::Analytic);
+      flowJacobians(q, x, u, Jd, Ud, JacobianMethod::AutoDiff);
+      flowJacobians(q, x, u, Jn, Un, JacobianMethod::Numeric);
+      EXPECT_LT((Ja - Jd).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_LT((Ua - Ud).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_LT((Ja - Jn).cwiseAbs().maxCoeff(), 1e-5);
+      EXPECT_LT((Ua - Un).cwiseAbs().maxCoeff(), 1e-5);
+      EXPECT_LT((q.flowLocal<double>(x, Eigen::Matrix<double, 13, 1>::Zero(), u) - q.flow(x, u))
+                    .norm(),
+                1e-12);
+    }
+  }
+}
+
+TEST(QuadrotorRateLoop, KinematicPartAndLagResponse) {
+  const Quadrotor kin;
+  const QuadrotorRateLoop q(kin, RateLoopParams{0.03, 0.02});
+  std::mt19937_64 rng(32);
+  const auto x9 = kin.manifold().random(rng);
+  const Eigen::Vector3d w(1.0, -2.0, 0.5);
+  const double a = 11.0;
+  const auto x = QuadrotorRateLoop::extend(x9, w, a);
+  const QuadrotorRateLoop::Input u(15.0, 3.0, 0.0, -1.0);
+  const auto f = q.flow(x, u);
+  // with the lag states as inputs, the kinematic model's flow
+  const auto fk = kin.flow(x9, Quadrotor::Input(a, w.x(), w.y(), w.z()));
+  EXPECT_LT((f.head<9>() - fk).norm(), 1e-12);
+  EXPECT_LT((f.segment<3>(9) - (u.tail<3>() - w) / 0.03).norm(), 1e-12);
+  EXPECT_NEAR(f[12], (15.0 - a) / 0.02, 1e-12);
+  // the reference command keeps a lag on a ramp: y = r(t), c = r + τ ṙ gives ẏ = ṙ
+  const auto c = q.referenceCommand(w, Eigen::Vector3d(2, 0, 0), a, 5.0);
+  const auto fr = q.flow(x, c);
+  EXPECT_LT((fr.segment<3>(9) - Eigen::Vector3d(2, 0, 0)).norm(), 1e-12);
+  EXPECT_NEAR(fr[12], 5.0, 1e-12);
+}
+
+TEST(QuadrotorRateLoop, RejectsBadTimeConstants) {
+  EXPECT_THROW(QuadrotorRateLoop(Quadrotor(), RateLoopParams{0.0, 0.02}), ConfigError);
+  EXPECT_THROW(QuadrotorRateLoop(Quadrotor(), RateLoopParams{0.03, -1.0}), ConfigError);
+  EXPECT_THROW(QuadrotorRateLoop(Quadrotor(), RateLoopParams{std::nan(""), 0.02}), ConfigError);
+}
+
+}  // namespace
+}  // namespace ommpc::models

@@ -1,0 +1,90 @@
+// The comparison's ordering on the realistic plant: the default ommpc tracks the two flipping
+// trajectories with a lower mean position error than the geometric controller (by at least 20 %)
+// and an attitude error no higher, and the ablation's pieces each help on a flip; a trajectory
+// that ends in motion is reported.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <ommpc/reference/flatness.hpp>
+#include <ommpc/reference/library.hpp>
+#include <ommpc/reference/registry.hpp>
+#include <ommpc/sim/study.hpp>
+
+namespace ommpc::sim {
+namespace {
+
+TEST(TrackingOrder, OmmpcBeatsGeometricOnTheFlips) {
+  const QuadrotorSimConfig cfg;  // the defaults: realistic plant
+  const std::vector<std::string> trajs{"helix-flips", "vertical-circle-flips"};
+  const auto om = evaluateController(cfg, "ommpc", trajs, {1, 2});
+  const auto ge = evaluateController(cfg, "geometric", trajs, {1, 2});
+  for (std::size_t i = 0; i < trajs.size(); ++i) {
+    SCOPED_TRACE(trajs[i]);
+    EXPECT_EQ(om[i].failedRuns, 0);
+    EXPECT_LT(om[i].posErrMean, 0.8 * ge[i].posErrMean);
+    EXPECT_LE(om[i].attErrMeanDeg, ge[i].attErrMeanDeg);
+    EXPECT_LT(om[i].posErrMean, 0.025);
+  }
+}
+
+TEST(TrackingOrder, RateAndModelEachHelpOnAFlip) {
+  QuadrotorSimConfig cfg;
+  const auto variants = ablationVariants(cfg.mpc);
+  ASSERT_EQ(variants.size(), 5u);
+  std::vector<double> err;
+  for (const auto& v : variants) {
+    QuadrotorSimConfig c = cfg;
+    c.mpc = v.mpc;
+    err.push_back(evaluateController(c, "ommpc", {"helix-flips"}, {1})[0].posErrMean);
+  }
+  EXPECT_LT(err[1], err[0]);  // + rate
+  EXPECT_LT(err[2], err[1]);  // + midpoint
+  EXPECT_LT(err[3], err[2]);  // + rate-loop model
+  EXPECT_LT(err[4], err[3]);  // + tuned weights
+}
+
+TEST(TrackingOrder, IdealPlantFlipsTrackToTwoMillimetres) {
+  QuadrotorSimConfig cfg;
+  cfg.plant = PlantMode::Ideal;  // model auto: kinematic on the ideal plant
+  const auto om = evaluateController(cfg, "ommpc", {"helix-flips", "vertical-circle-flips"}, {1});
+  for (const auto& c : om) EXPECT_LT(c.posErrMean, 0.002) << c.trajectory;
+}
+
+// Accelerates from rest along x to 2 m/s and ends there, in motion.
+class EndsInMotion final : public reference::Trajectory {
+ public:
+  std::string name() const override { return "ends-in-motion"; }
+  double duration() const override { return 2.0; }
+  reference::FlatOutput evaluate(double t) const override {
+    t = std::clamp(t, 0.0, 2.0);
+    reference::FlatOutput f;
+    f.p = Eigen::Vector3d(0.5 * t * t, 0.0, 1.0);
+    f.v = Eigen::Vector3d(t, 0.0, 0.0);
+    f.a = Eigen::Vector3d(1.0, 0.0, 0.0);
+    return f;
+  }
+};
+
+TEST(TrackingOrder, EndInMotionIsReported) {
+  {
+    QuadrotorSimConfig cfg;
+    cfg.plant = PlantMode::Ideal;
+    const QuadrotorSummary s =
+        runQuadrotorSimulation(cfg, std::make_shared<const EndsInMotion>());
+    EXPECT_NEAR(s.finalReferenceSpeed, 2.0, 1e-9);
+    EXPECT_GT(s.finalReferenceSpeed, kEndInMotionSpeed);
+  }
+  QuadrotorSimConfig cfg;
+  cfg.plant = PlantMode::Ideal;
+  const auto traj = reference::makeTrajectory("helix-flips");
+  const QuadrotorSummary s = runQuadrotorSimulation(cfg, traj);
+  EXPECT_LT(s.finalReferenceSpeed, kEndInMotionSpeed);  // the library ends at rest
+  EXPECT_NEAR(s.metricsEnd, s.trajectoryDuration + cfg.settle, 0.011);
+  EXPECT_NEAR(s.controlPeriod, 0.0025, 1e-12);
+  const std::string json = quadrotorSummaryJson(s);
+  EXPECT_NE(json.find("\"metrics_span_s\": [0, "), std::string::npos);
+  EXPECT_NE(json.find("\"final_reference_speed_mps\": "), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ommpc::sim
