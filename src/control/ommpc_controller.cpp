@@ -48,17 +48,17 @@ OmmpcRateLoopController::OmmpcRateLoopController(const Model& model, const Mpc::
 void OmmpcRateLoopController::setCommandLatency(double seconds) {
   if (!(std::isfinite(seconds) && seconds >= 0.0))
     throw ConfigError("ommpc controller: command latency must be finite and >= 0");
-  if (seconds / period_ > kCapacity - 4)
-    throw ConfigError("ommpc controller: latency / control period exceeds " +
-                      std::to_string(kCapacity - 4) + " commands in flight");
+  constexpr int cap = CommandHistory<Model::Input>::kCapacity - 4;
+  if (seconds / period_ > cap)
+    throw ConfigError("ommpc controller: latency / control period exceeds " + std::to_string(cap) +
+                      " commands in flight");
   latency_ = seconds;
+  issued_.setLatency(seconds);
 }
 
 void OmmpcRateLoopController::reset() {
   mpc_.reset();
   started_ = false;
-  count_ = 0;
-  head_ = 0;
 }
 
 void OmmpcRateLoopController::sampleReference(const Model& model,
@@ -72,41 +72,14 @@ void OmmpcRateLoopController::sampleReference(const Model& model,
   ud = model.referenceCommand(F.u.tail<3>(), F.omegaDot, F.u[0], aDot);
 }
 
-OmmpcRateLoopController::Model::Input OmmpcRateLoopController::actingAt(double t) const {
-  const Model::Input* u = &initial_;
-  for (int i = 0; i < count_; ++i) {
-    if (issued(i).t + latency_ <= t + 1e-12) u = &issued(i).u;
-  }
-  return *u;
-}
-
 void OmmpcRateLoopController::advanceLags(double t) {
   const double tauW = model_.lag().tauRate, tauT = model_.lag().tauThrust;
-  double tau = lagTime_;
-  while (tau < t - 1e-12) {
-    // the command acting at tau and the time the next one takes over
-    const Model::Input u = actingAt(tau);
-    double tEnd = t;
-    for (int i = 0; i < count_; ++i) {
-      const double ti = issued(i).t + latency_;
-      if (ti > tau + 1e-12) {
-        tEnd = std::min(tEnd, ti);
-        break;
-      }
-    }
-    const double h = tEnd - tau;
-    const double eW = std::exp(-h / tauW), eT = std::exp(-h / tauT);
-    w_ = u.tail<3>() + (w_ - u.tail<3>()) * eW;
-    a_ = u[0] + (a_ - u[0]) * eT;
-    tau = tEnd;
-  }
+  issued_.forEachSegment(lagTime_, t, [&](const Model::Input& u, double h) {
+    w_ = u.tail<3>() + (w_ - u.tail<3>()) * std::exp(-h / tauW);
+    a_ = u[0] + (a_ - u[0]) * std::exp(-h / tauT);
+  });
   lagTime_ = std::max(lagTime_, t);
-  // drop the commands wholly in the past: the one acting at lagTime_ becomes initial_
-  while (count_ > 0 && issued(0).t + latency_ <= lagTime_ + 1e-12) {
-    initial_ = issued(0).u;
-    head_ = (head_ + 1) % kCapacity;
-    --count_;
-  }
+  issued_.dropBefore(lagTime_);
 }
 
 ControlOutput OmmpcRateLoopController::step(double t, const models::Quadrotor::Point& x,
@@ -118,7 +91,7 @@ ControlOutput OmmpcRateLoopController::step(double t, const models::Quadrotor::P
     sampleReference(model_, ref, t, xd, ud);
     w_ = xd.get<"w">();
     a_ = xd.get<"a">()[0];
-    initial_ = Model::Input(a_, w_.x(), w_.y(), w_.z());
+    issued_.reset(Model::Input(a_, w_.x(), w_.y(), w_.z()));
     lagTime_ = t;
     started_ = true;
   }
@@ -126,31 +99,17 @@ ControlOutput OmmpcRateLoopController::step(double t, const models::Quadrotor::P
   // the full state at t, predicted to t + L through the commands in flight (midpoint steps of at
   // most 2.5 ms, cut where a command takes over)
   Model::Point z = Model::extend(x, w_, a_);
-  double tau = t;
   const double tL = t + latency_;
-  while (tau < tL - 1e-12) {
-    const Model::Input u = actingAt(tau);
-    double tEnd = tL;
-    for (int i = 0; i < count_; ++i) {
-      const double ti = issued(i).t + latency_;
-      if (ti > tau + 1e-12) {
-        tEnd = std::min(tEnd, ti);
-        break;
-      }
-    }
-    const int sub = std::max(1, static_cast<int>(std::ceil((tEnd - tau) / 0.0025 - 1e-9)));
-    const double h = (tEnd - tau) / sub;
+  issued_.forEachSegment(t, tL, [&](const Model::Input& u, double span) {
+    const int sub = std::max(1, static_cast<int>(std::ceil(span / 0.0025 - 1e-9)));
+    const double h = span / sub;
     for (int j = 0; j < sub; ++j) z = discreteStep(model_, z, u, h, Discretization::Midpoint);
-    tau = tEnd;
-  }
+  });
   predicted_ = z;
   const Mpc::Result& r = mpc_.step(z, tL, [&](double tk, Model::Point& xd, Model::Input& ud) {
     sampleReference(model_, ref, tk, xd, ud);
   });
-  if (count_ < kCapacity) {
-    ring_[(head_ + count_) % kCapacity] = Issued{t, r.u};
-    ++count_;
-  }
+  issued_.push(t, r.u);
   return output(r.status, r.message, r.iterations, r.u);
 }
 

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <functional>
 #include <utility>
 #include <vector>
+
+#include "ommpc/control/command_history.hpp"
 
 namespace ommpc::sim::detail {
 
@@ -20,46 +21,28 @@ inline double percentile(std::vector<double> v, double p) {
   return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
 }
 
-/// Commands issued but possibly not yet acting: command i acts on [t_i + L, t_{i+1} + L).
-/// predict() carries an estimate at time t over [t, t + L] with the model and the commands that
-/// act in that interval — latency compensation with what the flight computer knows.
+/// Latency compensation with what the flight computer knows: predict() carries an estimate at
+/// time t over [t, t + L] with the model and the commands that act in that interval (one Euler
+/// step per command; control::CommandHistory says which acts when).
 template <class Model>
 class LatencyPredictor {
  public:
   using Point = typename Model::Point;
   using Input = typename Model::Input;
-  LatencyPredictor(double latency, const Input& initial) : latency_(latency), initial_(initial) {}
-  bool active() const { return latency_ > 0.0; }
-  void issued(double t, const Input& u) { queue_.emplace_back(t, u); }
+  LatencyPredictor(double latency, const Input& initial) : history_(latency, initial) {}
+  bool active() const { return history_.latency() > 0.0; }
+  void issued(double t, const Input& u) { history_.push(t, u); }
   Point predict(const Model& model, const Point& x, double t) {
-    const double L = latency_;
-    while (queue_.size() > 1 && queue_[1].first + L <= t + 1e-12) {
-      initial_ = queue_.front().second;
-      queue_.pop_front();
-    }
+    history_.dropBefore(t);
     Point xh = x;
-    double tau = t;
-    while (tau < t + L - 1e-12) {
-      const Input* u = &initial_;
-      std::size_t next = 0;
-      for (std::size_t i = 0; i < queue_.size(); ++i) {
-        if (queue_[i].first + L <= tau + 1e-12) {
-          u = &queue_[i].second;
-          next = i + 1;
-        }
-      }
-      double tEnd = t + L;
-      if (next < queue_.size()) tEnd = std::min(tEnd, queue_[next].first + L);
-      xh = model.manifold().oplus(xh, (tEnd - tau) * model.flow(xh, *u));
-      tau = tEnd;
-    }
+    history_.forEachSegment(t, t + history_.latency(), [&](const Input& u, double h) {
+      xh = model.manifold().oplus(xh, h * model.flow(xh, u));
+    });
     return xh;
   }
 
  private:
-  double latency_;
-  Input initial_;
-  std::deque<std::pair<double, Input>> queue_;
+  control::CommandHistory<Input> history_;
 };
 
 /// Calls progress(fraction) at most every 200 ms.

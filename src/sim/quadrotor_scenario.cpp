@@ -172,6 +172,12 @@ models::Quadrotor vehicleModel(const QuadrotorSimConfig& cfg) {
   return models::Quadrotor(vp);
 }
 
+reference::TrajectoryOptions trajectoryOptions(const QuadrotorSimConfig& cfg) {
+  reference::TrajectoryOptions topt;
+  topt.vehicle = vehicleModel(cfg).params();
+  return topt;
+}
+
 namespace {
 
 template <class MpcSettings>
@@ -323,7 +329,7 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
           }
         }
         plant.command(out.u);
-        if (compensate) predictor.issued(tc, out.u);
+        if (compensate && !own) predictor.issued(tc, out.u);
         ++calls;
       }
       if (tEnd > plant.time() + 1e-12) plant.advance(tEnd - plant.time());

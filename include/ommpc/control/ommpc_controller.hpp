@@ -11,8 +11,7 @@
 /// Both run at a control period of their own (`period`, e.g. 2.5 ms) while the prediction keeps
 /// its step Δt and horizon N; the window is sampled at t + kΔt from the current time and the
 /// warm start is shifted by the elapsed fraction of a stage (OnManifoldMpc::step).
-#include <array>
-
+#include "ommpc/control/command_history.hpp"
 #include "ommpc/control/quadrotor_controller.hpp"
 #include "ommpc/models/quadrotor_rate_loop.hpp"
 #include "ommpc/mpc/controller.hpp"
@@ -62,7 +61,6 @@ class OmmpcRateLoopController final : public QuadrotorController {
  private:
   // The lag states carried from lagTime_ to t under the commands acting in between.
   void advanceLags(double t);
-  Model::Input actingAt(double t) const;
 
   Model model_;
   Mpc mpc_;
@@ -72,17 +70,7 @@ class OmmpcRateLoopController final : public QuadrotorController {
   double a_ = 0.0;
   double lagTime_ = 0.0;
   bool started_ = false;
-  // Commands issued and not yet all in the past at lagTime_: a ring of (time issued, command);
-  // initial_ acts before the first of them.
-  static constexpr int kCapacity = 256;
-  struct Issued {
-    double t = 0.0;
-    Model::Input u = Model::Input::Zero();
-  };
-  std::array<Issued, kCapacity> ring_{};
-  int head_ = 0, count_ = 0;
-  const Issued& issued(int i) const { return ring_[(head_ + i) % kCapacity]; }
-  Model::Input initial_ = Model::Input::Zero();
+  CommandHistory<Model::Input> issued_;  // what acts when, from lagTime_ on
   Model::Point predicted_;
 };
 
