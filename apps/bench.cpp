@@ -44,13 +44,15 @@ int runBench(const BenchOptions& opt) {
       int horizon;
       double rate;
       sim::PlantMode plant;
+      const char* weights;
     };
     const Variant variants[] = {
-        {"controller/default", "midpoint", "auto", 20, 400.0, sim::PlantMode::Realistic},
-        {"controller/euler", "euler", "auto", 20, 400.0, sim::PlantMode::Realistic},
+        {"controller/default", "midpoint", "auto", 20, 400.0, sim::PlantMode::Realistic, "default"},
+        {"controller/euler", "euler", "auto", 20, 400.0, sim::PlantMode::Realistic, "default"},
         // the kinematic model at N = 20 does not hold the realistic plant: timed on the ideal one
-        {"controller/kinematic", "midpoint", "kinematic", 20, 400.0, sim::PlantMode::Ideal},
-        {"controller/paper", "euler", "kinematic", 8, 0.0, sim::PlantMode::Realistic},
+        {"controller/kinematic", "midpoint", "kinematic", 20, 400.0, sim::PlantMode::Ideal,
+         "default"},
+        {"controller/paper", "euler", "kinematic", 8, 0.0, sim::PlantMode::Realistic, "paper"},
     };
     const auto traj = reference::makeTrajectory("helix-flips");
     for (const Variant& v : variants) {
@@ -60,7 +62,7 @@ int runBench(const BenchOptions& opt) {
       cfg.mpc.horizon = v.horizon;
       cfg.mpc.rate = v.rate;
       cfg.plant = v.plant;
-      if (std::string(v.name) == "controller/paper") cfg.mpc.weights = "paper";
+      cfg.mpc.weights = v.weights;
       const sim::QuadrotorSummary s = sim::runQuadrotorSimulation(cfg, traj);
       rows.push_back({std::string(v.name) + "/N=" + std::to_string(v.horizon), s.stepUsMedian,
                       s.stepUsP99, s.stepUsMax, 0.0, s.solverFailures + (s.diverged ? 1 : 0)});

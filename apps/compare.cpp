@@ -37,10 +37,7 @@ int runCompare(const CompareOptions& opt) {
   const std::string outDir = opt.out.empty() ? "ommpc-report" : opt.out;
   std::filesystem::create_directories(outDir + "/logs");
 
-  reference::TrajectoryOptions topt;
-  topt.vehicle.thrustMin = cfg.mpc.thrustMin;
-  topt.vehicle.thrustMax = cfg.mpc.thrustMax;
-  topt.vehicle.rateMax = cfg.mpc.rateMax;
+  const reference::TrajectoryOptions topt = sim::trajectoryOptions(cfg);
   const models::Quadrotor model = sim::vehicleModel(cfg);
   const bool tty = !opt.quiet && isatty(STDERR_FILENO);
   std::vector<sim::ComparisonRow> rows;

@@ -74,11 +74,8 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
   if (opt.plot && outDir.empty()) outDir = "ommpc-out";
   if (!outDir.empty()) std::filesystem::create_directories(outDir);
 
-  reference::TrajectoryOptions topt;
+  reference::TrajectoryOptions topt = sim::trajectoryOptions(cfg);
   topt.waypointFile = opt.waypoints;
-  topt.vehicle.thrustMin = cfg.mpc.thrustMin;
-  topt.vehicle.thrustMax = cfg.mpc.thrustMax;
-  topt.vehicle.rateMax = cfg.mpc.rateMax;
 
   const bool tty = !opt.quiet && isatty(STDERR_FILENO);
   std::vector<sim::QuadrotorSummary> rows;

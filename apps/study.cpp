@@ -1,5 +1,6 @@
 // `ommpc tune`, `ommpc ablation` and `ommpc study`: closed-loop studies over trajectories and
 // seeds (sim/study.hpp).
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -65,6 +66,25 @@ std::string cell(const sim::StudyCell& c) {
   return buf;
 }
 
+// The Markdown table of a study: one row per trajectory, one column per result set.
+std::string resultsTable(sim::PlantMode plant, const std::vector<std::uint64_t>& seeds,
+                         const std::vector<std::string>& columns,
+                         const std::vector<std::vector<sim::StudyCell>>& results) {
+  std::ostringstream md;
+  md << "Mean position error (m) / mean attitude error (°), " << toString(plant)
+     << " plant, mean over seeds " << seedList(seeds) << ".\n\n| trajectory |";
+  for (const auto& c : columns) md << ' ' << c << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < columns.size(); ++i) md << "---|";
+  md << '\n';
+  for (std::size_t t = 0; !results.empty() && t < results[0].size(); ++t) {
+    md << "| " << results[0][t].trajectory << " |";
+    for (const auto& r : results) md << ' ' << cell(r[t]) << " |";
+    md << '\n';
+  }
+  return md.str();
+}
+
 // Writes `text` to `path` through a temporary file renamed into place (never a half file).
 void writeFile(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
@@ -111,18 +131,10 @@ int runAblation(const StudyOptions& opt) {
     c.mpc = v.mpc;
     results.push_back(sim::evaluateController(c, "ommpc", trajs, seeds));
   }
+  std::vector<std::string> names;
+  for (const auto& v : variants) names.push_back(v.name);
   std::ostringstream md;
-  md << "Mean position error (m) / mean attitude error (°), " << toString(cfg.plant)
-     << " plant, mean over seeds " << seedList(seeds) << ".\n\n| trajectory |";
-  for (const auto& v : variants) md << ' ' << v.name << " |";
-  md << "\n|---|";
-  for (std::size_t i = 0; i < variants.size(); ++i) md << "---|";
-  md << '\n';
-  for (std::size_t t = 0; t < trajs.size(); ++t) {
-    md << "| " << results[0][t].trajectory << " |";
-    for (const auto& r : results) md << ' ' << cell(r[t]) << " |";
-    md << '\n';
-  }
+  md << resultsTable(cfg.plant, seeds, names, results);
   md << "\nVariants:\n\n";
   for (const auto& v : variants) md << "- **" << v.name << "**: " << v.description << "\n";
   if (!opt.out.empty()) writeFile(opt.out, md.str());
@@ -136,6 +148,12 @@ int runSeeds(const StudyOptions& opt) {
   const std::vector<std::string> trajs = trajectoriesOf(opt);
   const std::vector<std::string> ctrls =
       opt.controllers.empty() ? sim::comparisonControllers() : opt.controllers;
+  const std::vector<std::string> known = sim::comparisonControllers();
+  for (const auto& c : ctrls)  // fail before flying anything on a typo
+    if (std::find(known.begin(), known.end(), c) == known.end())
+      throw ConfigError("unknown controller '" + c +
+                        "' (known: ommpc, euler-mpc, attitude-mpc, "
+                        "geometric)");
   std::vector<std::vector<sim::StudyCell>> results;
   for (const auto& c : ctrls) {
     if (!opt.quiet) std::cerr << "study: " << c << "\n";
@@ -157,17 +175,7 @@ int runSeeds(const StudyOptions& opt) {
       }
     out << "\n]\n";
   } else {
-    out << "Mean position error (m) / mean attitude error (°), " << toString(cfg.plant)
-        << " plant, mean over seeds " << seedList(seeds) << ".\n\n| trajectory |";
-    for (const auto& c : ctrls) out << ' ' << c << " |";
-    out << "\n|---|";
-    for (std::size_t i = 0; i < ctrls.size(); ++i) out << "---|";
-    out << '\n';
-    for (std::size_t t = 0; t < trajs.size(); ++t) {
-      out << "| " << results[0][t].trajectory << " |";
-      for (const auto& r : results) out << ' ' << cell(r[t]) << " |";
-      out << '\n';
-    }
+    out << resultsTable(cfg.plant, seeds, ctrls, results);
   }
   if (!opt.out.empty()) writeFile(opt.out, out.str());
   std::cout << out.str();

@@ -13,8 +13,7 @@
 namespace ommpc::sim {
 
 std::vector<std::string> trackingTrajectories() {
-  return {"helix-flips", "vertical-circle-flips", "accelerating-circle", "min-snap",
-          "polynomial"};
+  return {"helix-flips", "vertical-circle-flips", "accelerating-circle", "min-snap", "polynomial"};
 }
 
 std::vector<StudyCell> evaluateController(const QuadrotorSimConfig& base,
@@ -22,10 +21,7 @@ std::vector<StudyCell> evaluateController(const QuadrotorSimConfig& base,
                                           const std::vector<std::string>& trajectories,
                                           const std::vector<std::uint64_t>& seeds) {
   if (seeds.empty()) throw ConfigError("study: no seeds");
-  reference::TrajectoryOptions topt;
-  topt.vehicle.thrustMin = base.mpc.thrustMin;
-  topt.vehicle.thrustMax = base.mpc.thrustMax;
-  topt.vehicle.rateMax = base.mpc.rateMax;
+  const reference::TrajectoryOptions topt = trajectoryOptions(base);
   const models::Quadrotor model = vehicleModel(base);
   std::vector<StudyCell> cells;
   for (const auto& tname : trajectories) {
@@ -55,7 +51,8 @@ std::vector<StudyCell> evaluateController(const QuadrotorSimConfig& base,
 double trackingCost(const std::vector<StudyCell>& cells) {
   if (cells.empty()) return 0.0;
   double j = 0.0;
-  for (const auto& c : cells) j += c.posErrMean / 0.01 + c.attErrMeanDeg / 5.0 + 100.0 * c.failedRuns;
+  for (const auto& c : cells)
+    j += c.posErrMean / 0.01 + c.attErrMeanDeg / 5.0 + 100.0 * c.failedRuns;
   return j / static_cast<double>(cells.size());
 }
 
@@ -67,7 +64,7 @@ struct Group {
   int vec, first, count;
 };
 constexpr Group kGroups[] = {
-    {"position xy", 0, 0, 2}, {"position z", 0, 2, 1}, {"velocity xy", 0, 3, 2},
+    {"position xy", 0, 0, 2}, {"position z", 0, 2, 1},  {"velocity xy", 0, 3, 2},
     {"velocity z", 0, 5, 1},  {"attitude xy", 0, 6, 2}, {"attitude z", 0, 8, 1},
     {"thrust", 1, 0, 1},      {"rate xy", 1, 1, 2},     {"rate z", 1, 3, 1},
     {"lag rates", 2, 0, 3},   {"lag thrust", 2, 3, 1},
@@ -156,12 +153,12 @@ std::vector<AblationVariant> ablationVariants(const QuadrotorMpcConfig& tuned) {
   m.model = "rate-loop";
   m.horizon = tuned.horizon;
   m.weights = "paper-ab";
-  v.push_back({"+ rate-loop model",
-               "+ the rate-loop-aware model (tau_rate, tau_thrust), N = " +
-                   std::to_string(tuned.horizon) +
-                   ", the paper's (a)/(b) weights on every trajectory (its (c) weights make this "
-                   "longer-horizon MPC diverge)",
-               m});
+  v.push_back(
+      {"+ rate-loop model",
+       "+ the rate-loop-aware model (tau_rate, tau_thrust), N = " + std::to_string(tuned.horizon) +
+           ", the paper's (a)/(b) weights on every trajectory (its (c) weights make this "
+           "longer-horizon MPC diverge)",
+       m});
   m = tuned;
   v.push_back({"+ tuned weights", "+ the default weights of `ommpc tune`", m});
   return v;

@@ -181,9 +181,9 @@ void meanFlowAndJacobians(const S& sys, const typename S::State::Point& x,
   const M& man = sys.manifold();
   const double h = 0.5 * dt;
   const typename M::Flow vh = h * f;
-  const Eigen::Matrix<double, M::kDim, M::kDim> Gx = man.Gx(x, vh);
-  const Eigen::Matrix<double, M::kDim, M::kFlowDim> Gf = man.Gf(x, vh);
-  const typename M::Point xm = man.oplus(x, vh);
+  Eigen::Matrix<double, M::kDim, M::kDim> Gx;
+  Eigen::Matrix<double, M::kDim, M::kFlowDim> Gf;
+  const typename M::Point xm = detail::oplusWithJacobians(man, x, vh, Gx, Gf);
   // Half-step error Jacobians (F_x, F_u of the half step).
   const Eigen::Matrix<double, M::kDim, M::kDim> Fx = Gx + h * (Gf * Jx);
   const Eigen::Matrix<double, M::kDim, S::kInputDim> Fu = h * (Gf * Ju);

@@ -18,6 +18,7 @@
 
 #include "ommpc/control/quadrotor_controller.hpp"
 #include "ommpc/models/quadrotor.hpp"
+#include "ommpc/reference/registry.hpp"
 #include "ommpc/reference/trajectory.hpp"
 #include "ommpc/sim/quadrotor_plant.hpp"
 
@@ -132,6 +133,9 @@ inline constexpr double kMetricPeriod = 0.01;
 
 /// The MPC's model with the configuration's input bounds.
 models::Quadrotor vehicleModel(const QuadrotorSimConfig& cfg);
+/// Trajectory options whose vehicle limits are the model's (a file's thrust is checked against
+/// them).
+reference::TrajectoryOptions trajectoryOptions(const QuadrotorSimConfig& cfg);
 /// The on-manifold MPC configured by `cfg.mpc` (weights resolved for `trajectory`).
 control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cfg,
                                                     const models::Quadrotor& model,
