@@ -17,6 +17,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # Warnings and sanitizers for the project's own targets; not exported to consumers.
 add_library(ommpc_build_flags INTERFACE)
@@ -25,9 +26,13 @@ if(OMMPC_NATIVE)
   target_compile_options(ommpc_build_flags INTERFACE -march=native)
 endif()
 if(OMMPC_SANITIZE)
-  target_compile_options(ommpc_build_flags INTERFACE -fsanitize=address,undefined
+  set(OMMPC_SANITIZERS address,undefined)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    string(APPEND OMMPC_SANITIZERS ",float-cast-overflow")  # float -> int casts out of range
+  endif()
+  target_compile_options(ommpc_build_flags INTERFACE -fsanitize=${OMMPC_SANITIZERS}
                                                      -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  target_link_options(ommpc_build_flags INTERFACE -fsanitize=address,undefined)
+  target_link_options(ommpc_build_flags INTERFACE -fsanitize=${OMMPC_SANITIZERS})
 endif()
 
 set(OMMPC_LAYERS all CACHE STRING
@@ -47,7 +52,11 @@ add_library(ommpc::ommpc ALIAS ommpc)
 target_include_directories(ommpc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ommpc PUBLIC cxx_std_20)
-target_link_libraries(ommpc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp $<BUILD_INTERFACE:ommpc_build_flags>)
+# yaml-cpp and nlohmann-json (header-only, used by src/config, src/sim) stay private: no public
+# header includes them.
+target_link_libraries(ommpc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp
+                      $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                      $<BUILD_INTERFACE:ommpc_build_flags>)
 set_target_properties(ommpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 include(cmake/install.cmake)

@@ -11,7 +11,7 @@ add_custom_command(
 add_executable(ommpc_cli ${OMMPC_APP_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/plot_scripts.hpp)
 target_include_directories(ommpc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 set_target_properties(ommpc_cli PROPERTIES OUTPUT_NAME ommpc RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(ommpc_cli PRIVATE ommpc::ommpc CLI11::CLI11 ommpc_build_flags
+target_link_libraries(ommpc_cli PRIVATE ommpc::ommpc CLI11::CLI11 nlohmann_json::nlohmann_json ommpc_build_flags
                                         $<TARGET_NAME_IF_EXISTS:ommpc_benchcases>)
 install(TARGETS ommpc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -20,7 +20,7 @@ if(OMMPC_BUILD_TESTS)
   set_tests_properties(cli.check PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed")
   add_test(NAME cli.bench_json COMMAND ommpc_cli bench --json --qps 20 --steps 50)
   set_tests_properties(cli.bench_json PROPERTIES PASS_REGULAR_EXPRESSION
-    "\"case\": \"qp-family/N=8/cold\".*\"case\": \"qp-family/N=40/warm\".*\"case\": \"quadrotor-step/N=20\".*\"case\": \"quadrotor-step/N=40\".*\"case\": \"ugv-size-step/N=45\", \"median_us\": [0-9.]+, \"p99_us\": [0-9.]+, \"max_us\": [0-9.]+, \"iters_mean\": [0-9.]+}")
+    "\"case\": \"qp-family/N=8/cold\".*\"case\": \"qp-family/N=40/warm\".*\"case\": \"quadrotor-step/N=20\".*\"case\": \"quadrotor-step/N=40\".*\"case\": \"ugv-size-step/N=45\",[ \n]+\"median_us\": [0-9.]+,[ \n]+\"p99_us\": [0-9.]+,[ \n]+\"max_us\": [0-9.]+,[ \n]+\"iters_mean\": [0-9.]+,[ \n]+\"failures\": 0")
   add_test(NAME cli.bad_option COMMAND ommpc_cli bench --qps -3)
   set_tests_properties(cli.bad_option PROPERTIES WILL_FAIL TRUE)
 endif()
@@ -30,7 +30,7 @@ if(OMMPC_BUILD_TESTS)
   add_test(NAME cli.sim_quadrotor_json
            COMMAND ommpc_cli sim quadrotor -t hover,polynomial --plant ideal --json -q)
   set_tests_properties(cli.sim_quadrotor_json PROPERTIES PASS_REGULAR_EXPRESSION
-    "\"trajectory\": \"hover\".*\"pos_err_mean_m\": [0-9.e-]+, \"pos_err_rms_m\": [0-9.e-]+, \"pos_err_max_m\": .*\"att_err_mean_deg\": .*\"roll_turn_deg\": .*\"max_thrust_g\": .*\"step_us_p99\": .*\"solver_failures\": 0.*\"wall_time_s\": .*\"trajectory\": \"polynomial\"")
+    "\"trajectory\": \"hover\".*\"pos_err_mean_m\": [0-9.e-]+,[ \n]+\"pos_err_rms_m\": [0-9.e-]+,[ \n]+\"pos_err_max_m\": .*\"att_err_mean_deg\": .*\"roll_turn_deg\": .*\"max_thrust_g\": .*\"step_us_p99\": .*\"solver_failures\": 0.*\"wall_time_s\": .*\"trajectory\": \"polynomial\"")
   add_test(NAME cli.sim_bad_key COMMAND ommpc_cli sim quadrotor -t hover -c ${cli_data}/bad_key.yaml)
   set_tests_properties(cli.sim_bad_key PROPERTIES PASS_REGULAR_EXPRESSION
     "bad_key.yaml:3: unknown key 'mpc.horizn'")
@@ -61,11 +61,15 @@ if(OMMPC_BUILD_TESTS)
            COMMAND ommpc_cli compare -t hover,polynomial --controllers ommpc,geometric --json -q
                    --no-figures --out ${CMAKE_BINARY_DIR}/cli_compare)
   set_tests_properties(cli.compare_json PROPERTIES PASS_REGULAR_EXPRESSION
-    "\"controller\": \"ommpc\", \"trajectory\": \"hover\", \"pos_err_mean_m\": [0-9.e-]+, .*\"att_err_mean_deg\": .*\"failed\": false, \"step_us_median\": .*\"controller\": \"geometric\", \"trajectory\": \"polynomial\"")
+    "\"controller\": \"ommpc\",[ \n]+\"trajectory\": \"hover\",[ \n]+\"pos_err_mean_m\": [0-9.e-]+,.*\"att_err_mean_deg\": .*\"failed\": false,[ \n]+\"step_us_median\": .*\"controller\": \"geometric\",[ \n]+\"trajectory\": \"polynomial\"")
   add_test(NAME cli.compare_report
            COMMAND ommpc_cli compare -t vertical-circle-flips --controllers ommpc,euler-mpc -q
                    --out ${CMAKE_BINARY_DIR}/cli_compare_report)
   set_tests_properties(cli.compare_report PROPERTIES PASS_REGULAR_EXPRESSION "report written to .*report.html")
+  add_test(NAME cli.hostile COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/hostile.sh
+                                     $<TARGET_FILE:ommpc_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.hostile PROPERTIES PASS_REGULAR_EXPRESSION "all hostile-input checks passed"
+                                              FAIL_REGULAR_EXPRESSION "FAIL:")
   add_test(NAME cli.compare_bad_controller COMMAND ommpc_cli compare --controllers pid)
   set_tests_properties(cli.compare_bad_controller PROPERTIES PASS_REGULAR_EXPRESSION
     "unknown controller 'pid'")

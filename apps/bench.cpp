@@ -1,5 +1,6 @@
 // `ommpc bench`: the benchmark cases on the user's machine (does it hold 100 Hz?).
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -74,15 +75,15 @@ int runBench(const BenchOptions& opt) {
         {"ugv-size-step/N=45", s.median_us, s.p99_us, s.max_us, s.iters_mean, s.failures});
   }
   if (opt.json) {
-    std::printf("[\n");
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const Row& r = rows[i];
-      std::printf(
-          "  {\"case\": \"%s\", \"median_us\": %.3f, \"p99_us\": %.3f, \"max_us\": %.3f, "
-          "\"iters_mean\": %.3f}%s\n",
-          r.name.c_str(), r.median, r.p99, r.max, r.iters, i + 1 < rows.size() ? "," : "");
-    }
-    std::printf("]\n");
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (const Row& r : rows)
+      a.push_back({{"case", r.name},
+                   {"median_us", r.median},
+                   {"p99_us", r.p99},
+                   {"max_us", r.max},
+                   {"iters_mean", r.iters},
+                   {"failures", r.failures}});
+    std::printf("%s\n", a.dump(2).c_str());
   } else {
     std::printf("%-30s %10s %10s %10s %10s %9s\n", "case", "median_us", "p99_us", "max_us", "iters",
                 "failures");

@@ -1,5 +1,6 @@
 #pragma once
 // The verbs of the `ommpc` command line; each returns the process exit code.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,7 @@ int runBench(const BenchOptions& opt);
 struct SimQuadrotorOptions {
   std::vector<std::string> trajectories;
   std::string waypoints, config, plant, out;
-  long long seed = -1;  ///< < 0: the configuration's
+  std::string seed;  ///< empty: the configuration's
   bool plot = false, json = false, quiet = false;
 };
 void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt);
@@ -35,8 +36,8 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt);
 
 struct SimUgvOptions {
   std::string surface, path, config, plant, out;
-  double speed = -1.0;  ///< <= 0: the configuration's
-  long long seed = -1;
+  std::optional<double> speed;  ///< absent: the configuration's
+  std::string seed;
   bool plot = false, json = false, quiet = false;
 };
 void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt);
@@ -45,7 +46,7 @@ int runSimUgv(const SimUgvOptions& opt);
 struct CompareOptions {
   std::vector<std::string> trajectories, controllers;
   std::string config, plant, out;
-  long long seed = -1;
+  std::string seed;
   bool json = false, noFigures = false, quiet = false;
 };
 void addCompareCommand(CLI::App& app, CompareOptions& opt);
@@ -55,7 +56,7 @@ int runCompare(const CompareOptions& opt);
 struct StudyOptions {
   std::vector<std::string> trajectories, controllers;
   std::string config, plant, out;
-  std::vector<unsigned long long> seeds;  ///< empty: the command's default
+  std::vector<std::string> seeds;  ///< empty: the command's default
   int sweeps = 3;
   bool json = false, quiet = false;
 };

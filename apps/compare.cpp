@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -12,9 +10,11 @@
 
 #include "commands.hpp"
 #include "ommpc/errors.hpp"
+#include "ommpc/io/files.hpp"
 #include "ommpc/reference/flatness.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/compare.hpp"
+#include "output.hpp"
 #include "plot_scripts.hpp"
 
 namespace ommpc::app {
@@ -23,7 +23,7 @@ int runCompare(const CompareOptions& opt) {
   sim::QuadrotorSimConfig cfg =
       opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
-  if (opt.seed >= 0) cfg.seed = static_cast<std::uint64_t>(opt.seed);
+  if (!opt.seed.empty()) cfg.seed = parseSeed(opt.seed, "--seed");
   std::vector<std::string> trajs = opt.trajectories;
   if (trajs.empty()) trajs = reference::trajectoryNames();
   std::vector<std::string> ctrls = opt.controllers;
@@ -34,48 +34,45 @@ int runCompare(const CompareOptions& opt) {
       throw ConfigError("unknown controller '" + c + "' (known: " + reference::joinNames(known) +
                         ")");
   }
-  const std::string outDir = opt.out.empty() ? "ommpc-report" : opt.out;
-  std::filesystem::create_directories(outDir + "/logs");
-
   const reference::TrajectoryOptions topt = sim::trajectoryOptions(cfg);
   const models::Quadrotor model = sim::vehicleModel(cfg);
+  // every trajectory is resolved before anything flies or is written
+  std::vector<reference::TrajectoryPtr> trajectories;
+  for (const auto& tname : trajs) trajectories.push_back(reference::makeTrajectory(tname, topt));
+
+  OutputDir out(opt.out.empty() ? "ommpc-report" : opt.out,
+                {"summary.json", "config.yaml", "report.md", "report.html"});
+  io::ensureDirectory(out.path("logs"));
   const bool tty = !opt.quiet && isatty(STDERR_FILENO);
   std::vector<sim::ComparisonRow> rows;
-  for (const auto& tname : trajs) {
-    const reference::TrajectoryPtr traj = reference::makeTrajectory(tname, topt);
+  std::vector<std::string> objects, logFiles;
+  for (const reference::TrajectoryPtr& traj : trajectories) {
     const reference::QuadrotorReference ref(traj, model);
+    const std::string stem = out.uniqueName(traj->name(), "");
     for (const auto& cname : ctrls) {
       if (tty) std::fprintf(stderr, "\r%-14s on %-24s", cname.c_str(), traj->name().c_str());
       const auto ctrl = sim::makeComparisonController(cname, cfg, model, traj->name());
       std::vector<sim::QuadrotorLogRow> log;
       sim::ComparisonRow row;
       row.summary = sim::runQuadrotorClosedLoop(cfg, ref, *ctrl, &log);
-      const std::string file = outDir + "/logs/" + cname + "__" + traj->name() + ".csv";
-      std::ofstream os(file);
+      row.stem = stem;
+      const std::string name = "logs/" + cname + "__" + stem + ".csv";
+      std::ostringstream os;
       sim::writeCsvLog(os, log);
-      if (!os) throw Error("cannot write " + file);
+      logFiles.push_back(out.write(name, os.str()));
+      objects.push_back(jsonWith(sim::comparisonJson(row), "log", name));
       rows.push_back(std::move(row));
     }
   }
   if (tty) std::fprintf(stderr, "\r%60s\r", "");
 
-  std::ostringstream json;
-  json << "[\n";
-  for (std::size_t i = 0; i < rows.size(); ++i)
-    json << "  " << sim::comparisonJson(rows[i]) << (i + 1 < rows.size() ? ",\n" : "\n");
-  json << "]\n";
-  const std::string md = sim::comparisonMarkdown(rows, toString(cfg.plant), cfg.seed);
-  {
-    std::ofstream m(outDir + "/report.md");
-    m << md;
-    std::ofstream j(outDir + "/summary.json");
-    j << json.str();
-    std::ofstream c(outDir + "/config.yaml");
-    cfg.write(c);
-    if (!m || !j || !c) throw Error("cannot write into " + outDir);
-  }
+  const std::string json = jsonArray(objects);
+  std::ostringstream c;
+  cfg.write(c);
+  out.write("config.yaml", c.str());
+  out.write("report.md", sim::comparisonMarkdown(rows, toString(cfg.plant), cfg.seed));
   if (opt.json) {
-    std::cout << json.str();
+    std::cout << json;
   } else {
     std::printf("%-13s %-22s %9s %9s %9s %9s %7s %9s\n", "controller", "trajectory", "pos_mean",
                 "pos_max", "att_mean", "att_max", "failed", "step_med");
@@ -87,22 +84,18 @@ int runCompare(const CompareOptions& opt) {
     }
   }
   if (!opt.noFigures) {
-    const std::string script = outDir + "/plot_compare.py";
-    {
-      std::ofstream ps(script);
-      ps << kPlotComparePy;
-      if (!ps) throw Error("cannot write " + script);
-    }
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + outDir + "'";
-    if (std::system(cmd.c_str()) != 0)
-      throw Error(
-          "the figures and report.html failed (needs /usr/bin/python3 with "
-          "python3-matplotlib; --no-figures skips them)");
-    if (!opt.json)
-      std::printf("report written to %s/report.html and %s/report.md\n", outDir.c_str(),
-                  outDir.c_str());
-  } else if (!opt.json) {
-    std::printf("report written to %s/report.md\n", outDir.c_str());
+    std::vector<std::string> args{out.dir()};
+    args.insert(args.end(), logFiles.begin(), logFiles.end());
+    runPlotScript(out, "plot_compare.py", kPlotComparePy, args,
+                  "the figures and report.html (--no-figures skips them)");
+  }
+  out.write("summary.json", json);  // last: its presence says the report is complete
+  if (!opt.json) {
+    if (!opt.noFigures)
+      std::printf("report written to %s/report.html and %s/report.md\n", out.dir().c_str(),
+                  out.dir().c_str());
+    else
+      std::printf("report written to %s/report.md\n", out.dir().c_str());
   }
   return 0;
 }

@@ -1,196 +1,51 @@
-// `ommpc`: the command line of ommpc.
-#include <CLI/CLI.hpp>
+// `ommpc`: the command line of ommpc. Parses (apps/cli.cpp), runs the chosen verb, and maps
+// every failure to a message and a documented exit code (apps/output.hpp, docs/cli.md).
 #include <exception>
 #include <iostream>
+#include <new>
 
-#include "commands.hpp"
-#include "ommpc/reference/registry.hpp"
-#include "ommpc/version.hpp"
+#include "cli.hpp"
+#include "ommpc/errors.hpp"
+#include "output.hpp"
 
-// Option parsing of every verb: the only translation unit that includes CLI11 (header-only,
-// ~8 s of compile time per file that includes it).
 namespace ommpc::app {
-
 namespace {
-// Options shared by the closed-loop verbs (sim quadrotor, sim ugv, compare).
-template <class Opt>
-void addPlantOption(CLI::App* c, Opt& opt) {
-  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
-      ->check(CLI::IsMember({"ideal", "realistic"}));
+
+int dispatch(const Cli& c) {
+  if (c.app.got_subcommand("check")) return runCheck(c.check);
+  if (c.app.got_subcommand("bench")) return runBench(c.bench);
+  if (c.sim->got_subcommand("quadrotor")) return runSimQuadrotor(c.simQuad);
+  if (c.sim->got_subcommand("ugv")) return runSimUgv(c.simUgv);
+  if (c.app.got_subcommand("compare")) return runCompare(c.compare);
+  if (c.app.got_subcommand("tune")) return runTune(c.tune);
+  if (c.app.got_subcommand("ablation")) return runAblation(c.ablation);
+  if (c.app.got_subcommand("study")) return runSeeds(c.study);
+  if (c.app.got_subcommand("identify")) return runIdentify(c.identify);
+  return kExitUsage;
 }
-template <class Opt>
-void addSimOutputFlags(CLI::App* c, Opt& opt) {
-  c->add_flag("--plot", opt.plot, "write PNG figures (needs python3-matplotlib) into --out");
-  c->add_flag("--json", opt.json, "print the summary as JSON instead of a table");
-  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
-}
+
 }  // namespace
-
-void addCheckCommand(CLI::App& app, CheckOptions& opt) {
-  CLI::App* c = app.add_subcommand(
-      "check", "check the manifold axioms and the Jacobians G_x, G_f against finite differences");
-  c->add_option("--samples", opt.samples, "random points per manifold")->check(CLI::PositiveNumber);
-  c->add_option("--seed", opt.seed, "random seed");
-}
-
-void addBenchCommand(CLI::App& app, BenchOptions& opt) {
-  CLI::App* c = app.add_subcommand(
-      "bench", "time the QP solver on the standard family and full control steps, on this machine");
-  c->add_flag("--json", opt.json, "print a JSON array instead of a table");
-  c->add_option("--qps", opt.qps, "QPs per qp-family case")->check(CLI::PositiveNumber);
-  c->add_option("--steps", opt.steps, "control steps per step case")->check(CLI::PositiveNumber);
-}
-
-void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt) {
-  CLI::App* c = sim.add_subcommand(
-      "quadrotor",
-      "fly trajectories with the on-manifold MPC (100 Hz, N = 8) on a simulated quadrotor");
-  c->add_option("-t,--trajectory", opt.trajectories,
-                "library names (" + reference::joinNames(reference::trajectoryNames()) +
-                    ") or CSV trajectory files; several allowed (comma-separated or repeated)")
-      ->delimiter(',')
-      ->required();
-  c->add_option("--waypoints", opt.waypoints, "waypoint CSV file for the min-snap trajectory")
-      ->check(CLI::ExistingFile);
-  c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim)")
-      ->check(CLI::ExistingFile);
-  addPlantOption(c, opt);
-  c->add_option("--seed", opt.seed, "random seed of the plant's noise (overrides sim.seed)")
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("-o,--out", opt.out,
-                "write <trajectory>.csv logs, config.yaml (resolved) and summary.json here");
-  addSimOutputFlags(c, opt);
-}
-
-void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt) {
-  CLI::App* c = sim.add_subcommand(
-      "ugv", "drive a ground vehicle on a curved surface with the on-manifold MPC (50 Hz, N = 45)");
-  c->add_option(
-       "-s,--surface", opt.surface,
-       "plane, slope, hills, saddle, road, or a file: elevation grid (.csv, .pgm) or point "
-       "cloud (.ply, .xyz)")
-      ->required();
-  c->add_option("-p,--path", opt.path, "figure-eight, s-curve, road-loop, or a CSV path file")
-      ->required();
-  c->add_option("--speed", opt.speed, "longitudinal speed v_x^d, m/s (overrides sim.speed)")
-      ->check(CLI::PositiveNumber);
-  c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim, surface)")
-      ->check(CLI::ExistingFile);
-  addPlantOption(c, opt);
-  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)")
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("-o,--out", opt.out, "write the CSV log, config.yaml and summary.json here");
-  addSimOutputFlags(c, opt);
-}
-
-void addCompareCommand(CLI::App& app, CompareOptions& opt) {
-  CLI::App* c = app.add_subcommand(
-      "compare", "fly every controller on every trajectory and write a report (Markdown + HTML)");
-  c->add_option("-t,--trajectories", opt.trajectories,
-                "library names or CSV trajectory files (default: the whole library)")
-      ->delimiter(',');
-  c->add_option("--controllers", opt.controllers,
-                "ommpc, euler-mpc, attitude-mpc, geometric (default: all)")
-      ->delimiter(',');
-  c->add_option("-c,--config", opt.config, "YAML configuration (as for sim quadrotor)")
-      ->check(CLI::ExistingFile);
-  addPlantOption(c, opt);
-  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)")
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("-o,--out", opt.out, "report directory (report.md, report.html, figures, logs)");
-  c->add_flag("--json", opt.json, "print the table as a JSON array");
-  c->add_flag("--no-figures", opt.noFigures,
-              "skip the figures and the HTML page (no Python needed)");
-  c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
-}
-
-namespace {
-void addStudyOptions(CLI::App* c, StudyOptions& opt, const char* seedsHelp) {
-  c->add_option("-t,--trajectories", opt.trajectories,
-                "library names or CSV trajectory files (default: the five tracking trajectories)")
-      ->delimiter(',');
-  c->add_option("-c,--config", opt.config, "YAML configuration (as for sim quadrotor)")
-      ->check(CLI::ExistingFile);
-  addPlantOption(c, opt);
-  c->add_option("--seeds", opt.seeds, seedsHelp)->delimiter(',');
-  c->add_flag("-q,--quiet", opt.quiet, "no progress lines");
-}
-}  // namespace
-
-void addTuneCommand(CLI::App& app, StudyOptions& opt) {
-  CLI::App* c = app.add_subcommand(
-      "tune", "search the MPC's diagonal weights that minimize the mean tracking error");
-  addStudyOptions(c, opt, "seeds to average over (default 1,2)");
-  c->add_option("--sweeps", opt.sweeps, "coordinate-search passes over the weight groups")
-      ->check(CLI::PositiveNumber);
-  c->add_option("-o,--out", opt.out, "write the tuned mpc: section as YAML here");
-}
-
-void addAblationCommand(CLI::App& app, StudyOptions& opt) {
-  CLI::App* c = app.add_subcommand(
-      "ablation", "what each piece of the default ommpc buys: variants from the paper's set-up");
-  addStudyOptions(c, opt, "seeds to average over (default 1,2,3,4,5)");
-  c->add_option("-o,--out", opt.out, "write the Markdown table here");
-}
-
-void addSeedsCommand(CLI::App& app, StudyOptions& opt) {
-  CLI::App* c = app.add_subcommand(
-      "study", "every controller's mean errors over trajectories and seeds (Markdown table)");
-  addStudyOptions(c, opt, "seeds to average over (default 1,2,3,4,5)");
-  c->add_option("--controllers", opt.controllers,
-                "ommpc, euler-mpc, attitude-mpc, geometric (default: all)")
-      ->delimiter(',');
-  c->add_flag("--json", opt.json, "print a JSON array instead of the table");
-  c->add_option("-o,--out", opt.out, "write the Markdown table here");
-}
-
-void addIdentifyCommand(CLI::App& app, IdentifyOptions& opt) {
-  CLI::App* c = app.add_subcommand(
-      "identify", "fit the rate-loop and thrust time constants (mpc.tau_rate, mpc.tau_thrust) "
-                  "from a CSV flight log of sim quadrotor --out");
-  c->add_option("log", opt.log, "the CSV log")->required()->check(CLI::ExistingFile);
-  c->add_option("--max-delay", opt.maxDelay, "largest command delay searched, s")
-      ->check(CLI::Range(0.0, 1.0));
-}
-
 }  // namespace ommpc::app
 
 int main(int argc, char** argv) {
-  CLI::App app{"ommpc — on-manifold model predictive control"};
-  app.set_version_flag("--version", ommpc::kVersionString);
-  app.require_subcommand(1);
-  ommpc::app::CheckOptions check;
-  ommpc::app::addCheckCommand(app, check);
-  ommpc::app::BenchOptions bench;
-  ommpc::app::addBenchCommand(app, bench);
-  CLI::App* sim = app.add_subcommand("sim", "closed-loop simulations (quadrotor, ugv)");
-  sim->require_subcommand(1);
-  ommpc::app::SimQuadrotorOptions simQuad;
-  ommpc::app::addSimQuadrotorCommand(*sim, simQuad);
-  ommpc::app::SimUgvOptions simUgv;
-  ommpc::app::addSimUgvCommand(*sim, simUgv);
-  ommpc::app::CompareOptions compare;
-  ommpc::app::addCompareCommand(app, compare);
-  ommpc::app::StudyOptions tune, ablation, study;
-  ommpc::app::addTuneCommand(app, tune);
-  ommpc::app::addAblationCommand(app, ablation);
-  ommpc::app::addSeedsCommand(app, study);
-  ommpc::app::IdentifyOptions identify;
-  ommpc::app::addIdentifyCommand(app, identify);
-  CLI11_PARSE(app, argc, argv);
+  using namespace ommpc::app;
+  const std::unique_ptr<Cli> cli = makeCli();
   try {
-    if (app.got_subcommand("check")) return ommpc::app::runCheck(check);
-    if (app.got_subcommand("bench")) return ommpc::app::runBench(bench);
-    if (sim->got_subcommand("quadrotor")) return ommpc::app::runSimQuadrotor(simQuad);
-    if (sim->got_subcommand("ugv")) return ommpc::app::runSimUgv(simUgv);
-    if (app.got_subcommand("compare")) return ommpc::app::runCompare(compare);
-    if (app.got_subcommand("tune")) return ommpc::app::runTune(tune);
-    if (app.got_subcommand("ablation")) return ommpc::app::runAblation(ablation);
-    if (app.got_subcommand("study")) return ommpc::app::runSeeds(study);
-    if (app.got_subcommand("identify")) return ommpc::app::runIdentify(identify);
+    cli->app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = cli->app.exit(e);  // prints help/version, or the message
+    return rc == 0 ? kExitOk : kExitUsage;
+  }
+  try {
+    return dispatch(*cli);
+  } catch (const ommpc::IoError& e) {
+    std::cerr << "ommpc: error: " << e.what() << "\n";
+    return kExitIo;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "ommpc: error: out of memory\n";
+    return kExitError;
   } catch (const std::exception& e) {
     std::cerr << "ommpc: error: " << e.what() << "\n";
-    return 1;
+    return kExitError;
   }
-  return 0;
 }

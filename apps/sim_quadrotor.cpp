@@ -1,9 +1,8 @@
 // `ommpc sim quadrotor`: the closed loop of the on-manifold MPC on a simulated quadrotor.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -13,6 +12,7 @@
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/quadrotor_scenario.hpp"
+#include "output.hpp"
 #include "plot_scripts.hpp"
 
 namespace ommpc::app {
@@ -55,92 +55,74 @@ void warnAbout(const sim::QuadrotorSummary& s) {
                  s.trajectory.c_str(), s.stepUsP99, s.controlPeriod * 1e6);
 }
 
-std::string safeFileName(const std::string& name) {
-  std::string out = std::filesystem::path(name).stem().string();
-  for (char& ch : out)
-    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_')) ch = '_';
-  return out.empty() ? "trajectory" : out;
-}
-
 }  // namespace
 
 int runSimQuadrotor(const SimQuadrotorOptions& opt) {
   sim::QuadrotorSimConfig cfg =
       opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);
-  if (!opt.plant.empty())
-    cfg.plant = opt.plant == "ideal" ? sim::PlantMode::Ideal : sim::PlantMode::Realistic;
-  if (opt.seed >= 0) cfg.seed = static_cast<std::uint64_t>(opt.seed);
-  std::string outDir = opt.out;
-  if (opt.plot && outDir.empty()) outDir = "ommpc-out";
-  if (!outDir.empty()) std::filesystem::create_directories(outDir);
+  if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
+  if (!opt.seed.empty()) cfg.seed = parseSeed(opt.seed, "--seed");
+  if (!opt.waypoints.empty() && std::find(opt.trajectories.begin(), opt.trajectories.end(),
+                                          "min-snap") == opt.trajectories.end())
+    throw ConfigError(
+        "--waypoints is read by the min-snap trajectory only, which is not among "
+        "the chosen trajectories");
 
   reference::TrajectoryOptions topt = sim::trajectoryOptions(cfg);
   topt.waypointFile = opt.waypoints;
+  // every trajectory is resolved (files read, splines solved) before anything flies or is written
+  std::vector<reference::TrajectoryPtr> trajectories;
+  for (const std::string& name : opt.trajectories)
+    trajectories.push_back(reference::makeTrajectory(name, topt));
+
+  OutputDir out;
+  if (!opt.out.empty() || opt.plot)
+    out = OutputDir(opt.out.empty() ? "ommpc-out" : opt.out, {"summary.json", "config.yaml"});
 
   const bool tty = !opt.quiet && isatty(STDERR_FILENO);
   std::vector<sim::QuadrotorSummary> rows;
-  std::vector<std::string> logFiles;
+  std::vector<std::string> objects, logFiles;
   bool anyDiverged = false;
-  for (const std::string& name : opt.trajectories) {
-    const reference::TrajectoryPtr traj = reference::makeTrajectory(name, topt);
+  for (const reference::TrajectoryPtr& traj : trajectories) {
     std::vector<sim::QuadrotorLogRow> log;
     const auto progress = [&](double f) {
       if (tty && f < 1.0) std::fprintf(stderr, "\r%s: %3.0f %%", traj->name().c_str(), 100.0 * f);
     };
     sim::QuadrotorSummary s =
-        sim::runQuadrotorSimulation(cfg, traj, outDir.empty() ? nullptr : &log, progress);
+        sim::runQuadrotorSimulation(cfg, traj, out.enabled() ? &log : nullptr, progress);
     if (tty) std::fprintf(stderr, "\r%60s\r", "");
     anyDiverged = anyDiverged || s.diverged;
     warnAbout(s);
-    if (!outDir.empty()) {
-      const std::string file = outDir + "/" + safeFileName(traj->name()) + ".csv";
-      std::ofstream os(file);
-      if (!os) throw Error("cannot write the log file " + file);
+    std::string object = sim::quadrotorSummaryJson(s);
+    if (out.enabled()) {
+      const std::string name = out.uniqueName(traj->name(), ".csv");
+      std::ostringstream os;
       sim::writeCsvLog(os, log);
-      logFiles.push_back(file);
+      logFiles.push_back(out.write(name, os.str()));
+      object = jsonWith(object, "log", name);
     }
+    objects.push_back(std::move(object));
     rows.push_back(std::move(s));
   }
 
-  std::ostringstream json;
-  if (rows.size() == 1) {
-    json << sim::quadrotorSummaryJson(rows.front()) << "\n";
-  } else {
-    json << "[\n";
-    for (std::size_t i = 0; i < rows.size(); ++i)
-      json << "  " << sim::quadrotorSummaryJson(rows[i]) << (i + 1 < rows.size() ? ",\n" : "\n");
-    json << "]\n";
-  }
+  const std::string json = rows.size() == 1 ? jsonPretty(objects.front()) : jsonArray(objects);
   if (opt.json)
-    std::cout << json.str();
+    std::cout << json;
   else
     printTable(rows);
 
-  if (!outDir.empty()) {
-    std::ofstream c(outDir + "/config.yaml");
+  if (out.enabled()) {
+    std::ostringstream c;
     cfg.write(c);
-    std::ofstream j(outDir + "/summary.json");
-    j << json.str();
-    if (!c || !j) throw Error("cannot write into the output directory " + outDir);
+    out.write("config.yaml", c.str());
+    out.write("summary.json", json);  // last: its presence says the run is complete
   }
   if (opt.plot) {
-    const std::string script = outDir + "/plot_quadrotor.py";
-    {
-      std::ofstream ps(script);
-      ps << kPlotQuadrotorPy;
-      if (!ps) throw Error("cannot write " + script);
-    }
-    for (const std::string& f : logFiles) {
-      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + f + "'";
-      if (std::system(cmd.c_str()) != 0) {
-        throw Error("plotting failed for " + f +
-                    " (needs /usr/bin/python3 with python3-matplotlib: apt-get install "
-                    "python3-matplotlib)");
-      }
-    }
-    if (!opt.json) std::printf("figures written to %s\n", outDir.c_str());
+    for (const std::string& f : logFiles)
+      runPlotScript(out, "plot_quadrotor.py", kPlotQuadrotorPy, {f}, f);
+    if (!opt.json) std::printf("figures written to %s\n", out.dir().c_str());
   }
-  return anyDiverged ? 3 : 0;
+  return anyDiverged ? kExitDiverged : kExitOk;
 }
 
 }  // namespace ommpc::app

@@ -2,9 +2,8 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "commands.hpp"
@@ -12,22 +11,49 @@
 #include "ommpc/reference/path2d.hpp"
 #include "ommpc/sim/ugv_scenario.hpp"
 #include "ommpc/surfaces/analytic.hpp"
+#include "output.hpp"
 #include "plot_scripts.hpp"
 
 namespace ommpc::app {
+
+namespace {
+
+// The surface around the path, for the 3-D figure: x,y,z rows of a 61 x 61 grid.
+std::string surfaceCsv(const SurfaceFunction& surface, const std::vector<sim::UgvLogRow>& log) {
+  std::ostringstream hs;
+  hs << "x,y,z\n";
+  const Eigen::AlignedBox2d box = surface.domainBox();
+  Eigen::AlignedBox2d area;
+  for (const auto& r : log) area.extend(Eigen::Vector2d(r.pRef.x(), r.pRef.y()));
+  if (area.isEmpty()) return hs.str();
+  area.min() = (area.min().array() - 3.0).max(box.min().array());
+  area.max() = (area.max().array() + 3.0).min(box.max().array());
+  constexpr int n = 60;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      const Eigen::Vector2d xy =
+          area.min() +
+          (area.max() - area.min()).cwiseProduct(Eigen::Vector2d(i / double(n), j / double(n)));
+      if (surface.contains(xy)) hs << xy.x() << ',' << xy.y() << ',' << surface.height(xy) << '\n';
+    }
+  }
+  return hs.str();
+}
+
+}  // namespace
 
 int runSimUgv(const SimUgvOptions& opt) {
   sim::UgvSimConfig cfg =
       opt.config.empty() ? sim::UgvSimConfig{} : sim::UgvSimConfig::load(opt.config);
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
-  if (opt.seed >= 0) cfg.seed = static_cast<std::uint64_t>(opt.seed);
-  if (opt.speed > 0) cfg.speed = opt.speed;
-  std::string outDir = opt.out;
-  if (opt.plot && outDir.empty()) outDir = "ommpc-out";
-  if (!outDir.empty()) std::filesystem::create_directories(outDir);
+  if (!opt.seed.empty()) cfg.seed = parseSeed(opt.seed, "--seed");
+  if (opt.speed) cfg.speed = *opt.speed;  // range checked by the option (sim.speed's)
 
   const auto surface = sim::makeSurface(opt.surface, cfg.surfaceFiles);
   const auto path = sim::makeUgvPath(opt.path);
+  OutputDir out;
+  if (!opt.out.empty() || opt.plot)
+    out = OutputDir(opt.out.empty() ? "ommpc-out" : opt.out, {"summary.json", "config.yaml"});
   const bool tty = !opt.quiet && isatty(STDERR_FILENO);
   std::vector<sim::UgvLogRow> log;
   const auto progress = [&](double f) {
@@ -36,9 +62,19 @@ int runSimUgv(const SimUgvOptions& opt) {
                    100.0 * f);
   };
   const sim::UgvSummary s =
-      sim::runUgvSimulation(cfg, surface, path, outDir.empty() ? nullptr : &log, progress);
+      sim::runUgvSimulation(cfg, surface, path, out.enabled() ? &log : nullptr, progress);
   if (tty) std::fprintf(stderr, "\r%70s\r", "");
-  const std::string json = sim::ugvSummaryJson(s) + "\n";
+  std::string json = sim::ugvSummaryJson(s);
+  std::string logFile;
+  if (out.enabled()) {
+    const std::string stem = out.uniqueName(s.path + "_on_" + s.surface, "");
+    std::ostringstream os;
+    sim::writeUgvCsvLog(os, log);
+    logFile = out.write(stem + ".csv", os.str());
+    out.write(stem + "_surface.csv", surfaceCsv(*surface, log));
+    json = jsonWith(json, "log", stem + ".csv");
+  }
+  json = jsonPretty(json);
   if (opt.json) {
     std::cout << json;
   } else {
@@ -53,56 +89,17 @@ int runSimUgv(const SimUgvOptions& opt) {
                 s.stepUsMax, s.solverFailures, s.diverged ? "  STOPPED" : "");
     if (s.diverged) std::printf("stopped: %s\n", s.divergeReason.c_str());
   }
-  if (!outDir.empty()) {
-    const std::string stem = outDir + "/" + s.path + "_on_" + s.surface;
-    std::ofstream os(stem + ".csv");
-    sim::writeUgvCsvLog(os, log);
-    // the surface around the path, for the 3-D figure
-    std::ofstream hs(stem + "_surface.csv");
-    hs << "x,y,z\n";
-    const Eigen::AlignedBox2d box = surface->domainBox();
-    Eigen::AlignedBox2d area;
-    for (const auto& r : log) area.extend(Eigen::Vector2d(r.pRef.x(), r.pRef.y()));
-    if (!area.isEmpty()) {
-      area.min() = (area.min().array() - 3.0).max(box.min().array());
-      area.max() = (area.max().array() + 3.0).min(box.max().array());
-      constexpr int n = 60;
-      for (int j = 0; j <= n; ++j) {
-        for (int i = 0; i <= n; ++i) {
-          const Eigen::Vector2d xy =
-              area.min() +
-              (area.max() - area.min()).cwiseProduct(Eigen::Vector2d(i / double(n), j / double(n)));
-          if (surface->contains(xy))
-            hs << xy.x() << ',' << xy.y() << ',' << surface->height(xy) << '\n';
-        }
-      }
-    }
-    std::ofstream c(outDir + "/config.yaml");
+  if (out.enabled()) {
+    std::ostringstream c;
     cfg.write(c);
-    std::ofstream j(outDir + "/summary.json");
-    j << json;
-    os.close();
-    hs.close();
-    c.close();
-    j.close();
-    if (!os || !hs || !c || !j) throw Error("cannot write into the output directory " + outDir);
-    if (opt.plot) {
-      const std::string script = outDir + "/plot_ugv.py";
-      {
-        std::ofstream ps(script);
-        ps << kPlotUgvPy;
-        if (!ps) throw Error("cannot write " + script);
-      }
-      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + stem + ".csv'";
-      if (std::system(cmd.c_str()) != 0) {
-        throw Error("plotting failed for " + stem +
-                    ".csv (needs /usr/bin/python3 with python3-matplotlib: apt-get install "
-                    "python3-matplotlib)");
-      }
-      if (!opt.json) std::printf("figures written to %s\n", outDir.c_str());
-    }
+    out.write("config.yaml", c.str());
+    out.write("summary.json", json);  // last: its presence says the run is complete
   }
-  return s.diverged ? 3 : 0;
+  if (opt.plot) {
+    runPlotScript(out, "plot_ugv.py", kPlotUgvPy, {logFile}, logFile);
+    if (!opt.json) std::printf("figures written to %s\n", out.dir().c_str());
+  }
+  return s.diverged ? kExitDiverged : kExitOk;
 }
 
 }  // namespace ommpc::app

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -11,9 +12,11 @@
 #include "commands.hpp"
 #include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
+#include "ommpc/io/files.hpp"
 #include "ommpc/sim/compare.hpp"
 #include "ommpc/sim/identify.hpp"
 #include "ommpc/sim/study.hpp"
+#include "output.hpp"
 
 namespace ommpc::app {
 
@@ -28,7 +31,9 @@ sim::QuadrotorSimConfig studyConfig(const StudyOptions& opt) {
 
 std::vector<std::uint64_t> seedsOr(const StudyOptions& opt, std::vector<std::uint64_t> dflt) {
   if (opt.seeds.empty()) return dflt;
-  return {opt.seeds.begin(), opt.seeds.end()};
+  std::vector<std::uint64_t> seeds;
+  for (const std::string& s : opt.seeds) seeds.push_back(parseSeed(s, "--seeds"));
+  return seeds;
 }
 
 std::vector<std::string> trajectoriesOf(const StudyOptions& opt) {
@@ -39,24 +44,6 @@ std::string seedList(const std::vector<std::uint64_t>& seeds) {
   std::ostringstream o;
   for (std::size_t i = 0; i < seeds.size(); ++i) o << (i ? "," : "") << seeds[i];
   return o.str();
-}
-
-std::string jsonEscape(const std::string& s) {
-  std::string o;
-  for (const char ch : s) {
-    const auto u = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') {
-      o += '\\';
-      o += ch;
-    } else if (u < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", u);
-      o += buf;
-    } else {
-      o += ch;
-    }
-  }
-  return o;
 }
 
 std::string cell(const sim::StudyCell& c) {
@@ -85,18 +72,6 @@ std::string resultsTable(sim::PlantMode plant, const std::vector<std::uint64_t>&
   return md.str();
 }
 
-// Writes `text` to `path` through a temporary file renamed into place (never a half file).
-void writeFile(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream os(tmp, std::ios::binary);
-    os << text;
-    os.flush();
-    if (!os) throw Error("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw Error("cannot rename " + tmp);
-}
-
 }  // namespace
 
 int runTune(const StudyOptions& opt) {
@@ -114,7 +89,7 @@ int runTune(const StudyOptions& opt) {
   head << "ommpc tune: cost " << r.initialCost << " -> " << r.bestCost << " in " << r.evaluations
        << " evaluations (seeds " << seedList(t.seeds) << ", plant " << toString(cfg.plant) << ")";
   const std::string yaml = w.str(head.str());
-  if (!opt.out.empty()) writeFile(opt.out, yaml);
+  if (!opt.out.empty()) io::writeFileAtomic(opt.out, yaml);
   std::cout << yaml;
   return 0;
 }
@@ -137,7 +112,7 @@ int runAblation(const StudyOptions& opt) {
   md << resultsTable(cfg.plant, seeds, names, results);
   md << "\nVariants:\n\n";
   for (const auto& v : variants) md << "- **" << v.name << "**: " << v.description << "\n";
-  if (!opt.out.empty()) writeFile(opt.out, md.str());
+  if (!opt.out.empty()) io::writeFileAtomic(opt.out, md.str());
   std::cout << md.str();
   return 0;
 }
@@ -161,23 +136,21 @@ int runSeeds(const StudyOptions& opt) {
   }
   std::ostringstream out;
   if (opt.json) {
-    out << "[\n";
-    bool first = true;
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
     for (const auto& r : results)
-      for (const auto& c : r) {
-        out << (first ? "" : ",\n") << "  {\"controller\": \"" << c.controller
-            << "\", \"trajectory\": \"" << jsonEscape(c.trajectory)
-            << "\", \"pos_err_mean_m\": " << c.posErrMean
-            << ", \"att_err_mean_deg\": " << c.attErrMeanDeg << ", \"runs\": " << c.runs
-            << ", \"failed_runs\": " << c.failedRuns << ", \"step_us_p99_max\": " << c.stepUsP99
-            << "}";
-        first = false;
-      }
-    out << "\n]\n";
+      for (const auto& c : r)
+        a.push_back({{"controller", c.controller},
+                     {"trajectory", c.trajectory},
+                     {"pos_err_mean_m", c.posErrMean},
+                     {"att_err_mean_deg", c.attErrMeanDeg},
+                     {"runs", c.runs},
+                     {"failed_runs", c.failedRuns},
+                     {"step_us_p99_max", c.stepUsP99}});
+    out << a.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
   } else {
     out << resultsTable(cfg.plant, seeds, ctrls, results);
   }
-  if (!opt.out.empty()) writeFile(opt.out, out.str());
+  if (!opt.out.empty()) io::writeFileAtomic(opt.out, out.str());
   std::cout << out.str();
   return 0;
 }

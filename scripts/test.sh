@@ -9,14 +9,14 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 if [ "${1:-}" = "--sanitize" ]; then
   dir=build-asan
-  # clang++ (installed by setup.sh) compiles this template-heavy code ~30 % faster than g++ under
-  # the sanitizers and checks its warnings too; -O1 without debug info (-O2 -g takes several
-  # times longer to compile). The core layers and their memory-handling tests only: the closed
-  # loops (control/, sim/) and the command line run in the Release stage.
+  # Every test, the closed loops and the command line included, under AddressSanitizer +
+  # UndefinedBehaviorSanitizer (+ float-cast-overflow with clang). clang++ (installed by
+  # setup.sh) compiles this template-heavy code ~30 % faster than g++ under the sanitizers and
+  # checks its warnings too; -O1 without debug info (-O2 -g takes several times longer to
+  # compile). The benchmarks are left out: they time, they do not check.
   cxx=$(command -v clang++ || command -v c++)
   cmake -S . -B "$dir" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DOMMPC_SANITIZE=ON -DOMMPC_LAYERS=core \
-    -DOMMPC_BUILD_BENCH=OFF -DOMMPC_BUILD_APPS=OFF
+    -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DOMMPC_SANITIZE=ON -DOMMPC_BUILD_BENCH=OFF
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 else

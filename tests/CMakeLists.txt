@@ -2,15 +2,9 @@ find_package(GTest REQUIRED)
 
 # One test program per file tests/<area>/test_<name>.cpp, named <area>_<name>.
 #
-# Under OMMPC_SANITIZE (scripts/test.sh --sanitize, the second half of CI) only the programs that
-# exercise memory handling are built: the indexing-heavy solvers, the controller, the parsers
-# (YAML, trajectory/path/grid/point-cloud files), splines and references. The pure fixed-size
-# math suites (manifold axioms, model Jacobians, linearization, jets, analytic surfaces) run in
-# the Release build only, which keeps CI within its time budget. With OMMPC_LAYERS=core (as the
-# sanitizer stage is configured) the control/ and sim/ suites are not built either.
-set(OMMPC_SANITIZE_SKIP manifold_primitives manifold_products manifold_so3 manifold_s2
-    manifold_surface manifold_guide_example models_quadrotor models_ground_vehicle
-    mpc_linearization reference_jet reference_library surfaces_analytic)
+# Under OMMPC_SANITIZE (scripts/test.sh --sanitize, the second half of CI) every program is built
+# and run under AddressSanitizer + UBSan. With OMMPC_LAYERS=core the control/ and sim/ suites
+# (which need those layers) are not built.
 # Test programs are compiled at -O1 whatever the build type (the library, the command line and
 # the benchmarks keep -O3): they check correctness, not speed, and -O1 roughly halves their
 # compile time on a 2-core machine. A precompiled header (GoogleTest, Eigen) is shared by all.
@@ -25,9 +19,6 @@ foreach(src IN LISTS OMMPC_TEST_SOURCES)
   get_filename_component(dir ${src} DIRECTORY)
   get_filename_component(area ${dir} NAME)
   string(REPLACE "test_" "" name ${name})
-  if(OMMPC_SANITIZE AND "${area}_${name}" IN_LIST OMMPC_SANITIZE_SKIP)
-    continue()
-  endif()
   if(OMMPC_LAYERS STREQUAL "core" AND area MATCHES "^(control|sim)$")
     continue()
   endif()
@@ -36,7 +27,8 @@ foreach(src IN LISTS OMMPC_TEST_SOURCES)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${target} PRIVATE -O1)
   target_precompile_headers(${target} REUSE_FROM ommpc_test_pch)
-  target_link_libraries(${target} PRIVATE ommpc::ommpc GTest::gtest GTest::gtest_main ommpc_build_flags)
+  target_link_libraries(${target} PRIVATE ommpc::ommpc GTest::gtest GTest::gtest_main
+                        nlohmann_json::nlohmann_json ommpc_build_flags)
   add_test(NAME ${area}.${name} COMMAND ${target})
 endforeach()
 

@@ -1,7 +1,8 @@
 """Figures and the self-contained HTML page of an `ommpc compare` report.
 
-usage: python3 plot_compare.py REPORT_DIR
-reads REPORT_DIR/logs/<controller>__<trajectory>.csv and REPORT_DIR/report.md, writes
+usage: python3 plot_compare.py REPORT_DIR [LOG.csv ...]
+reads the logs <controller>__<trajectory>.csv (given, or all of REPORT_DIR/logs) and
+REPORT_DIR/report.md, writes
 REPORT_DIR/<trajectory>.png (overlay of every controller: 3-D path, position error, attitude
 error) and REPORT_DIR/report.html (the report with the figures embedded as base64).
 """
@@ -23,6 +24,12 @@ COLORS = {"ommpc": "tab:blue", "euler-mpc": "tab:red", "attitude-mpc": "tab:gree
           "geometric": "tab:purple"}
 
 
+def save(fig, path, dpi):
+    """Writes the figure through a temporary file: a PNG is complete or absent."""
+    fig.savefig(path + ".tmp", dpi=dpi, format="png")
+    os.replace(path + ".tmp", path)
+
+
 def load(path):
     with open(path, newline="") as f:
         reader = csv.reader(f)
@@ -32,9 +39,9 @@ def load(path):
     return {name: data[:, i] for i, name in enumerate(header)}
 
 
-def figures(out):
+def figures(out, logs):
     runs = {}
-    for f in sorted(glob.glob(os.path.join(out, "logs", "*__*.csv"))):
+    for f in logs or sorted(glob.glob(os.path.join(out, "logs", "*__*.csv"))):
         ctrl, traj = os.path.basename(f)[:-4].split("__", 1)
         runs.setdefault(traj, []).append((ctrl, load(f)))
     for traj, items in runs.items():
@@ -71,7 +78,7 @@ def figures(out):
         a3.set_ylabel("attitude error [deg]")
         a3.legend(fontsize=8)
         fig.tight_layout()
-        fig.savefig(os.path.join(out, traj + ".png"), dpi=80)
+        save(fig, os.path.join(out, traj + ".png"), dpi=80)
         plt.close(fig)
 
 
@@ -123,14 +130,16 @@ def page(out):
     style = ("body{font-family:sans-serif;max-width:1300px;margin:2em auto}"
              "table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:3px 8px}"
              "img{max-width:100%}")
-    with open(os.path.join(out, "report.html"), "w", encoding="utf-8") as f:
+    path = os.path.join(out, "report.html")
+    with open(path + ".tmp", "w", encoding="utf-8") as f:
         f.write(f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>ommpc comparison</title>"
                 f"<style>{style}</style></head><body>{''.join(body)}</body></html>\n")
+    os.replace(path + ".tmp", path)
 
 
 def main():
     out = sys.argv[1]
-    figures(out)
+    figures(out, sys.argv[2:])
     page(out)
 
 

@@ -16,6 +16,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+def save(fig, path):
+    """Writes the figure through a temporary file: a PNG is complete or absent."""
+    fig.savefig(path + ".tmp", dpi=90, format="png")
+    os.replace(path + ".tmp", path)
+
+
 def load(path):
     with open(path, newline="") as f:
         reader = csv.reader(f)
@@ -109,7 +115,7 @@ def main():
     ax.set_ylabel("control step [µs] (log scale)")
     ax.set_title(f"computation (median {np.median(d['solve_us']):.1f} µs)")
     fig.tight_layout()
-    fig.savefig(stem + "_tracking.png", dpi=90)
+    save(fig, stem + "_tracking.png")
     plt.close(fig)
 
     fig, axs = plt.subplots(1, 2, figsize=(14, 4.5))
@@ -130,7 +136,7 @@ def main():
     ax.legend()
     ax.set_title("computation time per control cycle")
     fig.tight_layout()
-    fig.savefig(stem + "_timing.png", dpi=90)
+    save(fig, stem + "_timing.png")
     plt.close(fig)
     if not math.isfinite(float(np.sum(d["pos_err"]))):
         sys.exit("non-finite values in " + path)

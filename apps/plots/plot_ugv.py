@@ -17,6 +17,12 @@ from matplotlib import cm  # noqa: E402
 from matplotlib.colors import LightSource  # noqa: E402
 
 
+def save(fig, path):
+    """Writes the figure through a temporary file: a PNG is complete or absent."""
+    fig.savefig(path + ".tmp", dpi=90, format="png")
+    os.replace(path + ".tmp", path)
+
+
 def load(path):
     with open(path, newline="") as f:
         reader = csv.reader(f)
@@ -67,7 +73,7 @@ def main():
     axs[2].set_xlabel("t [s]")
     axs[2].set_title(f"orientation error (mean {np.mean(d['yaw_err_deg']):.2f} deg)")
     fig.tight_layout()
-    fig.savefig(stem + "_tracking.png", dpi=90)
+    save(fig, stem + "_tracking.png")
     plt.close(fig)
 
 

@@ -11,6 +11,8 @@
 /// |                   | non-unit quaternion, zero or non-unit S^2 vector, z != F(x, y))        |
 /// | DomainError       | a point or step leaves the domain of a surface z = F(x, y)            |
 /// | ConfigError       | settings or parameters are malformed (sizes, signs, definiteness)     |
+/// | IoError           | a file or directory cannot be created, written or renamed (disk full, |
+/// |                   | permissions), or a helper process cannot be started                   |
 #include <stdexcept>
 #include <string>
 
@@ -37,6 +39,10 @@ class DomainError : public Error {
 };
 
 class ConfigError : public Error {
+ public:
+  using Error::Error;
+};
+class IoError : public Error {
  public:
   using Error::Error;
 };

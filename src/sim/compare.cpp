@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <iomanip>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "ommpc/control/attitude_mpc.hpp"
 #include "ommpc/control/euler_mpc.hpp"
 #include "ommpc/control/geometric.hpp"
 #include "ommpc/errors.hpp"
+#include "ommpc/io/files.hpp"
 
 namespace ommpc::sim {
 
@@ -52,15 +53,18 @@ control::QuadrotorControllerPtr makeComparisonController(const std::string& name
 
 std::string comparisonJson(const ComparisonRow& r) {
   const QuadrotorSummary& s = r.summary;
-  std::ostringstream o;
-  o << std::setprecision(6) << "{\"controller\": \"" << s.controller << "\", \"trajectory\": \""
-    << s.trajectory << "\", \"pos_err_mean_m\": " << s.posErrMean
-    << ", \"pos_err_max_m\": " << s.posErrMax << ", \"att_err_mean_deg\": " << s.attErrMeanDeg
-    << ", \"att_err_max_deg\": " << s.attErrMaxDeg
-    << ", \"failed\": " << (r.failed() ? "true" : "false")
-    << ", \"step_us_median\": " << s.stepUsMedian << ", \"step_us_p99\": " << s.stepUsP99
-    << ", \"sim_time_s\": " << s.simTime << "}";
-  return o.str();
+  nlohmann::ordered_json o;
+  o["controller"] = s.controller;
+  o["trajectory"] = s.trajectory;
+  o["pos_err_mean_m"] = s.posErrMean;
+  o["pos_err_max_m"] = s.posErrMax;
+  o["att_err_mean_deg"] = s.attErrMeanDeg;
+  o["att_err_max_deg"] = s.attErrMaxDeg;
+  o["failed"] = r.failed();
+  o["step_us_median"] = s.stepUsMedian;
+  o["step_us_p99"] = s.stepUsP99;
+  o["sim_time_s"] = s.simTime;
+  return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 std::string comparisonMarkdown(const std::vector<ComparisonRow>& rows, const std::string& plant,
@@ -96,12 +100,15 @@ std::string comparisonMarkdown(const std::vector<ComparisonRow>& rows, const std
               : "")
       << "\n";
   }
-  std::vector<std::string> trajs;
-  for (const auto& r : rows)
-    if (std::find(trajs.begin(), trajs.end(), r.summary.trajectory) == trajs.end())
-      trajs.push_back(r.summary.trajectory);
+  std::vector<std::string> stems;
   o << "\n";
-  for (const auto& t : trajs) o << "## " << t << "\n\n![" << t << "](" << t << ".png)\n\n";
+  for (const auto& r : rows) {
+    const std::string stem = r.stem.empty() ? io::safeFileStem(r.summary.trajectory) : r.stem;
+    if (std::find(stems.begin(), stems.end(), stem) != stems.end()) continue;
+    stems.push_back(stem);
+    o << "## " << r.summary.trajectory << "\n\n![" << r.summary.trajectory << "](" << stem
+      << ".png)\n\n";
+  }
   return o.str();
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 
@@ -258,7 +259,16 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
   const double Tc = ctrl.period();
   if (!(Tc > 0.0)) throw ConfigError("controller " + ctrl.name() + ": period must be positive");
   const double T = ref.duration() + cfg.settle;
-  const int ticks = static_cast<int>(std::ceil(T / kMetricPeriod - 1e-9));
+  const double ticksNeeded = std::ceil(T / kMetricPeriod - 1e-9);
+  if (!(ticksNeeded >= 1.0))
+    throw ConfigError("the run has no control step: trajectory '" + ref.trajectory().name() +
+                      "' lasts " + std::to_string(ref.duration()) + " s and sim.settle is " +
+                      std::to_string(cfg.settle) + " s");
+  if (ticksNeeded > kMaxRunSteps)
+    throw ConfigError("the run would take " + std::to_string(T) + " s, more than the limit of " +
+                      std::to_string(kMaxRunSteps * kMetricPeriod) +
+                      " s (sim::kMaxRunSteps metric samples of 10 ms): shorten the trajectory");
+  const int ticks = static_cast<int>(ticksNeeded);
   const double latency = cfg.plant == PlantMode::Realistic ? cfg.plantParams.latency : 0.0;
   const bool compensate = cfg.mpc.latencyCompensation && latency > 0.0;
   const bool own = ctrl.compensatesLatency();  // predicts its own state over the latency
@@ -420,23 +430,32 @@ void writeCsvLog(std::ostream& os, const std::vector<QuadrotorLogRow>& rows) {
 }
 
 std::string quadrotorSummaryJson(const QuadrotorSummary& s) {
-  std::ostringstream o;
-  o << std::setprecision(6);
-  o << "{\"trajectory\": \"" << s.trajectory << "\", \"controller\": \"" << s.controller
-    << "\", \"plant\": \"" << s.plant << "\""
-    << ", \"pos_err_mean_m\": " << s.posErrMean << ", \"pos_err_rms_m\": " << s.posErrRms
-    << ", \"pos_err_max_m\": " << s.posErrMax << ", \"att_err_mean_deg\": " << s.attErrMeanDeg
-    << ", \"att_err_max_deg\": " << s.attErrMaxDeg << ", \"roll_turn_deg\": " << s.rollTurnDeg
-    << ", \"pitch_turn_deg\": " << s.pitchTurnDeg << ", \"max_thrust_g\": " << s.maxThrustG
-    << ", \"max_rate_dps\": " << s.maxRateDps << ", \"step_us_median\": " << s.stepUsMedian
-    << ", \"step_us_p99\": " << s.stepUsP99 << ", \"step_us_max\": " << s.stepUsMax
-    << ", \"solver_failures\": " << s.solverFailures
-    << ", \"diverged\": " << (s.diverged ? "true" : "false") << ", \"sim_time_s\": " << s.simTime
-    << ", \"wall_time_s\": " << s.wallTime << ", \"metrics_span_s\": [0, " << s.metricsEnd
-    << "], \"trajectory_duration_s\": " << s.trajectoryDuration
-    << ", \"final_reference_speed_mps\": " << s.finalReferenceSpeed
-    << ", \"control_period_s\": " << s.controlPeriod << "}";
-  return o.str();
+  nlohmann::ordered_json o;
+  o["trajectory"] = s.trajectory;
+  o["controller"] = s.controller;
+  o["plant"] = s.plant;
+  o["pos_err_mean_m"] = s.posErrMean;
+  o["pos_err_rms_m"] = s.posErrRms;
+  o["pos_err_max_m"] = s.posErrMax;
+  o["att_err_mean_deg"] = s.attErrMeanDeg;
+  o["att_err_max_deg"] = s.attErrMaxDeg;
+  o["roll_turn_deg"] = s.rollTurnDeg;
+  o["pitch_turn_deg"] = s.pitchTurnDeg;
+  o["max_thrust_g"] = s.maxThrustG;
+  o["max_rate_dps"] = s.maxRateDps;
+  o["step_us_median"] = s.stepUsMedian;
+  o["step_us_p99"] = s.stepUsP99;
+  o["step_us_max"] = s.stepUsMax;
+  o["solver_failures"] = s.solverFailures;
+  o["diverged"] = s.diverged;
+  if (s.diverged) o["diverge_reason"] = s.divergeReason;
+  o["sim_time_s"] = s.simTime;
+  o["wall_time_s"] = s.wallTime;
+  o["metrics_span_s"] = {0.0, s.metricsEnd};
+  o["trajectory_duration_s"] = s.trajectoryDuration;
+  o["final_reference_speed_mps"] = s.finalReferenceSpeed;
+  o["control_period_s"] = s.controlPeriod;
+  return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 }  // namespace ommpc::sim

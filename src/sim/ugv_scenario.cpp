@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 
@@ -87,7 +88,7 @@ void UgvSimConfig::read(const config::Reader& root) {
     std::string mode = toString(plant);
     if (s.get("plant", mode, {"ideal", "realistic"})) plant = parsePlantMode(mode);
     s.get("seed", seed);
-    s.get("speed", speed, 0.01, 30.0);
+    s.get("speed", speed, kSpeedMin, kSpeedMax);
     s.get("loops", loops, 1, 100);
     s.get("settle", settle, 0.0, 60.0);
     s.get("diverge_distance", divergeDistance, 0.01, 1e4);
@@ -156,6 +157,12 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
   if (!surfaceFn || !path) throw ConfigError("runUgvSimulation: no surface or no path");
   cfg.mpc.validate();
   cfg.plantParams.validate();
+  if (cfg.speed > cfg.mpc.speedMax)
+    throw ConfigError(
+        "sim.speed = " + config::Writer::formatDouble(cfg.speed) +
+        " m/s exceeds mpc.speed_max = " + config::Writer::formatDouble(cfg.mpc.speedMax) +
+        " m/s: the MPC could not follow the reference (raise mpc.speed_max or lower "
+        "the speed)");
 
   const models::GroundVehicle model{Surface(surfaceFn)};
   reference::GroundVehicleReference::Options ro;
@@ -184,7 +191,16 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
 
   const double dt = cfg.mpc.dt;
   const double T = ref.duration() + cfg.settle;
-  const int steps = static_cast<int>(std::ceil(T / dt - 1e-9));
+  const double stepsNeeded = std::ceil(T / dt - 1e-9);
+  if (!(stepsNeeded >= 1.0))
+    throw ConfigError("the run has no control step: path '" + path->name() + "' at sim.speed " +
+                      std::to_string(cfg.speed) + " m/s lasts " + std::to_string(ref.duration()) +
+                      " s and sim.settle is " + std::to_string(cfg.settle) + " s");
+  if (stepsNeeded > kMaxRunSteps)
+    throw ConfigError("the run would take " + std::to_string(stepsNeeded) +
+                      " control steps, more than the limit of " + std::to_string(kMaxRunSteps) +
+                      " (sim::kMaxRunSteps): shorten the path, raise sim.speed or lower sim.loops");
+  const int steps = static_cast<int>(stepsNeeded);
   const double latency = cfg.plant == PlantMode::Realistic ? cfg.plantParams.latency : 0.0;
   const bool compensate = cfg.mpc.latencyCompensation && latency > 0.0;
   detail::LatencyPredictor<models::GroundVehicle> predictor(latency, ud0);
@@ -298,17 +314,24 @@ void writeUgvCsvLog(std::ostream& os, const std::vector<UgvLogRow>& rows) {
 }
 
 std::string ugvSummaryJson(const UgvSummary& s) {
-  std::ostringstream o;
-  o << std::setprecision(6);
-  o << "{\"surface\": \"" << s.surface << "\", \"path\": \"" << s.path << "\", \"plant\": \""
-    << s.plant << "\", \"pos_err_mean_m\": " << s.posErrMean
-    << ", \"pos_err_max_m\": " << s.posErrMax << ", \"yaw_err_mean_deg\": " << s.yawErrMeanDeg
-    << ", \"yaw_err_max_deg\": " << s.yawErrMaxDeg << ", \"speed_err_mean_mps\": " << s.speedErrMean
-    << ", \"step_us_median\": " << s.stepUsMedian << ", \"step_us_p99\": " << s.stepUsP99
-    << ", \"step_us_max\": " << s.stepUsMax << ", \"solver_failures\": " << s.solverFailures
-    << ", \"diverged\": " << (s.diverged ? "true" : "false") << ", \"sim_time_s\": " << s.simTime
-    << ", \"wall_time_s\": " << s.wallTime << "}";
-  return o.str();
+  nlohmann::ordered_json o;
+  o["surface"] = s.surface;
+  o["path"] = s.path;
+  o["plant"] = s.plant;
+  o["pos_err_mean_m"] = s.posErrMean;
+  o["pos_err_max_m"] = s.posErrMax;
+  o["yaw_err_mean_deg"] = s.yawErrMeanDeg;
+  o["yaw_err_max_deg"] = s.yawErrMaxDeg;
+  o["speed_err_mean_mps"] = s.speedErrMean;
+  o["step_us_median"] = s.stepUsMedian;
+  o["step_us_p99"] = s.stepUsP99;
+  o["step_us_max"] = s.stepUsMax;
+  o["solver_failures"] = s.solverFailures;
+  o["diverged"] = s.diverged;
+  if (s.diverged) o["diverge_reason"] = s.divergeReason;
+  o["sim_time_s"] = s.simTime;
+  o["wall_time_s"] = s.wallTime;
+  return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 }  // namespace ommpc::sim

@@ -3,6 +3,8 @@
 // away from singularities; on the Fig. 6-like polynomial OMMPC beats the attitude-command MPC.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <map>
 #include <string>
 
@@ -63,11 +65,12 @@ TEST(Comparison, OmmpcBeatsTheAttitudeCommandMpcOnThePolynomial) {
 
 TEST(Comparison, JsonRowHasTheDocumentedKeys) {
   const ComparisonRow r = fly("geometric", "hover");
-  const std::string j = ommpc::sim::comparisonJson(r);
-  for (const char* k : {"\"controller\": \"geometric\"", "\"trajectory\": \"hover\"",
-                        "\"pos_err_mean_m\": ", "\"att_err_mean_deg\": ", "\"failed\": false",
-                        "\"step_us_median\": "})
-    EXPECT_NE(j.find(k), std::string::npos) << k << " in " << j;
+  const auto j = nlohmann::json::parse(ommpc::sim::comparisonJson(r));
+  EXPECT_EQ(j["controller"], "geometric");
+  EXPECT_EQ(j["trajectory"], "hover");
+  EXPECT_EQ(j["failed"], false);
+  for (const char* k : {"pos_err_mean_m", "att_err_mean_deg", "step_us_median"})
+    EXPECT_TRUE(j.contains(k) && j[k].is_number()) << k;
 }
 
 }  // namespace

@@ -6,11 +6,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
 #include "ommpc/errors.hpp"
 
+#include "ommpc/reference/library.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/quadrotor_scenario.hpp"
 
@@ -99,13 +102,28 @@ TEST(QuadrotorSim, DeterministicForASeed) {
 
 TEST(QuadrotorSim, SummaryJsonHasTheDocumentedKeys) {
   const QuadrotorSummary s = fly("hover", PlantMode::Ideal);
-  const std::string j = ommpc::sim::quadrotorSummaryJson(s);
+  const auto j = nlohmann::json::parse(ommpc::sim::quadrotorSummaryJson(s));
   for (const char* k :
        {"pos_err_mean_m", "pos_err_rms_m", "pos_err_max_m", "att_err_mean_deg", "att_err_max_deg",
         "roll_turn_deg", "pitch_turn_deg", "max_thrust_g", "max_rate_dps", "step_us_median",
         "step_us_p99", "step_us_max", "solver_failures", "sim_time_s", "wall_time_s"})
-    EXPECT_NE(j.find(std::string("\"") + k + "\": "), std::string::npos) << k;
+    EXPECT_TRUE(j.contains(k) && j[k].is_number()) << k;
+  EXPECT_EQ(j["trajectory"], "hover");
+  EXPECT_DOUBLE_EQ(j["pos_err_max_m"].get<double>(), s.posErrMax);
   EXPECT_LE(s.posErrMax, 1e-6);  // hovering at the reference on the ideal plant
+}
+
+TEST(QuadrotorSim, SummaryJsonEscapesNamesAndNullsNonFiniteNumbers) {
+  QuadrotorSummary s;
+  s.trajectory = "we\"ird\\x\n\x01.csv";
+  s.controller = "c\"";
+  s.posErrMean = std::numeric_limits<double>::quiet_NaN();
+  s.posErrMax = std::numeric_limits<double>::infinity();
+  const auto j = nlohmann::json::parse(ommpc::sim::quadrotorSummaryJson(s));  // throws if invalid
+  EXPECT_EQ(j["trajectory"], s.trajectory);
+  EXPECT_EQ(j["controller"], s.controller);
+  EXPECT_TRUE(j["pos_err_mean_m"].is_null());
+  EXPECT_TRUE(j["pos_err_max_m"].is_null());
 }
 
 TEST(QuadrotorSimConfig, TheDefaultFileHoldsTheCompiledDefaults) {
@@ -166,3 +184,34 @@ TEST(QuadrotorSimConfig, BadValuesNameTheKey) {
 }
 
 }  // namespace
+
+TEST(QuadrotorSim, ARunWithoutAControlStepIsAnError) {
+  QuadrotorSimConfig cfg;
+  cfg.settle = 0.0;
+  const auto still = ommpc::reference::makeFormulaTrajectory(
+      "instant", 0.0, [](const auto& t, auto& x, auto& y, auto& z, auto& psi) {
+        x = y = psi = 0.0 * t;
+        z = 0.0 * t + 1.0;
+      });
+  try {
+    ommpc::sim::runQuadrotorSimulation(cfg, still);
+    FAIL() << "a zero-length run passed";
+  } catch (const ommpc::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("no control step"), std::string::npos) << e.what();
+  }
+}
+
+TEST(QuadrotorSim, ARunBeyondTheStepLimitIsRefusedBeforeItStarts) {
+  QuadrotorSimConfig cfg;
+  const auto endless = ommpc::reference::makeFormulaTrajectory(
+      "endless", 1e9, [](const auto& t, auto& x, auto& y, auto& z, auto& psi) {
+        x = y = psi = 0.0 * t;
+        z = 0.0 * t + 1.0;
+      });
+  try {
+    ommpc::sim::runQuadrotorSimulation(cfg, endless);
+    FAIL() << "a 1e9 s run was accepted";
+  } catch (const ommpc::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("kMaxRunSteps"), std::string::npos) << e.what();
+  }
+}

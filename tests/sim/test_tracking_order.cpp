@@ -4,6 +4,8 @@
 // that ends in motion is reported.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <ommpc/reference/flatness.hpp>
 #include <ommpc/reference/library.hpp>
@@ -69,8 +71,7 @@ TEST(TrackingOrder, EndInMotionIsReported) {
   {
     QuadrotorSimConfig cfg;
     cfg.plant = PlantMode::Ideal;
-    const QuadrotorSummary s =
-        runQuadrotorSimulation(cfg, std::make_shared<const EndsInMotion>());
+    const QuadrotorSummary s = runQuadrotorSimulation(cfg, std::make_shared<const EndsInMotion>());
     EXPECT_NEAR(s.finalReferenceSpeed, 2.0, 1e-9);
     EXPECT_GT(s.finalReferenceSpeed, kEndInMotionSpeed);
   }
@@ -81,9 +82,10 @@ TEST(TrackingOrder, EndInMotionIsReported) {
   EXPECT_LT(s.finalReferenceSpeed, kEndInMotionSpeed);  // the library ends at rest
   EXPECT_NEAR(s.metricsEnd, s.trajectoryDuration + cfg.settle, 0.011);
   EXPECT_NEAR(s.controlPeriod, 0.0025, 1e-12);
-  const std::string json = quadrotorSummaryJson(s);
-  EXPECT_NE(json.find("\"metrics_span_s\": [0, "), std::string::npos);
-  EXPECT_NE(json.find("\"final_reference_speed_mps\": "), std::string::npos);
+  const auto json = nlohmann::json::parse(quadrotorSummaryJson(s));
+  EXPECT_EQ(json["metrics_span_s"][0], 0.0);
+  EXPECT_DOUBLE_EQ(json["metrics_span_s"][1].get<double>(), s.metricsEnd);
+  EXPECT_DOUBLE_EQ(json["final_reference_speed_mps"].get<double>(), s.finalReferenceSpeed);
 }
 
 }  // namespace

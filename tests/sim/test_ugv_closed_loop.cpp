@@ -2,6 +2,8 @@
 // (50 Hz, N = 45, the paper's weights) drives the road loop on the road-like surface at 2.4 m/s.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -54,11 +56,12 @@ TEST(UgvSim, LogAndJson) {
   std::ostringstream os;
   ommpc::sim::writeUgvCsvLog(os, log);
   EXPECT_EQ(os.str().find("nan"), std::string::npos);
-  const std::string j = ommpc::sim::ugvSummaryJson(s);
+  const auto j = nlohmann::json::parse(ommpc::sim::ugvSummaryJson(s));
   for (const char* k : {"pos_err_mean_m", "pos_err_max_m", "yaw_err_mean_deg", "yaw_err_max_deg",
                         "speed_err_mean_mps", "step_us_median", "step_us_p99", "step_us_max",
                         "solver_failures", "wall_time_s"})
-    EXPECT_NE(j.find(std::string("\"") + k + "\": "), std::string::npos) << k;
+    EXPECT_TRUE(j.contains(k) && j[k].is_number()) << k;
+  EXPECT_EQ(j["path"], s.path);
 }
 
 TEST(UgvSim, PathOutsideTheSurfaceIsAClearError) {

@@ -20,6 +20,9 @@ control::QuadrotorControllerPtr makeComparisonController(const std::string& name
 
 struct ComparisonRow {
   QuadrotorSummary summary;
+  /// The file stem of this trajectory's figure (`<stem>.png`) and logs; empty:
+  /// io::safeFileStem(summary.trajectory).
+  std::string stem;
   /// Diverged, or the controller reported that it cannot control (singularity, QP failure).
   bool failed() const { return summary.diverged || summary.solverFailures > 0; }
 };
@@ -27,7 +30,7 @@ struct ComparisonRow {
 /// One line of the `--json` array: {"controller", "trajectory", "pos_err_mean_m",
 /// "att_err_mean_deg", "failed", "step_us_median", ...}.
 std::string comparisonJson(const ComparisonRow& row);
-/// The report's Markdown: the table, then one figure per trajectory (`<trajectory>.png`).
+/// The report's Markdown: the table, then one figure per trajectory (`<stem>.png`).
 std::string comparisonMarkdown(const std::vector<ComparisonRow>& rows, const std::string& plant,
                                std::uint64_t seed);
 

@@ -16,10 +16,10 @@
 namespace ommpc::sim {
 
 struct LagFit {
-  double tau = 0.0;      ///< s
-  double delay = 0.0;    ///< s, the best delay on the log's grid
+  double tau = 0.0;    ///< s
+  double delay = 0.0;  ///< s, the best delay on the log's grid
   double rmsResidual = 0.0;
-  int samples = 0;       ///< increments used
+  int samples = 0;  ///< increments used
 };
 
 struct InnerLoopFit {

@@ -41,6 +41,11 @@ class Writer;
 namespace ommpc::sim {
 
 enum class PlantMode { Ideal, Realistic };
+
+/// The longest closed-loop run the simulators accept, in control steps (ground vehicle) or 10 ms
+/// metric samples (quadrotor): 10^6, i.e. 2.8 h of quadrotor flight. Checked before anything is
+/// allocated; a run beyond it is a ConfigError naming this limit.
+inline constexpr double kMaxRunSteps = 1e6;
 /// "ideal" / "realistic"; ConfigError otherwise.
 PlantMode parsePlantMode(const std::string& name);
 const char* toString(PlantMode mode);

@@ -32,8 +32,8 @@ std::vector<StudyCell> evaluateController(const QuadrotorSimConfig& cfg,
 double trackingCost(const std::vector<StudyCell>& cells);
 
 struct TuneOptions {
-  int sweeps = 3;              ///< passes over every weight group
-  double factor = 1.6;         ///< multiplicative step of the first sweep (shrinks by √ per sweep)
+  int sweeps = 3;       ///< passes over every weight group
+  double factor = 1.6;  ///< multiplicative step of the first sweep (shrinks by √ per sweep)
   std::vector<std::uint64_t> seeds{1, 2};
   std::vector<std::string> trajectories;  ///< empty: the five tracking trajectories
 };

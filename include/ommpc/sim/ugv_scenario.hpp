@@ -54,7 +54,8 @@ struct SurfaceFileConfig {
 struct UgvSimConfig {
   PlantMode plant = PlantMode::Realistic;
   std::uint64_t seed = 1;
-  double speed = 2.4;   ///< v_x^d, m/s (the paper's)
+  double speed = 2.4;  ///< v_x^d, m/s (the paper's), in [kSpeedMin, kSpeedMax]
+  static constexpr double kSpeedMin = 0.01, kSpeedMax = 30.0;
   int loops = 1;        ///< laps of a closed path
   double settle = 0.0;  ///< s after the reference's end (it stops dead there)
   double divergeDistance = 5.0;

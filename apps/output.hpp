@@ -1,0 +1,58 @@
+#pragma once
+// What the verbs of the command line share about their results: the exit codes, the output
+// directory (files complete or absent), the JSON they print, and the figure scripts.
+#include <string>
+#include <vector>
+
+#include "ommpc/io/files.hpp"
+
+namespace ommpc::app {
+
+/// The exit codes of `ommpc` (docs/cli.md).
+inline constexpr int kExitOk = 0;        ///< success
+inline constexpr int kExitError = 1;     ///< bad input (file, configuration, value) or failure
+inline constexpr int kExitUsage = 2;     ///< the command line itself is malformed
+inline constexpr int kExitDiverged = 3;  ///< the runs finished, one or more diverged / stopped
+inline constexpr int kExitIo = 4;        ///< an output could not be written (disk, permissions)
+
+/// The output directory of a run. Creating it removes the stale results of an earlier run
+/// (`stale`: summary.json, config.yaml, report.md, ...) so that a run that fails half-way never
+/// leaves a complete-looking summary beside its new logs; every file is then written atomically
+/// (io::writeFileAtomic) and logs get distinct names (io::UniqueStems).
+class OutputDir {
+ public:
+  OutputDir() = default;  ///< no output
+  OutputDir(std::string dir, const std::vector<std::string>& stale);
+  bool enabled() const { return !dir_.empty(); }
+  const std::string& dir() const { return dir_; }
+  /// dir/name
+  std::string path(const std::string& name) const;
+  /// A distinct file name "<safe stem><suffix>" for data named `name`.
+  std::string uniqueName(const std::string& name, const std::string& suffix);
+  /// Writes dir/name atomically; returns the path.
+  std::string write(const std::string& name, const std::string& text) const;
+
+ private:
+  std::string dir_;
+  io::UniqueStems stems_;
+};
+
+/// A JSON array of JSON object texts, each given one extra field `key` = `value` when `key` is
+/// not empty; pretty-printed.
+std::string jsonArray(const std::vector<std::string>& objects);
+/// One JSON value text, pretty-printed, with a final newline.
+std::string jsonPretty(const std::string& value);
+/// One JSON object text with the field `key` = `value` appended.
+std::string jsonWith(const std::string& object, const std::string& key, const std::string& value);
+
+/// Writes the figure script `scriptName` (its text `script`) into `out` and runs it with
+/// /usr/bin/python3 in isolated mode on `args` (made absolute; no shell). ommpc::Error naming
+/// `what` when it fails.
+void runPlotScript(const OutputDir& out, const std::string& scriptName, const char* script,
+                   const std::vector<std::string>& args, const std::string& what);
+
+/// A seed given on the command line: decimal digits only, at most 2^64 - 1 (the range of
+/// sim.seed in a configuration file). ConfigError naming `option` otherwise.
+unsigned long long parseSeed(const std::string& text, const std::string& option);
+
+}  // namespace ommpc::app
