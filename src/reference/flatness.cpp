@@ -286,9 +286,10 @@ QuadrotorReference::QuadrotorReference(TrajectoryPtr trajectory, const models::Q
   }
   const double n = std::max(1.0, std::ceil(duration_ / opt_.tableDt - 1e-9)) * opt_.substeps;
   if (n > 1e7) {
-    throw ConfigError("QuadrotorReference: trajectory '" + traj_->name() + "' of " +
-                      num(duration_) + " s needs more than 1e7 integration nodes at tableDt = " +
-                      num(opt_.tableDt) + " s and " + std::to_string(opt_.substeps) + " substeps");
+    throw ConfigError("trajectory '" + traj_->name() + "' lasts " + num(duration_) +
+                      " s: its attitude reference would need more than 1e7 integration nodes (" +
+                      num(opt_.tableDt) + " s apart, " + std::to_string(opt_.substeps) +
+                      " substeps); shorten the trajectory");
   }
   intervals_ = duration_ > 0.0 ? static_cast<int>(n) : 0;
   dt_ = intervals_ > 0 ? duration_ / intervals_ : 0.0;

@@ -76,8 +76,8 @@ InnerLoopFit identifyInnerLoop(std::istream& in, const std::string& name, double
       char* end = nullptr;
       const double x = std::strtod(cell.c_str(), &end);
       if (end == cell.c_str() || *end != '\0' || !std::isfinite(x))
-        throw ConfigError(name + ":" + std::to_string(lineNo) + ": not a finite number: '" +
-                          cell + "'");
+        throw ConfigError(name + ":" + std::to_string(lineNo) + ": not a finite number: '" + cell +
+                          "'");
       row.push_back(x);
     }
     for (const char* k : need) {

@@ -225,11 +225,33 @@ control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cf
   return std::make_unique<control::OmmpcController>(model, ms, c.period());
 }
 
+namespace {
+
+// The metric samples of a run of `duration` + `settle` seconds; ConfigError when there is none or
+// more than kMaxRunSteps (checked before anything is allocated).
+int metricTicks(const std::string& name, double duration, double settle) {
+  const double n = std::ceil((duration + settle) / kMetricPeriod - 1e-9);
+  if (!(n >= 1.0))
+    throw ConfigError("the run has no control step: trajectory '" + name + "' lasts " +
+                      config::Writer::formatDouble(duration) + " s and sim.settle is " +
+                      config::Writer::formatDouble(settle) + " s");
+  if (n > kMaxRunSteps)
+    throw ConfigError("trajectory '" + name + "': a run of " +
+                      config::Writer::formatDouble(duration + settle) +
+                      " s is longer than the limit of " +
+                      config::Writer::formatDouble(kMaxRunSteps * kMetricPeriod) +
+                      " s (sim::kMaxRunSteps samples of 10 ms); shorten the trajectory");
+  return static_cast<int>(n);
+}
+
+}  // namespace
+
 QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
                                         const reference::TrajectoryPtr& trajectory,
                                         std::vector<QuadrotorLogRow>* log,
                                         const std::function<void(double)>& progress) {
   if (!trajectory) throw ConfigError("runQuadrotorSimulation: no trajectory");
+  metricTicks(trajectory->name(), trajectory->duration(), cfg.settle);  // before the reference
   const models::Quadrotor model = vehicleModel(cfg);
   const reference::QuadrotorReference ref(trajectory, model);
   const control::QuadrotorControllerPtr ctrl = makeOmmpcController(cfg, model, trajectory->name());
@@ -259,16 +281,7 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
   const double Tc = ctrl.period();
   if (!(Tc > 0.0)) throw ConfigError("controller " + ctrl.name() + ": period must be positive");
   const double T = ref.duration() + cfg.settle;
-  const double ticksNeeded = std::ceil(T / kMetricPeriod - 1e-9);
-  if (!(ticksNeeded >= 1.0))
-    throw ConfigError("the run has no control step: trajectory '" + ref.trajectory().name() +
-                      "' lasts " + std::to_string(ref.duration()) + " s and sim.settle is " +
-                      std::to_string(cfg.settle) + " s");
-  if (ticksNeeded > kMaxRunSteps)
-    throw ConfigError("the run would take " + std::to_string(T) + " s, more than the limit of " +
-                      std::to_string(kMaxRunSteps * kMetricPeriod) +
-                      " s (sim::kMaxRunSteps metric samples of 10 ms): shorten the trajectory");
-  const int ticks = static_cast<int>(ticksNeeded);
+  const int ticks = metricTicks(ref.trajectory().name(), ref.duration(), cfg.settle);
   const double latency = cfg.plant == PlantMode::Realistic ? cfg.plantParams.latency : 0.0;
   const bool compensate = cfg.mpc.latencyCompensation && latency > 0.0;
   const bool own = ctrl.compensatesLatency();  // predicts its own state over the latency

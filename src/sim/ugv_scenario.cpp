@@ -194,11 +194,13 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
   const double stepsNeeded = std::ceil(T / dt - 1e-9);
   if (!(stepsNeeded >= 1.0))
     throw ConfigError("the run has no control step: path '" + path->name() + "' at sim.speed " +
-                      std::to_string(cfg.speed) + " m/s lasts " + std::to_string(ref.duration()) +
-                      " s and sim.settle is " + std::to_string(cfg.settle) + " s");
+                      config::Writer::formatDouble(cfg.speed) + " m/s lasts " +
+                      config::Writer::formatDouble(ref.duration()) + " s and sim.settle is " +
+                      config::Writer::formatDouble(cfg.settle) + " s");
   if (stepsNeeded > kMaxRunSteps)
-    throw ConfigError("the run would take " + std::to_string(stepsNeeded) +
-                      " control steps, more than the limit of " + std::to_string(kMaxRunSteps) +
+    throw ConfigError("the run would take " + config::Writer::formatDouble(stepsNeeded) +
+                      " control steps, more than the limit of " +
+                      config::Writer::formatDouble(kMaxRunSteps) +
                       " (sim::kMaxRunSteps): shorten the path, raise sim.speed or lower sim.loops");
   const int steps = static_cast<int>(stepsNeeded);
   const double latency = cfg.plant == PlantMode::Realistic ? cfg.plantParams.latency : 0.0;
