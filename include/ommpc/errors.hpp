@@ -11,6 +11,7 @@
 /// |                   | non-unit quaternion, zero or non-unit S^2 vector, z != F(x, y))        |
 /// | DomainError       | a point or step leaves the domain of a surface z = F(x, y)            |
 /// | ConfigError       | settings or parameters are malformed (sizes, signs, definiteness)     |
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -52,6 +53,19 @@ template <class Derived>
 inline void requireFinite(const Derived& v, const char* what) {
   if (!v.allFinite()) [[unlikely]]
     throwNonFinite(what);
+}
+/// The throw of requireFiniteNorm.
+[[noreturn, gnu::cold, gnu::noinline]] inline void throwNonFiniteNorm(const char* what) {
+  throw NonFiniteError(std::string(what) +
+                       " is not finite or too large: its squared norm overflows (|v| > ~1e154)");
+}
+
+/// Throws NonFiniteError unless |v|² is finite: one test that rejects NaN, ±inf and vectors too
+/// large for an exponential map (whose angle |v| is then not representable through |v|²).
+template <class Derived>
+inline void requireFiniteNorm(const Derived& v, const char* what) {
+  if (!std::isfinite(v.squaredNorm())) [[unlikely]]
+    throwNonFiniteNorm(what);
 }
 }  // namespace detail
 

@@ -39,7 +39,7 @@ S2::Basis S2::tangentBasis(const Eigen::Vector3d& x) {
 }
 
 S2::Point S2::boxplus(const Point& x, const Tangent& delta, Eigen::Matrix2d* J_delta) const {
-  detail::requireFinite(delta, "S2::boxplus: delta");
+  detail::requireFiniteNorm(delta, "S2::boxplus: delta");
   const Basis Bx = tangentBasis(x.vector());
   const Eigen::Vector3d w = Bx * delta;
   const Point z = UnitVector3::fromUnitUnchecked(so3::expQuaternion(w) * x.vector());
@@ -62,7 +62,7 @@ S2::Tangent S2::boxminus(const Point& y, const Point& x) const {
 }
 
 S2::Point S2::oplus(const Point& x, const Flow& v) const {
-  detail::requireFinite(v, "S2::oplus: v");
+  detail::requireFiniteNorm(v, "S2::oplus: v");
   return UnitVector3::fromUnitUnchecked(so3::expQuaternion(v) * x.vector());
 }
 

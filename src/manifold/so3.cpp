@@ -35,12 +35,24 @@ Eigen::Matrix3d hatPolynomial(const Eigen::Vector3d& w, double t2, double c0, do
 // omitted term is below 3e-18 of the sum (no sin/cos: a few fused multiply-adds instead).
 constexpr double kSeriesT2 = 1e-2;
 
+// On the sin/cos path (t2 >= kSeriesT2, or NaN): |w|² must be finite (see so3.hpp).
+[[noreturn, gnu::cold, gnu::noinline]] void throwHugeAngle(const char* op) {
+  throw NonFiniteError(std::string(op) +
+                       ": the rotation vector is not finite or too large (|w|² overflows, "
+                       "|w| > ~1.3e154)");
+}
+inline void requireFiniteAngle(double t2, const char* op) {
+  if (!std::isfinite(t2)) [[unlikely]]
+    throwHugeAngle(op);
+}
+
 // cos(θ/2) and sin(θ/2)/θ.
-void halfAngle(double t2, double& c, double& s) {
+void halfAngle(double t2, double& c, double& s, const char* op) {
   if (t2 < kSeriesT2) {
     c = 1.0 + t2 * (-1.0 / 8.0 + t2 * (1.0 / 384.0 + t2 * (-1.0 / 46080.0 + t2 / 10321920.0)));
     s = 0.5 + t2 * (-1.0 / 48.0 + t2 * (1.0 / 3840.0 + t2 * (-1.0 / 645120.0 + t2 / 185794560.0)));
   } else {
+    requireFiniteAngle(t2, op);
     const double t = std::sqrt(t2);
     const double sh = std::sin(0.5 * t);
     c = std::cos(0.5 * t);
@@ -58,8 +70,9 @@ Coefficients seriesCoefficients(double t2) {
           1.0 / 6.0 +
               t2 * (-1.0 / 120.0 + t2 * (1.0 / 5040.0 + t2 * (-1.0 / 362880.0 + t2 / 39916800.0)))};
 }
-Coefficients coefficients(double t2) {
+Coefficients coefficients(double t2, const char* op) {
   if (t2 < kSeriesT2) return seriesCoefficients(t2);
+  requireFiniteAngle(t2, op);
   const double t = std::sqrt(t2);
   const double s = std::sin(t);
   const double h = std::sin(0.5 * t);
@@ -69,12 +82,12 @@ Coefficients coefficients(double t2) {
 
 Eigen::Quaterniond expQuaternion(const Eigen::Vector3d& w) {
   double c, s;  // c = cos(θ/2), s = sin(θ/2)/θ
-  halfAngle(w.squaredNorm(), c, s);
+  halfAngle(w.squaredNorm(), c, s, "so3::expQuaternion");
   return Eigen::Quaterniond(c, s * w.x(), s * w.y(), s * w.z());
 }
 
 Eigen::Matrix3d expMatrix(const Eigen::Vector3d& w) {
-  const Coefficients k = coefficients(w.squaredNorm());
+  const Coefficients k = coefficients(w.squaredNorm(), "so3::expMatrix");
   return hatPolynomial(w, w.squaredNorm(), 1.0, k.a, k.b);
 }
 
@@ -104,7 +117,7 @@ Eigen::Vector3d logMatrix(const Eigen::Matrix3d& R) {
 }
 
 Eigen::Matrix3d rightJacobian(const Eigen::Vector3d& w) {
-  const Coefficients k = coefficients(w.squaredNorm());
+  const Coefficients k = coefficients(w.squaredNorm(), "so3::rightJacobian");
   return hatPolynomial(w, w.squaredNorm(), 1.0, -k.b, k.d);
 }
 
@@ -121,6 +134,7 @@ Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& w) {
     e = 1.0 / 12.0 +
         t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)));
   } else {
+    requireFiniteAngle(t2, "so3::rightJacobianInverse");
     const double t = std::sqrt(t2);
     e = 1.0 / t2 - std::cos(0.5 * t) / (2.0 * t * std::sin(0.5 * t));
   }
@@ -137,9 +151,10 @@ void expWithRightJacobian(const Eigen::Vector3d& w, Eigen::Quaterniond& q, Eigen
   double c, s;  // quaternion: cos(θ/2), sin(θ/2)/θ
   Coefficients k;
   if (t2 < kSeriesT2) {
-    halfAngle(t2, c, s);
+    halfAngle(t2, c, s, "so3::expWithRightJacobian");
     k = seriesCoefficients(t2);
   } else {
+    requireFiniteAngle(t2, "so3::expWithRightJacobian");
     const double t = std::sqrt(t2);
     const double sh = std::sin(0.5 * t), ch = std::cos(0.5 * t);
     const double st = 2.0 * sh * ch;  // sin θ
@@ -180,7 +195,7 @@ Rotation Rotation::fromMatrix(const Eigen::Matrix3d& R, double tol) {
 }
 
 Rotation Rotation::exp(const Eigen::Vector3d& w) {
-  detail::requireFinite(w, "Rotation::exp: rotation vector");
+  detail::requireFiniteNorm(w, "Rotation::exp: rotation vector");
   return fromUnitQuaternionUnchecked(so3::expQuaternion(w));
 }
 

@@ -43,30 +43,83 @@ bool solutionFinite(const Solution<NX, NU>& s) {
   return true;
 }
 
+// The KKT measures of kkt.hpp to 1e-6; complementarity (|μ s| / max(1, ‖μ‖∞)) relative to the
+// bounds' magnitude, since an interior point's slack is exact only to tolerance × |bound|.
+template <int NX, int NU>
+bool kktOk(const OcpQp<NX, NU>& qp, const KktResiduals& r) {
+  double bmax = 1.0;
+  for (int k = 0; k < qp.N(); ++k)
+    for (int i = 0; i < NU; ++i)
+      for (double b : {qp.lbu[k][i], qp.ubu[k][i]})
+        if (std::isfinite(b)) bmax = std::max(bmax, std::abs(b));
+  return std::isfinite(r.max()) && r.stationarity <= 1e-6 && r.primal <= 1e-6 && r.dual <= 1e-6 &&
+         r.complementarity <= 1e-6 * bmax;
+}
+
 // Solved must mean a finite KKT point.
 void expectHonest(const OcpQp<3, 2>& qp, Status st, const Solution<3, 2>& sol, const char* what) {
   if (st != Status::Solved) return;
   EXPECT_TRUE(solutionFinite(sol)) << what << ": Solved with a non-finite solution";
   const KktResiduals r = kktResiduals(qp, sol);
-  EXPECT_TRUE(std::isfinite(r.max()) && r.max() <= 1e-6)
-      << what << ": Solved but KKT residual " << r.max();
+  EXPECT_TRUE(kktOk(qp, r)) << what << ": Solved but KKT residual " << r.max();
 }
 
 }  // namespace
 
-TEST(QpHostile, ActiveSetHugeDynamicsIsNotSolvedWithNaN) {
-  SolverSettings st;
-  st.kind = SolverKind::ActiveSet;
-  for (double big : {1e150, 1e200, 1e300}) {
-    auto q = base();
-    for (int k = 0; k < q.N(); ++k) q.A[k](0, 1) = big;
-    Solver<3, 2> solver(q.N(), 0, st);
-    Solution<3, 2> sol(q.N());
-    const Status s = solver.solve(q, sol);
-    EXPECT_EQ(sol.info.solver, SolverKind::ActiveSet);
-    expectHonest(q, s, sol, "active set, A = big");
-    if (s != Status::Solved) EXPECT_NE(s, Status::InvalidInput) << sol.info.message;
+// Huge but finite data (entries of A_k or B_k, or x0, from 1e100 to 1e308): the active set used
+// to return Solved with a NaN solution or one far from a KKT point.
+template <int NX, int NU>
+void hugeDataSweep(int& solved, int& dishonest) {
+  for (int rep = 0; rep < 1500; ++rep) {
+    std::mt19937_64 rng(rep);
+    qptest::RandomQpOptions o;
+    o.N = 1 + rep % 12;
+    o.x0Scale = 0.5;
+    o.zeroFraction = rep % 2 ? 0.6 : 0.0;
+    o.boundScale = rep % 3 == 0 ? 1e6 : 0.6;
+    OcpQp<NX, NU> q;
+    qptest::randomQp(q, rng, o);
+    const double big = std::pow(10.0, 100 + rep % 209);
+    const int mode = (rep / 7) % 5;
+    for (int k = 0; k < q.N(); ++k) {
+      if (mode == 0) q.A[k](rep % NX, (rep / 3) % NX) = big;
+      if (mode == 1) q.A[k] *= big;
+      if (mode == 2) q.B[k] *= big;
+      if (mode == 3 && k == 0) q.A[k](0, 0) = big;
+    }
+    if (mode == 4) q.x0 *= big;
+    q.detectStructure();
+    for (SolverKind kind : {SolverKind::ActiveSet, SolverKind::InteriorPoint}) {
+      SolverSettings st;
+      st.kind = kind;
+      Solver<NX, NU> solver(q.N(), 0, st);
+      Solution<NX, NU> sol(q.N());
+      const Status s = solver.solve(q, sol);
+      EXPECT_NE(s, Status::InvalidInput) << "finite data is valid: " << sol.info.message;
+      if (!solutionFinite(sol)) {
+        ++dishonest;
+        ADD_FAILURE() << toString(kind) << " NX = " << NX << " rep " << rep << " mode " << mode
+                      << ": " << toString(s) << " left NaN in the solution";
+      }
+      if (s != Status::Solved) continue;
+      ++solved;
+      const KktResiduals r = kktResiduals(q, sol);
+      if (!solutionFinite(sol) || !kktOk(q, r)) {
+        ++dishonest;
+        ADD_FAILURE() << toString(kind) << " NX = " << NX << " rep " << rep << " mode " << mode
+                      << ": Solved, finite = " << solutionFinite(sol) << ", KKT " << r.max();
+        if (dishonest > 5) return;
+      }
+    }
   }
+}
+
+TEST(QpHostile, HugeDataIsNeverSolvedWithGarbage) {
+  int solved = 0, dishonest = 0;
+  hugeDataSweep<3, 2>(solved, dishonest);
+  hugeDataSweep<9, 4>(solved, dishonest);
+  EXPECT_EQ(dishonest, 0);
+  EXPECT_GT(solved, 50);  // the check does not reject everything
 }
 
 TEST(QpHostile, InteriorPointHugeInitialStateIsNotSolvedWithNaN) {
@@ -80,6 +133,7 @@ TEST(QpHostile, InteriorPointHugeInitialStateIsNotSolvedWithNaN) {
       Solution<3, 2> sol(q.N(), q.ngMax());
       const Status s = solver.solve(q, sol);
       expectHonest(q, s, sol, "interior point, x0 = big");
+      EXPECT_TRUE(solutionFinite(sol)) << toString(s) << " left NaN in the solution";
     }
   }
   // And the active set with the same x0 (no state bounds / rows: it runs).
@@ -112,7 +166,9 @@ TEST(QpHostile, FinalCheckKeepsOrdinarySolves) {
       Solver<3, 2> solver(q.N(), q.ngMax(), st);
       Solution<3, 2> sol(q.N(), q.ngMax());
       const Status s = solver.solve(q, sol);
-      if (!o.stateBounds && o.ng == 0) EXPECT_EQ(s, Status::Solved) << sol.info.message;
+      if (!o.stateBounds && o.ng == 0) {
+        EXPECT_EQ(s, Status::Solved) << sol.info.message;
+      }
       solved += s == Status::Solved;
       expectHonest(q, s, sol, "random");
     }
@@ -198,9 +254,9 @@ TEST(QpHostile, SettingsAreValidated) {
     s.maxIterations = it;
     expectBad(s, "maxIterations");
   }
-  EXPECT_THROW(Solver<3, 2>(-1), ommpc::ConfigError);
-  EXPECT_THROW(Solver<3, 2>(6, -2), ommpc::ConfigError);
-  EXPECT_NO_THROW(Solver<3, 2>(6, 0, SolverSettings{}));
+  EXPECT_THROW((Solver<3, 2>(-1)), ommpc::ConfigError);
+  EXPECT_THROW((Solver<3, 2>(6, -2)), ommpc::ConfigError);
+  EXPECT_NO_THROW((Solver<3, 2>(6, 0, SolverSettings{})));
 }
 
 TEST(QpHostile, NanBoundsNameTheStageAndField) {

@@ -135,10 +135,12 @@ TEST(QpInvalid, BoundsCrossed) {
 }
 
 TEST(QpInvalid, DimensionsAndSetup) {
+  // A horizon mismatch is a programming error: ConfigError naming both horizons (it is checked
+  // whatever validateInput says; see test_hostile.cpp).
   auto q = base(0);
   Solver<3, 2> solver(q.N() + 1);
   Solution<3, 2> sol(q.N() + 1);
-  EXPECT_EQ(solver.solve(q, sol), Status::InvalidInput);
+  EXPECT_THROW(solver.solve(q, sol), ommpc::ConfigError);
   auto q2 = base(1);
   q2.ng[1] = 5;  // > ngMax
   expectInvalid(q2, SolverKind::InteriorPoint);

@@ -44,15 +44,19 @@ class Rn {
     return x;
   }
 
+  /// x + δ; throws NonFiniteError when δ is not finite or the sum overflows.
   Point boxplus(const Point& x, const Tangent& d, Jacobian* J_delta = nullptr) const {
-    detail::requireFinite(d, "Rn::boxplus: delta");
+    Point y = x + d;
+    detail::requireFinite(y, "Rn::boxplus: x + delta");
     if (J_delta) *J_delta = Jacobian::Identity(dim(), dim());
-    return x + d;
+    return y;
   }
   Tangent boxminus(const Point& y, const Point& x) const { return y - x; }
+  /// x + v; throws NonFiniteError when v is not finite or the sum overflows.
   Point oplus(const Point& x, const Flow& v) const {
-    detail::requireFinite(v, "Rn::oplus: v");
-    return x + v;
+    Point y = x + v;
+    detail::requireFinite(y, "Rn::oplus: x + v");
+    return y;
   }
   Jacobian Gx(const Point&, const Flow&) const { return Jacobian::Identity(dim(), dim()); }
   Jacobian Gf(const Point&, const Flow&) const { return Jacobian::Identity(dim(), dim()); }

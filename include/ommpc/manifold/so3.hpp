@@ -25,6 +25,10 @@ Eigen::Vector3d vee(const Eigen::Matrix3d& W);
 
 /// Exp(w) as a unit quaternion; Taylor series in |w|² below |w| = 0.1 (exact to round-off),
 /// sin/cos above.
+///
+/// Every function of w below throws NonFiniteError naming itself when |w|² is not finite: w has a
+/// NaN or an infinity, or |w| > ~1.3e154 (|w|² overflows; such an angle has no representable
+/// residue modulo 2π anyway). The test costs one comparison on the sin/cos path only.
 Eigen::Quaterniond expQuaternion(const Eigen::Vector3d& w);
 /// Exp(w) as a rotation matrix (Rodrigues), Taylor series below |w| = 0.1.
 Eigen::Matrix3d expMatrix(const Eigen::Vector3d& w);
@@ -124,7 +128,7 @@ struct SO3 {
 
   /// x ⊞ δ = x Exp(δ). Optional J_delta = ∂((x ⊞ (δ + ε)) ⊟ (x ⊞ δ))/∂ε = J_r(δ).
   Point boxplus(const Point& x, const Tangent& delta, Eigen::Matrix3d* J_delta = nullptr) const {
-    detail::requireFinite(delta, "SO3::boxplus: delta");
+    detail::requireFiniteNorm(delta, "SO3::boxplus: delta");
     if (J_delta) *J_delta = so3::rightJacobian(delta);
     return Rotation::fromUnitQuaternionUnchecked(x.quaternion() * so3::expQuaternion(delta));
   }
@@ -134,7 +138,7 @@ struct SO3 {
   }
   /// x ⊕ v = x Exp(v).
   Point oplus(const Point& x, const Flow& v) const {
-    detail::requireFinite(v, "SO3::oplus: v");
+    detail::requireFiniteNorm(v, "SO3::oplus: v");
     return Rotation::fromUnitQuaternionUnchecked(x.quaternion() * so3::expQuaternion(v));
   }
   /// G_x = Exp(−v) (eq. 23a); independent of x.
@@ -145,7 +149,7 @@ struct SO3 {
   /// x ⊕ v with G_x and G_f, sharing one sin/cos evaluation (used by the linearization).
   Point oplusWithJacobians(const Point& x, const Flow& v, Eigen::Matrix3d& Gx,
                            Eigen::Matrix3d& Gf) const {
-    detail::requireFinite(v, "SO3::oplus: v");
+    detail::requireFiniteNorm(v, "SO3::oplus: v");
     Eigen::Quaterniond q;
     Eigen::Matrix3d R;
     so3::expWithRightJacobian(v, q, R, Gf);

@@ -8,16 +8,24 @@
 /// the previous step's solution shifted by one stage), and return u_0 = u^d_0 + δu_0 together
 /// with the predicted states x^d_k ⊞ δx_k, the solver status and per-phase timing.
 ///
-/// Errors. Settings are validated at construction (ConfigError). A measured state or reference
-/// that is not finite or not on the manifold throws (NonFiniteError / NotOnManifoldError /
-/// DomainError): it is an error, not a command.
+/// Errors. Settings are validated at construction (ConfigError): N in [1, maxHorizon], Δt > 0
+/// finite, Q, R, P symmetric positive definite, bounds u_min ≤ u_max without NaN where a lower
+/// bound may be −inf (none) but not +inf and an upper bound +inf but not −inf, and the solver
+/// settings (qp::SolverSettings::validate). A measured state or reference that is not finite or
+/// not on the manifold throws (NonFiniteError / NotOnManifoldError / DomainError): it is an
+/// error, not a command; so does a reference the model cannot propagate (a flow whose step
+/// overflows: NonFiniteError from ⊕).
 ///
 /// Safe command. When the QP is not solved (status other than Solved) the result has
 /// `fallback = true` and the command is the previous successful plan's input at the elapsed time
 /// (u_1 of the last solved step when one step Δt has passed, interpolated between stages when the
 /// control period is a fraction of Δt), clipped to [u_min, u_max]; when there is no previous
-/// plan, u^d_0 clipped to the bounds.
-/// The command is always finite.
+/// plan, u^d_0 clipped to the bounds (and, should that not be finite, 0 clipped to the bounds).
+/// A solve is only accepted when the solver's final check passed (finite KKT point) and the plan
+/// and the predicted states x^d_k ⊞ δx_k are finite; a state so far from the reference that the
+/// prediction is not representable (e.g. 1e200 m away without input bounds) gives status
+/// NumericalFailure and the safe command, not Solved. The command is always finite and within
+/// [u_min, u_max].
 ///
 /// Real time. All buffers are allocated at construction; `step` does not touch the heap (a test
 /// counts allocations).
@@ -51,8 +59,14 @@ class OnManifoldMpc {
   using Qp = qp::OcpQp<n, m>;
   using QpSolution = qp::Solution<n, m>;
 
+  /// The default of Settings::maxHorizon.
+  static constexpr int kDefaultMaxHorizon = 10000;
+
   struct Settings {
-    int horizon = 8;              ///< N
+    int horizon = 8;              ///< N, 1 ≤ N ≤ maxHorizon
+    /// Upper limit on N, checked before anything is allocated: memory and construction time grow
+    /// linearly in N (a few kB per stage). Raise it for longer horizons.
+    int maxHorizon = kDefaultMaxHorizon;
     double dt = 0.01;             ///< Δt, s
     MatXX Q = MatXX::Identity();  ///< stage weight on δx (positive definite)
     MatUU R = MatUU::Identity();  ///< stage weight on δu (positive definite)
@@ -80,8 +94,8 @@ class OnManifoldMpc {
     bool fallback = false;  ///< true when u is the safe command
     int iterations = 0;
     Timing timing;
-    std::vector<Point> predicted;  ///< x^d_k ⊞ δx_k, k = 0..N
-    std::vector<Input> plan;       ///< u^d_k + δu_k, k = 0..N−1
+    std::vector<Point> predicted;  ///< x^d_k ⊞ δx_k, k = 0..N (x^d_k after a failed solve)
+    std::vector<Input> plan;       ///< u^d_k + δu_k, k = 0..N−1 (u^d_k after a failed solve)
   };
 
   OnManifoldMpc(S system, const Settings& settings);
@@ -228,21 +242,37 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Poi
   res_.status = st;
   res_.message = sol_.info.message;
   res_.iterations = sol_.info.iterations;
-  const bool ok = st == qp::Status::Solved && sol_.u[0].allFinite();
+  bool ok = st == qp::Status::Solved;
+  if (ok) {
+    // The solver's final check made sol_ a finite KKT point; the plan and the predictions must be
+    // representable too (u^d + δu can overflow, and x^d ⊞ δx throws for a δx too large for ⊞).
+    for (int k = 0; k < N; ++k) res_.plan[k] = ud[k] + sol_.u[k];
+    for (int k = 0; k < N && ok; ++k) ok = res_.plan[k].allFinite();
+    try {
+      for (int k = 0; k <= N && ok; ++k) res_.predicted[k] = M.boxplus(xd[k], sol_.x[k]);
+    } catch (const Error&) {
+      ok = false;
+    }
+    if (!ok) {
+      res_.status = qp::Status::NumericalFailure;
+      res_.message = "the plan or the predicted states are not representable (too far away)";
+    }
+  }
   if (ok) {
     res_.fallback = false;
-    for (int k = 0; k < N; ++k) res_.plan[k] = ud[k] + sol_.u[k];
-    for (int k = 0; k <= N; ++k) res_.predicted[k] = M.boxplus(xd[k], sol_.x[k]);
     res_.u = res_.plan[0].cwiseMax(set_.uMin).cwiseMin(set_.uMax);
     havePlan_ = true;
   } else {
     res_.fallback = true;
-    if (st == qp::Status::Solved) res_.status = qp::Status::NumericalFailure;
     const Input safe = havePlan_ ? planAt(shift) : ud[0];
     res_.u = safe.cwiseMax(set_.uMin).cwiseMin(set_.uMax);
     for (int k = 0; k <= N; ++k) res_.predicted[k] = xd[k];
+    for (int k = 0; k < N; ++k) res_.plan[k] = ud[k];
     havePlan_ = false;
   }
+  // Bounds are validated (u_min < +inf, u_max > -inf), so 0 clipped to them is finite.
+  if (!res_.u.allFinite()) [[unlikely]]
+    res_.u = Input::Zero().cwiseMax(set_.uMin).cwiseMin(set_.uMax);
   const auto t4 = Clock::now();
   res_.timing = Timing{ns(t0, t1), ns(t1, t2), ns(t2, t3), ns(t0, t4)};
   return res_;
@@ -263,28 +293,48 @@ OnManifoldMpc<S>::OnManifoldMpc(S system, const Settings& settings)
   udBuf_.assign(N + 1, Input::Zero());
   res_.predicted.assign(N + 1, sys_.manifold().identity());
   res_.plan.assign(N, Input::Zero());
-  for (int k = 0; k < N; ++k) setStageWeights(k, set_.Q, set_.R);
-  setTerminalWeight(set_.P);
+  // The weights were validated with the settings; one structure pass (O(N), where N calls of
+  // setStageWeights would each rescan all stages).
+  for (int k = 0; k < N; ++k) {
+    qp_.Q[k] = 2.0 * set_.Q;  // the QP layer's cost is ½ xᵀQx
+    qp_.R[k] = 2.0 * set_.R;
+  }
+  qp_.Q[N] = 2.0 * set_.P;
+  updateStructure();
 }
 
 template <System S>
 void OnManifoldMpc<S>::Settings::validate() const {
+  if (maxHorizon < 1)
+    throw ConfigError("MPC settings: maxHorizon must be >= 1, got " + std::to_string(maxHorizon));
   if (horizon < 1)
     throw ConfigError("MPC settings: horizon N must be >= 1, got " + std::to_string(horizon));
+  if (horizon > maxHorizon) {
+    throw ConfigError("MPC settings: horizon N = " + std::to_string(horizon) +
+                      " exceeds maxHorizon = " + std::to_string(maxHorizon) +
+                      " (memory and construction grow linearly in N; raise Settings::maxHorizon "
+                      "to allow a longer horizon)");
+  }
   if (!(std::isfinite(dt) && dt > 0.0))
     throw ConfigError("MPC settings: dt must be positive and finite");
   requirePositiveDefinite(Q, "Q");
   requirePositiveDefinite(R, "R");
   requirePositiveDefinite(P, "P");
   for (int i = 0; i < m; ++i) {
+    const std::string which = " for input " + std::to_string(i);
     if (std::isnan(uMin[i]) || std::isnan(uMax[i]))
-      throw ConfigError("MPC settings: NaN input bound");
-    if (!(uMin[i] <= uMax[i])) {
-      throw ConfigError("MPC settings: u_min > u_max for input " + std::to_string(i));
-    }
+      throw ConfigError("MPC settings: NaN input bound (u_min or u_max)" + which);
+    if (uMin[i] == qp::kInf)
+      throw ConfigError("MPC settings: u_min = +inf" + which +
+                        " (a lower bound is finite, or -inf for none)");
+    if (uMax[i] == -qp::kInf)
+      throw ConfigError("MPC settings: u_max = -inf" + which +
+                        " (an upper bound is finite, or +inf for none)");
+    if (!(uMin[i] <= uMax[i])) throw ConfigError("MPC settings: u_min > u_max" + which);
   }
   if (solver.maxIterations < 1)
     throw ConfigError("MPC settings: solver.maxIterations must be >= 1");
+  if (const char* msg = solver.error()) throw ConfigError(std::string("MPC settings: ") + msg);
 }
 
 }  // namespace ommpc

@@ -9,11 +9,13 @@
 /// round-off).  See docs/qp.md.
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "ommpc/qp/detail/common.hpp"
 #include "ommpc/qp/detail/riccati.hpp"
 #include "ommpc/qp/detail/stage_ops.hpp"
+#include "ommpc/qp/detail/verify.hpp"
 #include "ommpc/qp/ocp_qp.hpp"
 
 namespace ommpc::qp {
@@ -37,9 +39,14 @@ class ActiveSetSolver {
   explicit ActiveSetSolver(int N, int ngMax = 0) { setup(N, ngMax); }
 
   /// Allocates the workspace; after this, solve() and warmStart() do not allocate.
-  void setup(int N, int /*ngMax*/ = 0) {
+  /// Throws ConfigError for N < 0 or ngMax < 0.
+  void setup(int N, int ngMax = 0) {
+    if (N < 0 || ngMax < 0) {
+      throw ConfigError("ActiveSetSolver::setup: N and ngMax must be >= 0, got N = " +
+                        std::to_string(N) + ", ngMax = " + std::to_string(ngMax));
+    }
     N_ = N;
-    const auto n = static_cast<std::size_t>(N < 0 ? 0 : N);
+    const auto n = static_cast<std::size_t>(N);
     ric_.setup(N);
     mask_.assign(n, 0u);
     low_.assign(n, 0u);
@@ -66,9 +73,13 @@ class ActiveSetSolver {
   void warmStart(const Sol& prev, double shift = 1.0);
   void coldStart() { haveGuess_ = false; }
 
+  /// Throws ConfigError when the QP's horizon or stage arrays do not match the setup (whatever
+  /// settings.validateInput says). Solved only after the final check (detail/verify.hpp); no
+  /// status leaves a NaN in `sol`.
   Status solve(const Qp& qp, Sol& sol) {
     const std::int64_t t0 = settings.measureTime ? detail::nowNs() : 0;
     const Status st = solveImpl(qp, sol);
+    if (st != Status::Solved) detail::clearNonFinite(qp, sol);
     sol.info.status = st;
     sol.info.solver = SolverKind::ActiveSet;
     sol.info.solveTimeNs = settings.measureTime ? detail::nowNs() - t0 : 0;
@@ -81,6 +92,12 @@ class ActiveSetSolver {
   Status fail(Sol& sol, Status st, const char* msg) {
     sol.info.message = msg;
     return st;
+  }
+  // The final check of a solution about to be reported Solved.
+  Status verified(const Qp& qp, Sol& sol) {
+    if (const char* msg = detail::verifySolution(qp, sol, pattern_, settings.tolerance))
+      return fail(sol, Status::NumericalFailure, msg);
+    return Status::Solved;
   }
 
   Status solveImpl(const Qp& qp, Sol& sol);
@@ -248,15 +265,13 @@ Status ActiveSetSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
   sol.info = SolveInfo{};
   sol.info.iterations = 0;
   const int N = N_;
+  if (const char* msg = settings.error()) return fail(sol, Status::InvalidInput, msg);
   if (N <= 0) return fail(sol, Status::InvalidInput, "solver not set up (N must be >= 1)");
+  detail::requireStructure(qp, N, "ActiveSetSolver::solve");
   // The sparsity pattern's Σ|A_k|, Σ|B_k| also tells whether A and B are finite.
-  if (qp.N() == N && qp.A.size() >= static_cast<std::size_t>(N) &&
-      qp.B.size() >= static_cast<std::size_t>(N))
-    pattern_.detect(qp.A.data(), qp.B.data(), N);
-  else
-    pattern_.finite = false;
+  pattern_.detect(qp.A.data(), qp.B.data(), N);
   if (settings.validateInput) {
-    if (const char* msg = detail::validate(qp, N, qp.ngMax(), pattern_.finite))
+    if (const char* msg = detail::validate(qp, N, qp.ngMax(), pattern_.finite, sol.info.stage))
       return fail(sol, Status::InvalidInput, msg);
   }
   if (detail::hasNonInputConstraints(qp))
@@ -339,7 +354,7 @@ Status ActiveSetSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
       }
       if (neg <= 0.1 * settings.tolerance * gmax) {
         finalizeRiccati(qp, sol, it, neg / gmax);
-        return Status::Solved;
+        return verified(qp, sol);
       }
     }
     if (it >= maxIt) {
@@ -470,7 +485,7 @@ Status ActiveSetSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
     }
     if (pg <= 1e-14 * us * gs) {
       finalizeIterate(qp, sol, it);
-      return Status::Solved;
+      return verified(qp, sol);
     }
     if (changed) {
       if (!ric_.factor(st, mask_.data(), kTop, kTop < N - 1))

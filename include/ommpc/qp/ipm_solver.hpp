@@ -7,11 +7,13 @@
 /// certificate built from the diverging multipliers.  See docs/qp.md.
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "ommpc/qp/detail/common.hpp"
 #include "ommpc/qp/detail/riccati.hpp"
 #include "ommpc/qp/detail/stage_ops.hpp"
+#include "ommpc/qp/detail/verify.hpp"
 #include "ommpc/qp/ocp_qp.hpp"
 
 namespace ommpc::qp {
@@ -34,10 +36,15 @@ class InteriorPointSolver {
   explicit InteriorPointSolver(int N, int ngMax = 0) { setup(N, ngMax); }
 
   /// Allocates the workspace; after this, solve() and warmStart() do not allocate.
+  /// Throws ConfigError for N < 0 or ngMax < 0.
   void setup(int N, int ngMax = 0) {
+    if (N < 0 || ngMax < 0) {
+      throw ConfigError("InteriorPointSolver::setup: N and ngMax must be >= 0, got N = " +
+                        std::to_string(N) + ", ngMax = " + std::to_string(ngMax));
+    }
     N_ = N;
-    ngMax_ = ngMax < 0 ? 0 : ngMax;
-    const auto n = static_cast<std::size_t>(N < 0 ? 0 : N) + 1;  // stage 0..N
+    ngMax_ = ngMax;
+    const auto n = static_cast<std::size_t>(N) + 1;  // stage 0..N
     ric_.setup(N);
     Qt_.assign(n, MatXX::Zero());
     St_.assign(n, MatUX::Zero());
@@ -71,9 +78,13 @@ class InteriorPointSolver {
   void warmStart(const Sol& prev, double shift = 1.0);
   void coldStart() { haveGuess_ = false; }
 
+  /// Throws ConfigError when the QP's horizon or stage arrays do not match the setup (whatever
+  /// settings.validateInput says). Solved only after the final check (detail/verify.hpp); no
+  /// status leaves a NaN in `sol`.
   Status solve(const Qp& qp, Sol& sol) {
     const std::int64_t t0 = settings.measureTime ? detail::nowNs() : 0;
     const Status st = solveImpl(qp, sol);
+    if (st != Status::Solved) detail::clearNonFinite(qp, sol);
     sol.info.status = st;
     sol.info.solver = SolverKind::InteriorPoint;
     sol.info.solveTimeNs = settings.measureTime ? detail::nowNs() - t0 : 0;
@@ -551,12 +562,12 @@ template <int NX, int NU>
 Status InteriorPointSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
   sol.info = SolveInfo{};
   const int N = N_;
+  if (const char* msg = settings.error()) return fail(sol, Status::InvalidInput, msg);
   if (N <= 0) return fail(sol, Status::InvalidInput, "solver not set up (N must be >= 1)");
+  detail::requireStructure(qp, N, "InteriorPointSolver::solve");
   if (settings.validateInput) {
-    if (const char* msg = detail::validate(qp, N, ngMax_))
+    if (const char* msg = detail::validate(qp, N, ngMax_, false, sol.info.stage))
       return fail(sol, Status::InvalidInput, msg);
-  } else if (qp.N() != N) {
-    return fail(sol, Status::InvalidInput, "horizon N of the QP differs from the solver setup");
   }
   if (sol.N() != N) sol.setup(N, ngMax_);
   const QpStructure& s = qp.structure;
@@ -580,6 +591,11 @@ Status InteriorPointSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
       setSide(bx.up, VecX(VecX::Constant(kInf)), kInf, false);
     }
     General& g = gc_[k];
+    // (always checked: the row count indexes this solver's buffers of ngMax rows)
+    if (s.hasGeneralConstraints && !detail::rowsInRange(qp, k, ngMax_)) {
+      sol.info.stage = k;
+      return fail(sol, Status::InvalidInput, "ng_k out of range [0, ngMax]");
+    }
     g.ng = s.hasGeneralConstraints ? qp.ng[k] : 0;
     if (g.ng > 0) {
       general_ = true;
@@ -641,8 +657,12 @@ Status InteriorPointSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
     const Res res = residuals(qp, c);
     if (!std::isfinite(res.stat + res.prim + res.comp + res.mu))
       return finish(qp, sol, it, res, Status::NumericalFailure, "non-finite iterate");
-    if (res.stat <= tol && res.prim <= tol && res.comp <= tol)
-      return finish(qp, sol, it, res, Status::Solved, "solved");
+    if (res.stat <= tol && res.prim <= tol && res.comp <= tol) {
+      finish(qp, sol, it, res, Status::Solved, "solved");
+      if (const char* msg = detail::verifySolution(qp, sol, pattern_, tol))
+        return fail(sol, Status::NumericalFailure, msg);
+      return Status::Solved;
+    }
     if (res.infeasible)
       return finish(qp, sol, it, res, Status::Infeasible,
                     "primal infeasible (Farkas certificate from the multipliers)");

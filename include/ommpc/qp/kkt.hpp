@@ -55,11 +55,17 @@ KktResiduals kktResiduals(const OcpQp<NX, NU>& qp, const Solution<NX, NU>& s) {
         else
           du = std::max(du, std::abs(s.lam_ubu[k][i]));
       }
-      VecX ax = qp.A[k] * s.x[k] + qp.B[k] * s.u[k];
-      if (f.hasAffine) ax += qp.c[k];
-      pr = std::max(
-          pr, (ax - s.x[k + 1]).cwiseAbs().maxCoeff() /
-                  std::max({1.0, ax.cwiseAbs().maxCoeff(), s.x[k + 1].cwiseAbs().maxCoeff()}));
+      // Scaled by the terms A x, B u, c, x⁺ (docs/qp.md), not by their sum, which cancels when
+      // A x and B u are huge and opposite.
+      const VecX Ax = qp.A[k] * s.x[k], Bu = qp.B[k] * s.u[k];
+      VecX e = Ax + Bu - s.x[k + 1];
+      double sc = std::max({1.0, Ax.cwiseAbs().maxCoeff(), Bu.cwiseAbs().maxCoeff(),
+                            s.x[k + 1].cwiseAbs().maxCoeff()});
+      if (f.hasAffine) {
+        e += qp.c[k];
+        sc = std::max(sc, qp.c[k].cwiseAbs().maxCoeff());
+      }
+      pr = std::max(pr, e.cwiseAbs().maxCoeff() / sc);
     }
     if (k >= 1) {
       VecX hz = Ops::Qx(qp, k, s.x[k]) + qp.q[k];

@@ -22,9 +22,14 @@
 /// so that e.g. grad_u_k L = R u + S x + r + B' lam_k + lam_ubu - lam_lbu + D' lam_g = 0 and
 /// lam_{k-1} = Q_k x_k + S_k' u_k + q_k + A_k' lam_k + lam_ubx - lam_lbx + C_k' lam_g (k >= 1).
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
+#include <string>
 #include <vector>
+
+#include "ommpc/errors.hpp"
 
 namespace ommpc::qp {
 
@@ -71,9 +76,14 @@ struct OcpQp {
 
   /// Allocates all stage arrays (the only allocation) and resets the data to: zero matrices and
   /// vectors, infinite bounds, ng = 0, all structure flags at their generic defaults.
+  /// Throws ConfigError for N < 0 or ngMax < 0.
   void setup(int N, int ngMax = 0) {
-    N_ = N < 0 ? 0 : N;
-    ngMax_ = ngMax < 0 ? 0 : ngMax;
+    if (N < 0 || ngMax < 0) {
+      throw ConfigError("OcpQp::setup: N and ngMax must be >= 0, got N = " + std::to_string(N) +
+                        ", ngMax = " + std::to_string(ngMax));
+    }
+    N_ = N;
+    ngMax_ = ngMax;
     const auto n = static_cast<std::size_t>(N_);
     x0.setZero();
     A.assign(n, MatXX::Zero());
@@ -146,6 +156,7 @@ struct OcpQp {
 struct SolveInfo {
   Status status = Status::InvalidInput;
   const char* message = "not solved";    ///< static string, never owned
+  int stage = -1;  ///< InvalidInput: the stage k of the offending data (-1: none, or not a stage's)
   SolverKind solver = SolverKind::Auto;  ///< solver that actually ran
   int iterations = 0;
   double primalResidual = 0.0;
@@ -163,7 +174,11 @@ struct Solution {
   Solution() = default;
   explicit Solution(int N, int ngMax = 0) { setup(N, ngMax); }
   void setup(int N, int ngMax = 0) {
-    N_ = N < 0 ? 0 : N;
+    if (N < 0 || ngMax < 0) {
+      throw ConfigError("Solution::setup: N and ngMax must be >= 0, got N = " +
+                        std::to_string(N) + ", ngMax = " + std::to_string(ngMax));
+    }
+    N_ = N;
     const auto n = static_cast<std::size_t>(N_);
     x.assign(n + 1, VecX::Zero());
     u.assign(n, VecU::Zero());
@@ -172,7 +187,7 @@ struct Solution {
     lam_ubu.assign(n, VecU::Zero());
     lam_lbx.assign(n + 1, VecX::Zero());
     lam_ubx.assign(n + 1, VecX::Zero());
-    lam_g.assign(n + 1, Eigen::VectorXd::Zero(ngMax < 0 ? 0 : ngMax));
+    lam_g.assign(n + 1, Eigen::VectorXd::Zero(ngMax));
     info = SolveInfo{};
   }
   int N() const noexcept { return N_; }
@@ -193,12 +208,35 @@ struct Solution {
 
 struct SolverSettings {
   SolverKind kind = SolverKind::Auto;
-  int maxIterations = 100;    ///< IPM iterations / active-set Newton iterations
-  double tolerance = 1e-9;    ///< on every scaled KKT measure
-  bool validateInput = true;  ///< finite data, lb <= ub, dimensions
+  int maxIterations = 100;    ///< IPM iterations / active-set Newton iterations, >= 1
+  double tolerance = 1e-9;    ///< on every scaled KKT measure, in (0, 1)
+  /// Finite data, lb <= ub, 0 <= ng_k <= ngMax. The horizon and stage-array sizes are checked on
+  /// every solve whatever this says (a mismatch throws ConfigError).
+  bool validateInput = true;
   /// Fill SolveInfo::solveTimeNs (two clock reads per solve, ~30 ns each on a VM). A caller that
   /// times the solve itself (the MPC controller) turns it off; solveTimeNs is then 0.
   bool measureTime = true;
+
+  /// nullptr when the settings are usable, else a static message naming the field.
+  const char* error() const noexcept {
+    if (std::isnan(tolerance)) return "SolverSettings::tolerance is NaN";
+    if (!(tolerance > 0.0 && tolerance < 1.0))
+      return "SolverSettings::tolerance must be in (0, 1): a scaled KKT tolerance";
+    if (maxIterations < 1) return "SolverSettings::maxIterations must be >= 1";
+    if (kind != SolverKind::InteriorPoint && kind != SolverKind::ActiveSet &&
+        kind != SolverKind::Auto)
+      return "SolverSettings::kind is not a SolverKind";
+    return nullptr;
+  }
+  /// Throws ConfigError naming the field and its value unless error() is nullptr.
+  void validate() const {
+    if (const char* msg = error()) {
+      char values[96];
+      std::snprintf(values, sizeof values, " (tolerance = %g, maxIterations = %d)", tolerance,
+                    maxIterations);
+      throw ConfigError(std::string(msg) + values);
+    }
+  }
 };
 
 }  // namespace ommpc::qp

@@ -7,6 +7,9 @@
 ///   ommpc::qp::Solution<9, 4> sol(N);
 ///   solver.solve(qp, sol);                  // allocation free
 ///   solver.warmStart(sol);                  // next solve starts from sol shifted by 1 stage
+#include <string>
+
+#include "ommpc/errors.hpp"
 #include "ommpc/qp/active_set_solver.hpp"
 #include "ommpc/qp/ipm_solver.hpp"
 #include "ommpc/qp/ocp_qp.hpp"
@@ -20,18 +23,27 @@ class Solver {
   using Sol = Solution<NX, NU>;
 
   Solver() = default;
+  /// Throws ConfigError for N < 0, ngMax < 0 or invalid settings (SolverSettings::validate).
   explicit Solver(int N, int ngMax = 0, const SolverSettings& s = {}) : settings_(s) {
+    settings_.validate();
     setup(N, ngMax);
   }
 
+  /// Throws ConfigError for N < 0 or ngMax < 0.
   void setup(int N, int ngMax = 0) {
+    if (N < 0 || ngMax < 0) {
+      throw ConfigError("qp::Solver::setup: N and ngMax must be >= 0, got N = " +
+                        std::to_string(N) + ", ngMax = " + std::to_string(ngMax));
+    }
     N_ = N;
     ngMax_ = ngMax;
     ipm_.setup(N, ngMax);
     as_.setup(N, ngMax);
     applySettings();
   }
+  /// Throws ConfigError naming the field for invalid settings (the old ones are kept then).
   void setSettings(const SolverSettings& s) {
+    s.validate();
     settings_ = s;
     applySettings();
   }
@@ -40,9 +52,13 @@ class Solver {
 
   /// Solves `qp` into `sol` (set `sol` up with the same N beforehand to avoid allocation).
   /// ActiveSet (or Auto) on a QP with state bounds or general rows runs the interior point.
+  /// Throws ConfigError when the QP's horizon or stage-array sizes differ from the setup (checked
+  /// whatever validateInput says). Solved means the final check passed (detail/verify.hpp): the
+  /// solution is finite and a KKT point to the tolerance; no status leaves a NaN in `sol`.
   Status solve(const Qp& qp, Sol& sol) {
-    const bool useAs = settings_.kind != SolverKind::InteriorPoint &&
-                       !(qp.N() == N_ && detail::hasNonInputConstraints(qp));
+    detail::requireStructure(qp, N_, "qp::Solver::solve");
+    const bool useAs =
+        settings_.kind != SolverKind::InteriorPoint && !detail::hasNonInputConstraints(qp);
     last_ = useAs ? SolverKind::ActiveSet : SolverKind::InteriorPoint;
     return useAs ? as_.solve(qp, sol) : ipm_.solve(qp, sol);
   }

@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <string>
 
+#include "ommpc/errors.hpp"
 #include "ommpc/qp/ocp_qp.hpp"
 
 namespace ommpc::qp::detail {
@@ -50,32 +52,83 @@ bool quickValid(const OcpQp<NX, NU>& qp, int N, bool abFinite) {
   return ok && acc == 0.0;
 }
 
-/// Returns nullptr when the QP is valid for a solver set up with (N, ngMax), else a static
-/// message.  Allocation free.  abFinite: the caller has checked that every A_k, B_k is finite.
+[[noreturn, gnu::cold, gnu::noinline]] inline void throwStructure(const char* who,
+                                                                  const char* what, long got,
+                                                                  long expected) {
+  throw ConfigError(std::string(who) + ": " + what + " is " + std::to_string(got) +
+                    ", expected " + std::to_string(expected) +
+                    " (set the QP, the solver and the solution up with the same N)");
+}
+
+/// The structural check done on every solve, whatever validateInput says (O(1)): the QP's horizon
+/// equals the solver's N and every stage array has the size of that horizon (none resized after
+/// OcpQp::setup). Throws ConfigError naming both dimensions: a mismatch is a programming error,
+/// and reading on would run past the solver's buffers.
 template <int NX, int NU>
-const char* validate(const OcpQp<NX, NU>& qp, int N, int ngMax, bool abFinite = false) {
-  if (qp.N() != N) return "horizon N of the QP differs from the solver setup";
+void requireStructure(const OcpQp<NX, NU>& qp, int N, const char* who) {
+  if (qp.N() != N) [[unlikely]]
+    throwStructure(who, "the QP's horizon N", qp.N(), N);
   const auto n = static_cast<std::size_t>(N);
+  auto check = [&](std::size_t size, std::size_t expected, const char* name) {
+    if (size != expected) [[unlikely]]
+      throwStructure(who, name, static_cast<long>(size), static_cast<long>(expected));
+  };
+  check(qp.A.size(), n, "the size of the QP's stage array A");
+  check(qp.B.size(), n, "the size of the QP's stage array B");
+  check(qp.c.size(), n, "the size of the QP's stage array c");
+  check(qp.Q.size(), n + 1, "the size of the QP's stage array Q");
+  check(qp.q.size(), n + 1, "the size of the QP's stage array q");
+  check(qp.S.size(), n, "the size of the QP's stage array S");
+  check(qp.R.size(), n, "the size of the QP's stage array R");
+  check(qp.r.size(), n, "the size of the QP's stage array r");
+  check(qp.lbu.size(), n, "the size of the QP's stage array lbu");
+  check(qp.ubu.size(), n, "the size of the QP's stage array ubu");
+  check(qp.lbx.size(), n + 1, "the size of the QP's stage array lbx");
+  check(qp.ubx.size(), n + 1, "the size of the QP's stage array ubx");
+  check(qp.ng.size(), n + 1, "the size of the QP's stage array ng");
+  check(qp.C.size(), n + 1, "the size of the QP's stage array C");
+  check(qp.D.size(), n + 1, "the size of the QP's stage array D");
+  check(qp.d.size(), n + 1, "the size of the QP's stage array d");
+}
+
+/// True when stage k's row count fits its arrays and the solver's ngMax.
+template <int NX, int NU>
+bool rowsInRange(const OcpQp<NX, NU>& qp, int k, int ngMax) {
+  const int ngk = qp.ng[k];
+  return ngk >= 0 && ngk <= ngMax && ngk <= static_cast<int>(qp.d[k].size()) &&
+         ngk <= static_cast<int>(qp.C[k].rows()) && ngk <= static_cast<int>(qp.D[k].rows());
+}
+
+template <class V>
+inline const char* boundsError(const V& lb, const V& ub, const char* nan, const char* crossed,
+                               const char* infinite) {
+  if (lb.hasNaN() || ub.hasNaN()) return nan;
+  if (!(lb.array() <= ub.array()).all()) return crossed;
+  return infinite;  // boundsOk failed otherwise: lb = +inf or ub = -inf
+}
+
+/// Returns nullptr when the QP's data is valid for a solver set up with (N, ngMax), else a static
+/// message naming the field, with the stage in `stage` (-1 when the fault is not a stage's).
+/// Allocation free. abFinite: the caller has checked that every A_k, B_k is finite. The caller
+/// has done requireStructure.
+template <int NX, int NU>
+const char* validate(const OcpQp<NX, NU>& qp, int N, int ngMax, bool abFinite, int& stage) {
+  stage = -1;
   const QpStructure& s = qp.structure;
-  if (qp.A.size() != n || qp.B.size() != n || qp.c.size() != n || qp.Q.size() != n + 1 ||
-      qp.q.size() != n + 1 || qp.S.size() != n || qp.R.size() != n || qp.r.size() != n ||
-      qp.lbu.size() != n || qp.ubu.size() != n || qp.lbx.size() != n + 1 ||
-      qp.ubx.size() != n + 1 || qp.ng.size() != n + 1 || qp.C.size() != n + 1 ||
-      qp.D.size() != n + 1 || qp.d.size() != n + 1)
-    return "stage array sizes inconsistent with N (resized after setup?)";
   if (!s.hasStateBounds && !s.hasGeneralConstraints && quickValid(qp, N, abFinite))
     return nullptr;
   if (!qp.x0.allFinite()) return "x0 is not finite";
   for (int k = 0; k <= N; ++k) {
+    stage = k;
     const bool qFinite = s.diagonalQ ? qp.Q[k].diagonal().allFinite() : qp.Q[k].allFinite();
     if (!qFinite || !qp.q[k].allFinite()) return "Q_k or q_k is not finite";
     if (k >= 1 && s.hasStateBounds && !boundsOk(qp.lbx[k], qp.ubx[k]))
-      return "state bounds invalid (NaN, lbx > ubx, lbx = +inf or ubx = -inf)";
+      return boundsError(qp.lbx[k], qp.ubx[k], "state bound lbx_k or ubx_k is NaN",
+                         "state bounds crossed: lbx_k > ubx_k",
+                         "state bound lbx_k = +inf or ubx_k = -inf");
     if (s.hasGeneralConstraints) {
       const int ngk = qp.ng[k];
-      if (ngk < 0 || ngk > ngMax || ngk > static_cast<int>(qp.d[k].size()) ||
-          ngk > static_cast<int>(qp.C[k].rows()) || ngk > static_cast<int>(qp.D[k].rows()))
-        return "ng_k out of range [0, ngMax]";
+      if (!rowsInRange(qp, k, ngMax)) return "ng_k out of range [0, ngMax]";
       if (ngk > 0) {
         if (!qp.C[k].topRows(ngk).allFinite() || !qp.d[k].head(ngk).allFinite())
           return "C_k or d_k is not finite";
@@ -89,9 +142,49 @@ const char* validate(const OcpQp<NX, NU>& qp, int N, int ngMax, bool abFinite = 
     if (!rFinite || !qp.r[k].allFinite()) return "R_k or r_k is not finite";
     if (s.hasCrossTerm && !qp.S[k].allFinite()) return "S_k is not finite";
     if (!boundsOk(qp.lbu[k], qp.ubu[k]))
-      return "input bounds invalid (NaN, lbu > ubu, lbu = +inf or ubu = -inf)";
+      return boundsError(qp.lbu[k], qp.ubu[k], "input bound lbu_k or ubu_k is NaN",
+                         "input bounds crossed: lbu_k > ubu_k",
+                         "input bound lbu_k = +inf or ubu_k = -inf");
   }
+  stage = -1;
   return nullptr;
+}
+
+/// True when every vector of the solution is finite (NaN-propagating sums, O(N)).
+template <int NX, int NU>
+bool solutionFinite(const Solution<NX, NU>& s) {
+  double acc = 0.0;
+  const int N = s.N();
+  for (int k = 0; k <= N; ++k) {
+    acc += nonFinite(s.x[k]) + nonFinite(s.lam_lbx[k]) + nonFinite(s.lam_ubx[k]) +
+           nonFinite(s.lam_g[k]);
+    if (k < N)
+      acc += nonFinite(s.u[k]) + nonFinite(s.lam[k]) + nonFinite(s.lam_lbu[k]) +
+             nonFinite(s.lam_ubu[k]);
+  }
+  return acc == 0.0;
+}
+
+/// After a failed solve whose iterate is not finite: a defined, finite solution (x_0 = x0, every
+/// other value 0), so that no status ever leaves a NaN in `s`.
+template <int NX, int NU>
+void clearNonFinite(const OcpQp<NX, NU>& qp, Solution<NX, NU>& s) {
+  if (solutionFinite(s)) return;
+  const int N = s.N();
+  for (int k = 0; k <= N; ++k) {
+    s.x[k].setZero();
+    s.lam_lbx[k].setZero();
+    s.lam_ubx[k].setZero();
+    s.lam_g[k].setZero();
+    if (k < N) {
+      s.u[k].setZero();
+      s.lam[k].setZero();
+      s.lam_lbu[k].setZero();
+      s.lam_ubu[k].setZero();
+    }
+  }
+  if (N >= 0 && qp.x0.allFinite()) s.x[0] = qp.x0;
+  s.info.objective = 0.0;
 }
 
 /// True when the QP (as flagged) has state bounds with a finite entry or general rows.
