@@ -9,10 +9,14 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <new>
 #include <sstream>
+#include <string_view>
 #include <system_error>
+#include <unordered_map>
 #include <utility>
 
+#include "input.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::config {
@@ -25,6 +29,7 @@ struct ReaderState {
   int line = 0;                        // 1-based line of the section's value, 0 when unknown
   std::vector<std::string> requested;  // keys asked for, in order
   std::vector<std::shared_ptr<ReaderState>> children;  // sections handed out by child()
+  std::shared_ptr<const std::string> text;             // the document (for flow sequences)
 };
 }  // namespace detail
 
@@ -56,7 +61,7 @@ std::string describe(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "nothing (null)";
   if (n.IsSequence()) return "a sequence of " + std::to_string(n.size());
   if (n.IsMap()) return "a mapping";
-  return "\"" + n.Scalar() + "\"";
+  return ommpc::detail::quote(n.Scalar(), 40, '"');
 }
 
 std::string formatBound(double v) {
@@ -121,25 +126,115 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
-// Rejects a mapping with a repeated key (yaml-cpp keeps both and returns the first).
-void checkDuplicates(const YAML::Node& map, const std::string& source, const std::string& path) {
-  if (!map.IsMap()) return;
-  std::vector<std::pair<std::string, int>> seen;
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
-    const int line = lineOf(it->first);
-    if (!it->first.IsScalar()) {
-      throw ConfigError(location(source, line) + (path.empty() ? "" : path + ": ") +
-                        "keys must be scalars");
+std::string lowerCase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// One linear pass over the document: every mapping's keys are scalars and unique (a hash set
+/// per mapping), and there are at most limits.maxNodes nodes (an alias counted at each use, so
+/// that a "billion laughs" document stops early).
+class DocumentCheck {
+ public:
+  DocumentCheck(const std::string& source, const ReaderLimits& limits)
+      : source_(source), limits_(limits) {}
+  void run(const YAML::Node& root) { visit(root); }
+
+ private:
+  std::string pathText() const {
+    std::string p;
+    for (const std::string& seg : path_) {
+      if (!p.empty() && seg.front() != '[') p += '.';
+      p += seg;
     }
-    for (const auto& [k, l] : seen) {
-      if (k == key) {
-        throw ConfigError(location(source, line) + "duplicate key '" + join(path, key) +
-                          "' (first at line " + std::to_string(l) + ")");
+    return p;
+  }
+  void count(const YAML::Node& n) {
+    if (++nodes_ > limits_.maxNodes) {
+      throw ConfigError(location(source_, lineOf(n)) + "the document has more than " +
+                        std::to_string(limits_.maxNodes) +
+                        " nodes (keys, values and entries, aliases counted at each use), the "
+                        "limit ReaderLimits::maxNodes");
+    }
+  }
+  void visit(const YAML::Node& n) {
+    count(n);
+    if (n.IsSequence()) {
+      std::size_t i = 0;
+      for (auto it = n.begin(); it != n.end(); ++it, ++i) {
+        std::string seg = "[";  // appended piece by piece (GCC 12 -Wrestrict, as above)
+        seg.append(std::to_string(i));
+        seg.push_back(']');
+        path_.push_back(std::move(seg));
+        visit(*it);
+        path_.pop_back();
+      }
+    } else if (n.IsMap()) {
+      std::unordered_map<std::string, int> seen;
+      for (auto it = n.begin(); it != n.end(); ++it) {
+        const int line = lineOf(it->first);
+        if (!it->first.IsScalar()) {
+          const std::string p = pathText();
+          throw ConfigError(location(source_, line) + (p.empty() ? "" : p + ": ") +
+                            "keys must be scalars");
+        }
+        count(it->first);
+        const std::string& key = it->first.Scalar();
+        const auto [at, inserted] = seen.emplace(key, line);
+        if (!inserted) {
+          throw ConfigError(location(source_, line) + "duplicate key " +
+                            ommpc::detail::quote(join(pathText(), key), 120) + " (first at line " +
+                            std::to_string(at->second) + ")");
+        }
+        path_.push_back(key);
+        visit(it->second);
+        path_.pop_back();
       }
     }
-    seen.emplace_back(key, line);
   }
+
+  const std::string& source_;
+  const ReaderLimits& limits_;
+  long long nodes_ = 0;
+  std::vector<std::string> path_;
+};
+
+/// Whether the flow sequence starting at `pos` in `text` ('[') has an empty entry that YAML
+/// drops: a comma right before the closing ']' (comments, quotes and nesting skipped).
+bool hasTrailingComma(const std::string& text, std::size_t pos) {
+  if (pos >= text.size() || text[pos] != '[') return false;
+  int depth = 0;
+  char last = 0;  // the last significant character
+  for (std::size_t i = pos; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') continue;
+    if (c == '#' && i > 0 && (text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) {
+      while (i < text.size() && text[i] != '\n') ++i;
+      continue;
+    }
+    if (c == '\'' || c == '"') {
+      for (++i; i < text.size(); ++i) {
+        if (c == '"' && text[i] == '\\') {
+          ++i;
+        } else if (text[i] == c) {
+          if (c == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+            ++i;
+          } else {
+            break;
+          }
+        }
+      }
+      last = 'q';
+      continue;
+    }
+    if (c == '[' || c == '{') ++depth;
+    if (c == ']' || c == '}') {
+      if (depth == 1 && c == ']' && last == ',') return true;
+      if (--depth == 0) return false;
+    }
+    last = c;
+  }
+  return false;
 }
 
 }  // namespace
@@ -152,14 +247,28 @@ Reader::Reader(Reader&&) noexcept = default;
 Reader& Reader::operator=(Reader&&) noexcept = default;
 Reader::Reader(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
-Reader Reader::loadString(const std::string& text, const std::string& name) {
+Reader Reader::loadString(const std::string& text, const std::string& name,
+                          const ReaderLimits& limits) {
   auto impl = std::make_shared<Impl>();
   impl->source = name;
+  if (text.size() > limits.maxBytes) {
+    throw ConfigError(location(name, 0) + std::to_string(text.size()) +
+                      " bytes, more than the limit of " + std::to_string(limits.maxBytes) +
+                      " (ReaderLimits::maxBytes)");
+  }
   try {
-    impl->node = YAML::Load(text);
+    std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1) {
+      throw ConfigError(location(name, lineOf(docs[1])) +
+                        "a second YAML document (after '---'); a configuration file holds one "
+                        "(remove the '---' line or split the file)");
+    }
+    if (!docs.empty()) impl->node = docs.front();
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
     throw ConfigError(location(name, line) + "YAML syntax error: " + e.msg);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(location(name, 0) + "out of memory parsing the document (see ReaderLimits)");
   }
   if (impl->node.IsDefined() && !impl->node.IsNull() && !impl->node.IsMap()) {
     throw ConfigError(location(name, lineOf(impl->node)) +
@@ -167,21 +276,23 @@ Reader Reader::loadString(const std::string& text, const std::string& name) {
                       describe(impl->node));
   }
   impl->line = 1;
-  checkDuplicates(impl->node, name, "");
+  DocumentCheck(name, limits).run(impl->node);
+  impl->text = std::make_shared<const std::string>(text);
   return Reader(std::move(impl));
 }
 
-Reader Reader::loadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw ConfigError("cannot read configuration file '" + path + "'" +
-                      (err ? std::string(": ") + std::strerror(err) : std::string()));
+Reader Reader::loadFile(const std::string& path, const ReaderLimits& limits) {
+  // Appended piece by piece (GCC 12 warns falsely, -Wrestrict, on "literal" + std::string&&).
+  std::string where = "configuration file '";
+  where.append(path);
+  where.push_back('\'');
+  std::string text;
+  try {
+    text = ommpc::detail::readInputFile(path, where, limits.maxBytes, "ReaderLimits::maxBytes");
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(where + ": out of memory reading it");
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw ConfigError("cannot read configuration file '" + path + "'");
-  return loadString(ss.str(), path);
+  return loadString(text, path, limits);
 }
 
 namespace {
@@ -199,6 +310,9 @@ YAML::Node lookup(Impl& impl, const std::string& key) {
 }  // namespace
 
 bool Reader::has(const std::string& key) const {
+  if (std::find(impl_->requested.begin(), impl_->requested.end(), key) == impl_->requested.end()) {
+    impl_->requested.push_back(key);
+  }
   if (!impl_->node.IsMap()) return false;
   const YAML::Node& map = impl_->node;
   return map[key].IsDefined();
@@ -243,16 +357,14 @@ Reader Reader::child(const std::string& key) const {
   c->source = impl_->source;
   c->path = join(impl_->path, key);
   c->line = impl_->line;
+  c->text = impl_->text;
   if (v.IsDefined()) {
     c->line = lineOf(v);
     if (!v.IsNull() && !v.IsMap()) {
       throw ConfigError(location(impl_->source, lineOf(v)) + c->path +
                         ": expected a section (a mapping of key: value), got " + describe(v));
     }
-    if (v.IsMap()) {
-      c->node = v;
-      checkDuplicates(v, c->source, c->path);
-    }
+    if (v.IsMap()) c->node = v;
   }
   impl_->children.push_back(c);
   return Reader(std::move(c));
@@ -272,7 +384,7 @@ double numberOf(const Impl& impl, const std::string& key, const YAML::Node& v, d
   if (!v.IsScalar() || !parseDouble(v.Scalar(), x)) typeError(impl, key, v, "a number");
   if (!std::isfinite(x)) typeError(impl, key, v, "a finite number");
   if (!(x >= lo && x <= hi)) {
-    throw ConfigError(location(impl.source, lineOf(v)) + join(impl.path, key) + " = " + v.Scalar() +
+    throw ConfigError(location(impl.source, lineOf(v)) + join(impl.path, key) + " = " + ommpc::detail::quote(v.Scalar(), 40, 0) +
                       " is out of range [" + formatPlain(lo) + ", " + formatPlain(hi) + "]");
   }
   return x;
@@ -294,7 +406,7 @@ bool Reader::get(const std::string& key, int& value, int lo, int hi) const {
   if (!v.IsScalar() || !parseInteger(v.Scalar(), x)) typeError(*impl_, key, v, "an integer");
   if (x < lo || x > hi) {
     throw ConfigError(location(impl_->source, lineOf(v)) + join(impl_->path, key) + " = " +
-                      v.Scalar() + " is out of range [" + std::to_string(lo) + ", " +
+                      ommpc::detail::quote(v.Scalar(), 40, 0) + " is out of range [" + std::to_string(lo) + ", " +
                       std::to_string(hi) + "]");
   }
   value = static_cast<int>(x);
@@ -352,8 +464,8 @@ bool Reader::get(const std::string& key, std::string& value,
   if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
     std::string list;
     for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    throw ConfigError(location(impl_->source, lineOf(v)) + join(impl_->path, key) + ": '" + s +
-                      "' is not one of: " + list);
+    throw ConfigError(location(impl_->source, lineOf(v)) + join(impl_->path, key) + ": " +
+                      ommpc::detail::quote(s) + " is not one of: " + list);
   }
   value = s;
   return true;
@@ -374,6 +486,10 @@ bool Reader::getVector(const std::string& key, Eigen::VectorXd& value, int size,
       size >= 0 ? "a sequence of " + std::to_string(size) + " numbers" : "a sequence of numbers";
   if (!v.IsSequence()) typeError(*impl_, key, v, want);
   const int n = static_cast<int>(v.size());
+  if (impl_->text && hasTrailingComma(*impl_->text, static_cast<std::size_t>(v.Mark().pos))) {
+    throw ConfigError(location(impl_->source, lineOf(v)) + join(impl_->path, key) +
+                      ": empty entry (a comma before ']'); remove the trailing comma");
+  }
   if ((size >= 0 && n != size) || n == 0) typeError(*impl_, key, v, want);
   Eigen::VectorXd out(n);
   for (int i = 0; i < n; ++i) {
@@ -383,6 +499,22 @@ bool Reader::getVector(const std::string& key, Eigen::VectorXd& value, int size,
   return true;
 }
 
+namespace {
+
+/// The path of a section below `impl` that knows `key` (breadth first), empty if none.
+std::string sectionOf(const Impl& impl, const std::string& key) {
+  std::vector<const Impl*> queue;
+  for (const auto& c : impl.children) queue.push_back(c.get());
+  for (std::size_t i = 0; i < queue.size(); ++i) {
+    const Impl& s = *queue[i];
+    if (std::find(s.requested.begin(), s.requested.end(), key) != s.requested.end()) return s.path;
+    for (const auto& c : s.children) queue.push_back(c.get());
+  }
+  return {};
+}
+
+}  // namespace
+
 void Reader::finish() const {
   const Impl& impl = *impl_;
   if (impl.node.IsMap()) {
@@ -391,23 +523,32 @@ void Reader::finish() const {
       if (std::find(impl.requested.begin(), impl.requested.end(), key) != impl.requested.end()) {
         continue;
       }
-      std::string msg =
-          location(impl.source, lineOf(it->first)) + "unknown key '" + join(impl.path, key) + "'";
+      std::string msg = location(impl.source, lineOf(it->first)) + "unknown key " +
+                        ommpc::detail::quote(join(impl.path, key), 120);
       if (impl.requested.empty()) {
         msg += " (this section takes no keys)";
       } else {
         msg += " (known: ";
         std::string best;
-        std::size_t bestDistance = 3;  // suggest only close matches
+        std::size_t bestDistance = 0;
+        const std::string lowKey = lowerCase(key);
         for (std::size_t i = 0; i < impl.requested.size(); ++i) {
           msg += (i ? ", " : "") + impl.requested[i];
-          const std::size_t d = editDistance(key, impl.requested[i]);
-          if (d < bestDistance) {
+          const std::string& cand = impl.requested[i];
+          // Close matches only: an edit distance that is small for the length of the words
+          // (one edit in keys of up to 4 characters, two in longer ones), ignoring case.
+          const std::size_t allowed = std::min(key.size(), cand.size()) <= 4 ? 1 : 2;
+          const std::size_t d = editDistance(lowKey, lowerCase(cand));
+          if (d <= allowed && (best.empty() || d < bestDistance)) {
             bestDistance = d;
-            best = impl.requested[i];
+            best = cand;
           }
         }
-        if (!best.empty()) msg += "; did you mean '" + best + "'?";
+        if (!best.empty()) {
+          msg += "; did you mean '" + best + "'?";
+        } else if (const std::string home = sectionOf(impl, key); !home.empty()) {
+          msg += "; '" + key + "' belongs in section '" + home + "'";
+        }
         msg += ")";
       }
       throw ConfigError(msg);

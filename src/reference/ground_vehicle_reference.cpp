@@ -108,7 +108,7 @@ GroundVehicleReference::GroundVehicleReference(Path2dPtr path, const models::Gro
     throw ConfigError("GroundVehicleReference: path '" + P.name() + "' (" + num(sEnd_ - s0_) +
                       " m at " + num(speed_) + " m/s) needs about " + num(expected) +
                       " table steps of " + num(dt_) + " s (limit " + num(kMaxNodes) +
-                      "); increase tableDt");
+                      "): drive it fewer times (loops), faster (speed), or use a shorter path");
   }
   const double budget = 2.0 * expected + 16.0;
   nodes_.clear();

@@ -8,7 +8,6 @@
 #include <utility>
 
 #include "ommpc/errors.hpp"
-#include "ommpc/reference/trajectory_file.hpp"
 
 namespace ommpc::reference {
 namespace {
@@ -315,47 +314,6 @@ MinSnapTrajectory::MinSnapTrajectory(const MinSnapParams& params) : name_(params
 
 TrajectoryPtr makeMinSnap(const MinSnapParams& params) {
   return std::make_shared<const MinSnapTrajectory>(params);
-}
-
-std::vector<Waypoint> readWaypointFile(const std::string& path) {
-  const CsvTable table = readNumericCsv(path);
-  const int cx = table.find({"x", "p.x", "px", "p_x"});
-  const int cy = table.find({"y", "p.y", "py", "p_y"});
-  const int cz = table.find({"z", "p.z", "pz", "p_z"});
-  const int ch = table.find({"heading", "yaw", "psi"});
-  const int ct = table.find({"t", "time"});
-  const char* names[3] = {"x", "y", "z"};
-  const int cp[3] = {cx, cy, cz};
-  for (int i = 0; i < 3; ++i) {
-    if (cp[i] < 0) {
-      throw ConfigError(table.where(-1) + ": missing required column '" + names[i] +
-                        "' (a waypoint file has columns x,y,z and optionally heading, t)");
-    }
-  }
-  std::vector<int> used = {cx, cy, cz};
-  if (ch >= 0) used.push_back(ch);
-  if (ct >= 0) used.push_back(ct);
-  table.rejectOthers(used, "x, y, z (or p.x, px, p_x, …), heading (yaw, psi), t (time)");
-  if (table.rowCount() < 2) {
-    throw ConfigError(table.path + ": " + std::to_string(table.rowCount()) +
-                      " waypoint(s); at least 2 are needed");
-  }
-  std::vector<Waypoint> w(table.rowCount());
-  for (int r = 0; r < table.rowCount(); ++r) {
-    w[r].p = Eigen::Vector3d(table.at(r, cx), table.at(r, cy), table.at(r, cz));
-    if (ch >= 0) w[r].heading = table.at(r, ch);
-    if (ct >= 0) w[r].t = table.at(r, ct);
-    if (r == 0) continue;
-    if (ct >= 0 && !(*w[r].t > *w[r - 1].t)) {
-      throw ConfigError(table.where(r) + ": time " + num(*w[r].t) +
-                        " is not after the previous row's " + num(*w[r - 1].t));
-    }
-    if (ct < 0 && (w[r].p - w[r - 1].p).norm() < 1e-9) {
-      throw ConfigError(table.where(r) +
-                        ": waypoint coincides with the previous one (add a column t to hover)");
-    }
-  }
-  return w;
 }
 
 }  // namespace ommpc::reference

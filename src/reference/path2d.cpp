@@ -187,12 +187,15 @@ void Path2d::solveSpline() {
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
   lu.compute(A);
   if (lu.info() != Eigen::Success) {
-    throw ConfigError("path '" + name_ + "': the spline system is singular (" +
-                      lu.lastErrorMessage() + ")");
+    throw ConfigError("path '" + name_ +
+                      "': no spline through these waypoints can be computed in double precision "
+                      "(consecutive waypoints are too close together or too unevenly spaced)");
   }
   const Eigen::MatrixXd sol = lu.solve(rhs);
   if (lu.info() != Eigen::Success || !sol.allFinite()) {
-    throw ConfigError("path '" + name_ + "': the spline system could not be solved");
+    throw ConfigError("path '" + name_ +
+                      "': no finite spline through these waypoints (consecutive waypoints are too "
+                      "close together or too unevenly spaced)");
   }
   for (int i = 0; i < S; ++i) {
     const int a = i, b = (i + 1) % N;

@@ -13,6 +13,7 @@
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/path2d.hpp"
 #include "ommpc/reference/trajectory_file.hpp"
+#include "../config/input.hpp"
 
 namespace ommpc::reference {
 namespace {
@@ -141,13 +142,13 @@ Path2dPtr roadLoop() {
 }
 
 // `# closed: <bool>` comment lines of a path file.
-std::optional<bool> closedDirective(const std::string& file) {
-  std::ifstream in(file);
-  std::string raw;
-  int lineNo = 0, seenAt = 0;
+std::optional<bool> closedDirective(std::string_view contents, const std::string& file) {
+  detail::LineSplitter lines(contents);
+  std::string_view raw;
+  int seenAt = 0;
   std::optional<bool> value;
-  while (std::getline(in, raw)) {
-    ++lineNo;
+  while (lines.next(raw)) {
+    const int lineNo = lines.lineNumber();
     std::string_view line = trim(raw);
     if (line.empty() || line.front() != '#') continue;
     line.remove_prefix(1);
@@ -162,8 +163,8 @@ std::optional<bool> closedDirective(const std::string& file) {
     } else if (rest == "false" || rest == "no" || rest == "0") {
       v = false;
     } else {
-      throw ConfigError(file + ":" + std::to_string(lineNo) + ": closed: '" + std::string(rest) +
-                        "' is not true or false (also yes/no/1/0)");
+      throw ConfigError(file + ":" + std::to_string(lineNo) + ": closed: " + detail::quote(rest) +
+                        " is not true or false (also yes/no/1/0)");
     }
     if (value && *value != v) {
       throw ConfigError(file + ":" + std::to_string(lineNo) + ": closed: contradicts line " +
@@ -190,8 +191,15 @@ Path2dPtr makePath(const std::string& name) {
   throw ConfigError("unknown path '" + name + "': not a file, and not one of " + join(pathNames()));
 }
 
-Path2dPtr readPathFile(const std::string& file, const Path2d::Options& options) {
-  const CsvTable table = readNumericCsv(file);
+namespace {
+
+/// Largest turn between consecutive chords a path file may have: a reversal (cusp) beyond it
+/// cannot be driven forwards (docs/ugv-reference.md).
+constexpr double kMaxChordTurnDeg = 150.0;
+
+Path2dPtr pathFromText(std::string_view text, const std::string& file,
+                       const Path2d::Options& options, const CsvLimits& limits) {
+  const CsvTable table = parseNumericCsv(text, file, limits);
   const std::string header = table.where(-1);
   const int cx = table.find({"x", "p.x", "px", "p_x"});
   const int cy = table.find({"y", "p.y", "py", "p_y"});
@@ -200,7 +208,7 @@ Path2dPtr readPathFile(const std::string& file, const Path2d::Options& options) 
                       "' (aliases p." + (cx < 0 ? "x, px, p_x" : "y, py, p_y") + ")");
   }
   table.rejectOthers({cx, cy}, "x (p.x, px, p_x), y (p.y, py, p_y)");
-  const bool closed = closedDirective(file).value_or(false);
+  const bool closed = closedDirective(text, file).value_or(false);
   const int K = table.rowCount();
   const int minimum = closed ? 3 : 2;
   if (K < minimum) {
@@ -214,6 +222,10 @@ Path2dPtr readPathFile(const std::string& file, const Path2d::Options& options) 
     w[r] = Eigen::Vector2d(table.at(r, cx), table.at(r, cy));
     scale = std::max(scale, w[r].cwiseAbs().maxCoeff());
   }
+  if (!(scale <= 1e15)) {
+    throw ConfigError(table.where(0) + ": coordinates up to " + std::to_string(scale) +
+                      " m are beyond the resolution of the path (at most 1e15 m)");
+  }
   for (int r = 1; r < K + (closed ? 1 : 0); ++r) {
     const int q = r % K;
     if ((w[q] - w[r - 1]).norm() > 1e-9 * scale) continue;
@@ -225,12 +237,50 @@ Path2dPtr readPathFile(const std::string& file, const Path2d::Options& options) 
     throw ConfigError(table.where(q) + ": waypoint repeats the previous one (line " +
                       std::to_string(table.lines[r - 1]) + ")");
   }
+  // Reversals: the chords into and out of a waypoint turning by more than kMaxChordTurnDeg.
+  const double cosMax = std::cos(kMaxChordTurnDeg * kPi / 180.0);
+  const int corners = closed ? K : K - 2;
+  for (int c = 0; c < corners; ++c) {
+    const int r = closed ? c : c + 1;  // the waypoint at the corner
+    const Eigen::Vector2d in = w[r] - w[(r + K - 1) % K], out = w[(r + 1) % K] - w[r];
+    const double cosTurn = in.dot(out) / (in.norm() * out.norm());
+    if (cosTurn < cosMax) {
+      const double deg = std::acos(std::clamp(cosTurn, -1.0, 1.0)) * 180.0 / kPi;
+      throw ConfigError(table.where(r) + ": the path reverses at this waypoint (it turns by " +
+                        std::to_string(static_cast<int>(std::lround(deg))) +
+                        " degrees between lines " + std::to_string(table.lines[(r + K - 1) % K]) +
+                        " and " + std::to_string(table.lines[(r + 1) % K]) +
+                        "): a cusp the vehicle cannot drive forwards; turns sharper than " +
+                        std::to_string(static_cast<int>(kMaxChordTurnDeg)) +
+                        " degrees need more waypoints around the corner");
+    }
+  }
   try {
     return std::make_shared<const Path2d>(std::move(w), closed,
                                           std::filesystem::path(file).filename().string(), options);
   } catch (const ConfigError& e) {
     throw ConfigError(file + ": " + e.what());
   }
+}
+
+}  // namespace
+
+Path2dPtr readPathFile(const std::string& file, const Path2d::Options& options,
+                       const CsvLimits& limits) {
+  options.validate();
+  try {
+    const std::string text =
+        detail::readInputFile(file, file, limits.maxBytes, "CsvLimits::maxBytes");
+    return pathFromText(text, file, options, limits);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(file + ": out of memory while reading the path (see CsvLimits)");
+  }
+}
+
+Path2dPtr parsePathCsv(std::string_view text, const std::string& name,
+                       const Path2d::Options& options, const CsvLimits& limits) {
+  options.validate();
+  return pathFromText(text, name, options, limits);
 }
 
 }  // namespace ommpc::reference

@@ -25,9 +25,8 @@ std::string joinNames(const std::vector<std::string>& names) {
 
 TrajectoryPtr makeTrajectory(const std::string& name, const TrajectoryOptions& options) {
   if (name == "min-snap") {
-    MinSnapParams p;
-    if (!options.waypointFile.empty()) p.waypoints = readWaypointFile(options.waypointFile);
-    return makeMinSnap(p);
+    if (!options.waypointFile.empty()) return readMinSnapFile(options.waypointFile);
+    return makeMinSnap();
   }
   const std::vector<std::string> lib = libraryNames();
   if (std::find(lib.begin(), lib.end(), name) != lib.end()) return makeLibraryTrajectory(name);

@@ -9,12 +9,16 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <new>
 #include <string>
 #include <system_error>
 #include <utility>
 
 #include "ommpc/errors.hpp"
+#include "ommpc/reference/min_snap.hpp"
 #include "ommpc/reference/spline.hpp"
+#include "../config/input.hpp"
 
 namespace ommpc::reference {
 namespace {
@@ -144,42 +148,70 @@ int CsvTable::find(std::initializer_list<std::string_view> aliases) const {
 void CsvTable::rejectOthers(const std::vector<int>& used, const std::string& knownNames) const {
   for (int c = 0; c < columnCount(); ++c) {
     if (std::find(used.begin(), used.end(), c) == used.end()) {
-      throw ConfigError(where(-1) + ": unknown column '" + columns[c] + "' (known: " + knownNames +
+      throw ConfigError(where(-1) + ": unknown column " + detail::quote(columns[c]) + " (known: " + knownNames +
                         "; the first line that is not a comment must be the header)");
     }
   }
 }
 
-CsvTable readNumericCsv(const std::string& path) {
+namespace {
+
+/// A field without its enclosing double quotes ("t" → t); ConfigError for a quote elsewhere.
+std::string_view unquote(std::string_view f, const std::function<std::string()>& where) {
+  if (f.size() >= 2 && f.front() == '"' && f.back() == '"') {
+    f = trim(f.substr(1, f.size() - 2));
+  }
+  if (f.find('"') != std::string_view::npos) {
+    throw ConfigError(where() + ": field " + detail::quote(f) +
+                      " has a stray double quote (quote whole fields, \"like this\", or none)");
+  }
+  return f;
+}
+
+}  // namespace
+
+CsvTable readNumericCsv(const std::string& path, const CsvLimits& limits) {
+  try {
+    const std::string text =
+        detail::readInputFile(path, path, limits.maxBytes, "CsvLimits::maxBytes");
+    return parseNumericCsv(text, path, limits);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(path + ": out of memory while reading the file (see CsvLimits)");
+  }
+}
+
+CsvTable parseNumericCsv(std::string_view text, const std::string& path,
+                         const CsvLimits& limits) {
   CsvTable table;
   table.path = path;
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw ConfigError(path + ": cannot read: is a directory");
+  if (text.size() > limits.maxBytes) {
+    throw ConfigError(path + ": " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                      std::to_string(limits.maxBytes) + " (CsvLimits::maxBytes)");
   }
-  std::ifstream in(path);
-  if (!in) {
-    throw ConfigError(path + ": cannot open file (" + std::strerror(errno) + ")");
-  }
-  std::string raw;
-  int lineNo = 0;
+  detail::LineSplitter lines(text);
+  std::string_view raw;
   bool haveHeader = false;
-  while (std::getline(in, raw)) {
-    ++lineNo;
+  while (lines.next(raw)) {
+    const int lineNo = lines.lineNumber();
     const std::string_view line = trim(raw);
     if (line.empty() || line.front() == '#') continue;
-    const std::vector<std::string_view> fields = split(line);
     auto where = [&] { return path + ":" + std::to_string(lineNo); };
+    const std::vector<std::string_view> fields = split(line);
     if (!haveHeader) {
       haveHeader = true;
       table.headerLine = lineNo;
+      if (fields.size() > static_cast<std::size_t>(limits.maxColumns)) {
+        throw ConfigError(where() + ": header: " + std::to_string(fields.size()) +
+                          " columns, more than the limit of " + std::to_string(limits.maxColumns) +
+                          " (CsvLimits::maxColumns)");
+      }
       for (std::size_t c = 0; c < fields.size(); ++c) {
-        std::string name = lower(fields[c]);
+        std::string name = lower(unquote(fields[c], where));
         if (name.empty()) {
           throw ConfigError(where() + ": header: column " + std::to_string(c + 1) + " has no name");
         }
         if (std::find(table.columns.begin(), table.columns.end(), name) != table.columns.end()) {
-          throw ConfigError(where() + ": header: duplicate column '" + name + "'");
+          throw ConfigError(where() + ": header: duplicate column " + detail::quote(name));
         }
         table.columns.push_back(std::move(name));
       }
@@ -190,37 +222,88 @@ CsvTable readNumericCsv(const std::string& path) {
                         std::to_string(table.columns.size()) + " (as the header on line " +
                         std::to_string(table.headerLine) + ")");
     }
+    if (table.rowCount() >= limits.maxRows) {
+      throw ConfigError(where() + ": more than " + std::to_string(limits.maxRows) +
+                        " data rows (the limit CsvLimits::maxRows)");
+    }
     for (std::size_t c = 0; c < fields.size(); ++c) {
-      std::string_view f = fields[c];
       auto col = [&] { return "column '" + table.columns[c] + "'"; };
+      std::string_view f = unquote(fields[c], where);
       if (f.empty()) throw ConfigError(where() + ": " + col() + " is empty");
+      const std::string shown = detail::quote(f);
       if (f.front() == '+') f.remove_prefix(1);
       double v = 0.0;
       const std::from_chars_result res = std::from_chars(f.data(), f.data() + f.size(), v);
       if (res.ec == std::errc::result_out_of_range) {
-        throw ConfigError(where() + ": " + col() + ": '" + std::string(fields[c]) +
-                          "' is out of the range of a double");
+        throw ConfigError(where() + ": " + col() + ": " + shown +
+                          " is out of the range of a double");
       }
       if (res.ec != std::errc() || res.ptr != f.data() + f.size()) {
-        throw ConfigError(where() + ": " + col() + ": '" + std::string(fields[c]) +
-                          "' is not a number");
+        throw ConfigError(where() + ": " + col() + ": " + shown + " is not a number");
       }
-      if (!std::isfinite(v)) {
-        throw ConfigError(where() + ": " + col() + ": '" + std::string(fields[c]) +
-                          "' is not finite");
-      }
+      if (!std::isfinite(v)) throw ConfigError(where() + ": " + col() + ": " + shown + " is not finite");
       table.values.push_back(v);
     }
     table.lines.push_back(lineNo);
   }
-  if (in.bad()) throw ConfigError(path + ": read error");
   if (!haveHeader) throw ConfigError(path + ": no header line (the file is empty)");
   return table;
 }
 
+namespace {
+
+/// Why the spline through a table's rows failed, in terms of the file: the shortest time step
+/// and the largest value, where they are.
+std::string explainSplineFailure(const CsvTable& table, int timeColumn) {
+  int shortest = 1;
+  for (int r = 2; r < table.rowCount(); ++r) {
+    const double d = table.at(r, timeColumn) - table.at(r - 1, timeColumn);
+    if (d < table.at(shortest, timeColumn) - table.at(shortest - 1, timeColumn)) shortest = r;
+  }
+  int bigRow = 0, bigCol = 0;
+  for (int r = 0; r < table.rowCount(); ++r) {
+    for (int c = 0; c < table.columnCount(); ++c) {
+      if (c == timeColumn) continue;
+      if (std::abs(table.at(r, c)) > std::abs(table.at(bigRow, bigCol)) || bigCol == timeColumn) {
+        bigRow = r;
+        bigCol = c;
+      }
+    }
+  }
+  const double step = table.at(shortest, timeColumn) - table.at(shortest - 1, timeColumn);
+  return table.path + ": the rows cannot be joined by a finite spline (the derivatives overflow): " +
+         "the shortest time step is " + num(step) + " s (lines " +
+         std::to_string(table.lines[shortest - 1]) + "-" + std::to_string(table.lines[shortest]) +
+         "), the largest value " + num(table.at(bigRow, bigCol)) + " (line " +
+         std::to_string(table.lines[bigRow]) + ", column '" + table.columns[bigCol] +
+         "'); space the rows further apart in time or check the units of the values";
+}
+
+TrajectoryPtr trajectoryFromTable(const CsvTable& table, const TrajectoryFileOptions& options);
+
+}  // namespace
+
 TrajectoryPtr readTrajectoryFile(const std::string& path, const TrajectoryFileOptions& options) {
   if (options.checkThrust) options.vehicle.validate();
-  const CsvTable table = readNumericCsv(path);
+  const CsvTable table = readNumericCsv(path, options.limits);
+  try {
+    return trajectoryFromTable(table, options);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(path + ": out of memory building the trajectory (see CsvLimits)");
+  }
+}
+
+TrajectoryPtr parseTrajectoryCsv(std::string_view text, const std::string& name,
+                                 const TrajectoryFileOptions& options) {
+  if (options.checkThrust) options.vehicle.validate();
+  const CsvTable table = parseNumericCsv(text, name, options.limits);
+  return trajectoryFromTable(table, options);
+}
+
+namespace {
+
+TrajectoryPtr trajectoryFromTable(const CsvTable& table, const TrajectoryFileOptions& options) {
+  const std::string& path = table.path;
   const std::string header = table.where(-1);
   std::vector<int> used;
 
@@ -278,6 +361,10 @@ TrajectoryPtr readTrajectoryFile(const std::string& path, const TrajectoryFileOp
   const double t0 = table.at(0, ct);
   std::vector<double> t(K);
   for (int r = 0; r < K; ++r) t[r] = table.at(r, ct) - t0;
+  if (!std::isfinite(t[K - 1])) {
+    throw ConfigError(table.where(K - 1) + ": the times span from " + num(t0) + " to " +
+                      num(table.at(K - 1, ct)) + " s, too long to be represented");
+  }
   for (int r = 1; r < K; ++r) {
     if (!(t[r] > t[r - 1])) {
       throw ConfigError(table.where(r) + ": time " + num(table.at(r, ct)) +
@@ -328,7 +415,15 @@ TrajectoryPtr readTrajectoryFile(const std::string& path, const TrajectoryFileOp
       }
     }
   }
-  PiecewisePolynomial P = solveMinSnapSpline(knots, order);
+  PiecewisePolynomial P;
+  bool finite = true;
+  for (const SplineKnot& kn : knots) finite = finite && kn.value.allFinite();
+  if (!finite) throw ConfigError(explainSplineFailure(table, ct));
+  try {
+    P = solveMinSnapSpline(knots, order);
+  } catch (const ConfigError&) {
+    throw ConfigError(explainSplineFailure(table, ct));
+  }
 
   if (options.checkThrust) {
     const models::QuadrotorParams& q = options.vehicle;
@@ -339,6 +434,7 @@ TrajectoryPtr readTrajectoryFile(const std::string& path, const TrajectoryFileOp
       const double time = between ? 0.5 * (t[r] + t[r + 1]) : t[r];
       const Eigen::Vector3d a = P.evaluate(time).block<1, 3>(2, 0).transpose();
       const double thrust = (a - g).norm();
+      if (!std::isfinite(thrust)) throw ConfigError(explainSplineFailure(table, ct));
       if (thrust >= q.thrustMin && thrust <= q.thrustMax) return;
       const std::string where = between
                                     ? path + ":" + std::to_string(table.lines[r]) + "-" +
@@ -357,6 +453,8 @@ TrajectoryPtr readTrajectoryFile(const std::string& path, const TrajectoryFileOp
   return std::make_shared<const PolynomialTrajectory>(
       std::filesystem::path(path).filename().string(), std::move(P));
 }
+
+}  // namespace
 
 void writeTrajectoryFile(const std::string& path, const Trajectory& trajectory, double dt,
                          const TrajectoryFileColumns& columns) {
@@ -419,6 +517,132 @@ void writeTrajectoryFile(const std::string& path, const Trajectory& trajectory, 
   }
   out.flush();
   if (!out) throw ConfigError(path + ": write error");
+}
+
+// ---- waypoint files (min-snap) -------------------------------------------------------------
+
+namespace {
+
+std::vector<Waypoint> waypointsFromTable(const CsvTable& table) {
+  const int cx = table.find({"x", "p.x", "px", "p_x"});
+  const int cy = table.find({"y", "p.y", "py", "p_y"});
+  const int cz = table.find({"z", "p.z", "pz", "p_z"});
+  const int ch = table.find({"heading", "yaw", "psi"});
+  const int ct = table.find({"t", "time"});
+  const char* names[3] = {"x", "y", "z"};
+  const int cp[3] = {cx, cy, cz};
+  for (int i = 0; i < 3; ++i) {
+    if (cp[i] < 0) {
+      throw ConfigError(table.where(-1) + ": missing required column '" + names[i] +
+                        "' (a waypoint file has columns x,y,z and optionally heading, t)");
+    }
+  }
+  std::vector<int> used = {cx, cy, cz};
+  if (ch >= 0) used.push_back(ch);
+  if (ct >= 0) used.push_back(ct);
+  table.rejectOthers(used, "x, y, z (or p.x, px, p_x, …), heading (yaw, psi), t (time)");
+  if (table.rowCount() < 2) {
+    throw ConfigError(table.path + ": " + std::to_string(table.rowCount()) +
+                      " waypoint(s); at least 2 are needed");
+  }
+  std::vector<Waypoint> w(table.rowCount());
+  for (int r = 0; r < table.rowCount(); ++r) {
+    w[r].p = Eigen::Vector3d(table.at(r, cx), table.at(r, cy), table.at(r, cz));
+    if (ch >= 0) w[r].heading = table.at(r, ch);
+    if (ct >= 0) w[r].t = table.at(r, ct);
+    if (r == 0) continue;
+    if (ct >= 0 && !(*w[r].t > *w[r - 1].t)) {
+      throw ConfigError(table.where(r) + ": time " + num(*w[r].t) +
+                        (*w[r].t == *w[r - 1].t ? " is the previous row's: two waypoints at the "
+                                                  "same time"
+                                                : " is before the previous row's " +
+                                                      num(*w[r - 1].t)) +
+                        " (times must increase strictly)");
+    }
+    if (ct < 0 && (w[r].p - w[r - 1].p).norm() < 1e-9) {
+      throw ConfigError(table.where(r) +
+                        ": waypoint coincides with the previous one (add a column t to hover)");
+    }
+  }
+  if (ct >= 0 && !std::isfinite(*w.back().t - *w.front().t)) {
+    throw ConfigError(table.where(table.rowCount() - 1) + ": the times span from " +
+                      num(*w.front().t) + " to " + num(*w.back().t) +
+                      " s, too long to be represented");
+  }
+  return w;
+}
+
+TrajectoryPtr minSnapFromTable(const CsvTable& table, const MinSnapParams& params) {
+  MinSnapParams p = params;
+  p.waypoints.clear();
+  p.validate();  // the settings other than the waypoints (not the file's business)
+  p.waypoints = waypointsFromTable(table);
+  const bool timed = p.waypoints.front().t.has_value();
+  if (timed && p.duration > 0.0) {
+    throw ConfigError(table.path + ": the file gives a time for every waypoint (column t), so a "
+                      "total duration cannot also be imposed");
+  }
+  if (p.headingMode == HeadingMode::Waypoints && !p.waypoints.front().heading) {
+    throw ConfigError(table.where(-1) + ": heading mode 'waypoints' needs a column heading");
+  }
+  try {
+    return makeMinSnap(p);
+  } catch (const ConfigError&) {
+    // Overflow or an undetermined spline: say which rows are extreme.
+    const std::vector<Waypoint>& w = p.waypoints;
+    std::size_t closest = 1, far = 0;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      if (w[i].p.cwiseAbs().maxCoeff() > w[far].p.cwiseAbs().maxCoeff()) far = i;
+      if (i > 0 && (w[i].p - w[i - 1].p).norm() < (w[closest].p - w[closest - 1].p).norm()) {
+        closest = i;
+      }
+    }
+    std::string msg = table.path +
+                      ": no finite minimum-snap trajectory passes through these waypoints: the "
+                      "largest coordinate is " +
+                      num(w[far].p.cwiseAbs().maxCoeff()) + " m (line " +
+                      std::to_string(table.lines[far]) + "), the closest consecutive waypoints are " +
+                      num((w[closest].p - w[closest - 1].p).norm()) + " m apart (lines " +
+                      std::to_string(table.lines[closest - 1]) + "-" +
+                      std::to_string(table.lines[closest]) + ")";
+    if (timed) {
+      std::size_t shortest = 1;
+      for (std::size_t i = 2; i < w.size(); ++i) {
+        if (*w[i].t - *w[i - 1].t < *w[shortest].t - *w[shortest - 1].t) shortest = i;
+      }
+      msg += ", the shortest time step is " + num(*w[shortest].t - *w[shortest - 1].t) +
+             " s (lines " + std::to_string(table.lines[shortest - 1]) + "-" +
+             std::to_string(table.lines[shortest]) + ")";
+    }
+    throw ConfigError(msg + "; check the units, or space the waypoints further apart" +
+                      (timed ? " in time" : ""));
+  }
+}
+
+}  // namespace
+
+std::vector<Waypoint> readWaypointFile(const std::string& path, const CsvLimits& limits) {
+  return waypointsFromTable(readNumericCsv(path, limits));
+}
+
+std::vector<Waypoint> parseWaypointCsv(std::string_view text, const std::string& name,
+                                       const CsvLimits& limits) {
+  return waypointsFromTable(parseNumericCsv(text, name, limits));
+}
+
+TrajectoryPtr readMinSnapFile(const std::string& path, const MinSnapParams& params,
+                              const CsvLimits& limits) {
+  const CsvTable table = readNumericCsv(path, limits);
+  try {
+    return minSnapFromTable(table, params);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(path + ": out of memory building the trajectory (see CsvLimits)");
+  }
+}
+
+TrajectoryPtr parseMinSnapCsv(std::string_view text, const std::string& name,
+                              const MinSnapParams& params, const CsvLimits& limits) {
+  return minSnapFromTable(parseNumericCsv(text, name, limits), params);
 }
 
 }  // namespace ommpc::reference

@@ -7,8 +7,10 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <new>
 #include <sstream>
 
+#include "../config/input.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::surfaces {
@@ -211,8 +213,8 @@ std::vector<double> parseHeaderNumbers(std::string_view s, const std::string& pa
   while (is >> field) {
     double v;
     if (!parseDouble(field, v) || !std::isfinite(v)) {
-      throw ConfigError(atLine(path, line) + ": '" + key + "' value '" + field +
-                        "' is not a finite number");
+      throw ConfigError(atLine(path, line) + ": '" + key + "' value " + detail::quote(field) +
+                        " is not a finite number");
     }
     out.push_back(v);
   }
@@ -221,17 +223,27 @@ std::vector<double> parseHeaderNumbers(std::string_view s, const std::string& pa
 
 }  // namespace
 
-ElevationGrid loadElevationCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(inFile(path) + ": cannot be opened for reading");
+ElevationGrid loadElevationCsv(const std::string& path, const GridLimits& limits) {
+  try {
+    const std::string text =
+        detail::readInputFile(path, inFile(path), limits.maxBytes, "GridLimits::maxBytes");
+    return parseElevationCsv(text, path, limits);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(inFile(path) + ": out of memory while reading the grid (see GridLimits)");
+  }
+}
+
+ElevationGrid parseElevationCsv(std::string_view contents, const std::string& path,
+                                const GridLimits& limits) {
   ElevationGrid g;
   bool haveOrigin = false, haveSpacing = false;
   std::vector<std::vector<double>> rows;
+  long long nodes = 0;
   int firstDataLine = 0;
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
+  detail::LineSplitter lines(contents);
+  std::string_view text;
+  while (lines.next(text)) {
+    const int line = lines.lineNumber();
     const std::string_view t = trim(text);
     if (t.empty()) continue;
     if (t.front() == '#') {
@@ -261,9 +273,14 @@ ElevationGrid loadElevationCsv(const std::string& path) {
       continue;
     }
     std::vector<double> row;
+    if (!rows.empty()) row.reserve(rows.front().size());
     std::size_t start = 0;
     int column = 0;
     while (true) {
+      if (++nodes > limits.maxNodes) {
+        throw ConfigError(atLine(path, line) + ": more than " + std::to_string(limits.maxNodes) +
+                          " heights, the limit GridLimits::maxNodes (raise it for larger grids)");
+      }
       const std::size_t comma = t.find(',', start);
       const std::string_view field =
           t.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
@@ -274,12 +291,12 @@ ElevationGrid loadElevationCsv(const std::string& path) {
                           ": empty field");
       }
       if (!parseDouble(field, v)) {
-        throw ConfigError(atLine(path, line) + ", column " + std::to_string(column) + ": '" +
-                          std::string(trim(field)) + "' is not a number");
+        throw ConfigError(atLine(path, line) + ", column " + std::to_string(column) + ": " +
+                          detail::quote(trim(field)) + " is not a number");
       }
       if (!std::isfinite(v)) {
-        throw ConfigError(atLine(path, line) + ", column " + std::to_string(column) + ": height '" +
-                          std::string(trim(field)) + "' is not finite");
+        throw ConfigError(atLine(path, line) + ", column " + std::to_string(column) + ": height " +
+                          detail::quote(trim(field)) + " is not finite");
       }
       row.push_back(v);
       if (comma == std::string_view::npos) break;
@@ -294,7 +311,6 @@ ElevationGrid loadElevationCsv(const std::string& path) {
     }
     rows.push_back(std::move(row));
   }
-  if (in.bad()) throw ConfigError(inFile(path) + ": read error");
   if (!haveOrigin) throw ConfigError(inFile(path) + ": missing header line '# origin: x0, y0'");
   if (!haveSpacing) throw ConfigError(inFile(path) + ": missing header line '# spacing: dx, dy'");
   if (rows.empty()) throw ConfigError(inFile(path) + ": no height rows");
@@ -341,7 +357,7 @@ namespace {
 
 /// A cursor over the PGM bytes that knows the line it is on.
 struct PgmReader {
-  const std::string& data;
+  std::string_view data;
   const std::string& path;
   std::size_t pos = 0;
   int line = 1;
@@ -371,7 +387,7 @@ struct PgmReader {
     skipSpace();
     const std::size_t b = pos;
     while (pos < data.size() && !isSpace(data[pos]) && data[pos] != '#') ++pos;
-    return std::string_view(data).substr(b, pos - b);
+    return data.substr(b, pos - b);
   }
   long long integer(const char* what, long long lo, long long hi) {
     const std::string_view t = token();
@@ -379,7 +395,7 @@ struct PgmReader {
     long long v = 0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
     if (r.ec != std::errc() || r.ptr != t.data() + t.size()) {
-      fail(std::string("bad PGM header: ") + what + " '" + std::string(t) + "' is not an integer");
+      fail(std::string("bad PGM header: ") + what + " " + detail::quote(t) + " is not an integer");
     }
     if (v < lo || v > hi) {
       fail(std::string("bad PGM header: ") + what + " " + std::to_string(v) + " is outside [" +
@@ -393,10 +409,18 @@ struct PgmReader {
 
 ElevationGrid loadElevationPgm(const std::string& path, const PgmOptions& options) {
   options.validate();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(inFile(path) + ": cannot be opened for reading");
-  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw ConfigError(inFile(path) + ": read error");
+  try {
+    const std::string data = detail::readInputFile(path, inFile(path), options.limits.maxBytes,
+                                                   "PgmOptions::limits.maxBytes");
+    return parseElevationPgm(data, path, options);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(inFile(path) + ": out of memory while reading the image (see GridLimits)");
+  }
+}
+
+ElevationGrid parseElevationPgm(std::string_view data, const std::string& path,
+                                const PgmOptions& options) {
+  options.validate();
   PgmReader rd{data, path};
   if (data.size() < 2 || data[0] != 'P' || (data[1] != '5' && data[1] != '2')) {
     rd.fail("bad PGM header: expected magic 'P5' (binary) or 'P2' (ASCII)");
@@ -410,6 +434,11 @@ ElevationGrid loadElevationPgm(const std::string& path, const PgmOptions& option
   const long long h = rd.integer("height", 1, 1 << 20);
   const long long maxval = rd.integer("maxval", 1, 65535);
   const long long count = w * h;
+  if (count > options.limits.maxNodes) {
+    rd.fail("a " + std::to_string(w) + " x " + std::to_string(h) + " image has more than " +
+            std::to_string(options.limits.maxNodes) +
+            " samples, the limit PgmOptions::limits.maxNodes (raise it for larger maps)");
+  }
   const int bytesPerSample = maxval < 256 ? 1 : 2;
   // Refuse sizes the file cannot hold before allocating anything.
   const long long minBytes = binary ? count * bytesPerSample : 2 * count - 1;
@@ -449,6 +478,12 @@ ElevationGrid loadElevationPgm(const std::string& path, const PgmOptions& option
       }
       store(k, value);
     }
+    const std::size_t end = rd.pos + static_cast<std::size_t>(minBytes);
+    if (end < data.size()) {
+      throw ConfigError(inFile(path) + ": " + std::to_string(data.size() - end) +
+                        " bytes after the " + std::to_string(w) + " x " + std::to_string(h) +
+                        " raster (a second image?); only single-image PGM files are read");
+    }
   } else {
     for (long long k = 0; k < count; ++k) {
       const std::string_view t = rd.token();
@@ -459,7 +494,7 @@ ElevationGrid loadElevationPgm(const std::string& path, const PgmOptions& option
       long long value = 0;
       const auto r = std::from_chars(t.data(), t.data() + t.size(), value);
       if (r.ec != std::errc() || r.ptr != t.data() + t.size() || value < 0) {
-        rd.fail("PGM sample '" + std::string(t) + "' is not a non-negative integer");
+        rd.fail("PGM sample " + detail::quote(t) + " is not a non-negative integer");
       }
       if (value > maxval) {
         rd.fail("PGM sample " + std::to_string(value) + " exceeds maxval " +
@@ -477,15 +512,26 @@ ElevationGrid loadElevationPgm(const std::string& path, const PgmOptions& option
 
 // ---- convenience ---------------------------------------------------------------------------
 
-std::shared_ptr<const GridSurface> loadGridSurfaceCsv(const std::string& path, SplineEnd end) {
-  return std::make_shared<GridSurface>(loadElevationCsv(path), end,
-                                       std::filesystem::path(path).filename().string());
+std::shared_ptr<const GridSurface> loadGridSurfaceCsv(const std::string& path, SplineEnd end,
+                                                      const GridLimits& limits) {
+  ElevationGrid grid = loadElevationCsv(path, limits);
+  try {
+    return std::make_shared<GridSurface>(std::move(grid), end,
+                                         std::filesystem::path(path).filename().string());
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(inFile(path) + ": out of memory building the surface (see GridLimits)");
+  }
 }
 
 std::shared_ptr<const GridSurface> loadGridSurfacePgm(const std::string& path,
                                                       const PgmOptions& options, SplineEnd end) {
-  return std::make_shared<GridSurface>(loadElevationPgm(path, options), end,
-                                       std::filesystem::path(path).filename().string());
+  ElevationGrid grid = loadElevationPgm(path, options);
+  try {
+    return std::make_shared<GridSurface>(std::move(grid), end,
+                                         std::filesystem::path(path).filename().string());
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(inFile(path) + ": out of memory building the surface (see GridLimits)");
+  }
 }
 
 }  // namespace ommpc::surfaces

@@ -10,9 +10,11 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <new>
 #include <sstream>
 #include <vector>
 
+#include "../config/input.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::surfaces {
@@ -81,15 +83,24 @@ struct PlyElement {
 
 // ---- readers -------------------------------------------------------------------------------
 
-PointCloud loadPly(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(inFile(path) + ": cannot be opened for reading");
-  std::string text;
+PointCloud loadPly(const std::string& path, const PointCloudLimits& limits) {
+  try {
+    const std::string text =
+        detail::readInputFile(path, inFile(path), limits.maxBytes, "PointCloudLimits::maxBytes");
+    return parsePly(text, path, limits);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(inFile(path) + ": out of memory while reading the cloud (see PointCloudLimits)");
+  }
+}
+
+PointCloud parsePly(std::string_view contents, const std::string& path,
+                    const PointCloudLimits& limits) {
+  detail::LineSplitter lines(contents);
+  std::string_view text;
   int line = 0;
   auto next = [&]() -> bool {
-    if (!std::getline(in, text)) return false;
-    ++line;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (!lines.next(text)) return false;
+    line = lines.lineNumber();
     return true;
   };
   if (!next() || text != "ply") {
@@ -108,12 +119,12 @@ PointCloud loadPly(const std::string& path) {
     if (t[0] == "format") {
       if (t.size() != 3) throw ConfigError(atLine(path, line) + ": malformed 'format' line");
       if (t[1] != "ascii") {
-        throw ConfigError(atLine(path, line) + ": PLY format '" + std::string(t[1]) +
-                          "' is not supported (only 'ascii 1.0'; convert binary files first)");
+        throw ConfigError(atLine(path, line) + ": PLY format " + detail::quote(t[1]) +
+                          " is not supported (only 'ascii 1.0'; convert binary files first)");
       }
       if (t[2] != "1.0") {
-        throw ConfigError(atLine(path, line) + ": PLY version '" + std::string(t[2]) +
-                          "' is not supported (only 1.0)");
+        throw ConfigError(atLine(path, line) + ": PLY version " + detail::quote(t[2]) +
+                          " is not supported (only 1.0)");
       }
       haveFormat = true;
     } else if (t[0] == "element") {
@@ -136,11 +147,12 @@ PointCloud loadPly(const std::string& path) {
                  isPlyScalarType(t[3])) {
         elements.back().properties.push_back(PlyProperty{std::string(t[4]), true});
       } else {
-        throw ConfigError(atLine(path, line) + ": malformed 'property' line '" + text + "'");
+        throw ConfigError(atLine(path, line) + ": malformed 'property' line " +
+                          detail::quote(text));
       }
     } else {
-      throw ConfigError(atLine(path, line) + ": unknown PLY header keyword '" + std::string(t[0]) +
-                        "'");
+      throw ConfigError(atLine(path, line) + ": unknown PLY header keyword " +
+                        detail::quote(t[0]));
     }
   }
   if (!haveEnd) throw ConfigError(inFile(path) + ": PLY header has no 'end_header'");
@@ -153,6 +165,11 @@ PointCloud loadPly(const std::string& path) {
     throw ConfigError(inFile(path) + ": PLY header has no 'element vertex'");
   }
   const PlyElement& V = elements[vertexElement];
+  if (V.count > limits.maxPoints) {
+    throw ConfigError(inFile(path) + ": 'element vertex " + std::to_string(V.count) +
+                      "' declares more than " + std::to_string(limits.maxPoints) +
+                      " points, the limit PointCloudLimits::maxPoints (raise it for larger clouds)");
+  }
   int ix = -1, iy = -1, iz = -1;
   bool hasList = false;
   for (std::size_t p = 0; p < V.properties.size(); ++p) {
@@ -206,8 +223,8 @@ PointCloud loadPly(const std::string& path) {
       if (idx == ix || idx == iy || idx == iz) {
         double v;
         if (!parseDouble(t[pos], v)) {
-          throw ConfigError(atLine(path, line) + ": vertex " + V.properties[q].name + " '" +
-                            std::string(t[pos]) + "' is not a number");
+          throw ConfigError(atLine(path, line) + ": vertex " + V.properties[q].name + " " +
+                            detail::quote(t[pos]) + " is not a number");
         }
         if (!std::isfinite(v)) {
           throw ConfigError(atLine(path, line) + ": vertex " + V.properties[q].name +
@@ -224,17 +241,41 @@ PointCloud loadPly(const std::string& path) {
     }
     pts.push_back(p);
   }
+  // The elements after 'vertex' (one instance a line), then nothing but blank lines.
+  for (std::size_t e = vertexElement + 1; e < elements.size(); ++e) {
+    for (long long k = 0; k < elements[e].count; ++k) {
+      if (!next()) {
+        throw ConfigError(inFile(path) + ": file ends inside element '" + elements[e].name + "'");
+      }
+    }
+  }
+  while (next()) {
+    if (!splitTokens(text).empty()) {
+      throw ConfigError(atLine(path, line) + ": data after the " + std::to_string(V.count) +
+                        " vertices (and the other elements) the header declares: " +
+                        detail::quote(text) + "; fix the count in 'element vertex'");
+    }
+  }
   return toCloud(pts);
 }
 
-PointCloud loadXyz(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(inFile(path) + ": cannot be opened for reading");
+PointCloud loadXyz(const std::string& path, const PointCloudLimits& limits) {
+  try {
+    const std::string text =
+        detail::readInputFile(path, inFile(path), limits.maxBytes, "PointCloudLimits::maxBytes");
+    return parseXyz(text, path, limits);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError(inFile(path) + ": out of memory while reading the cloud (see PointCloudLimits)");
+  }
+}
+
+PointCloud parseXyz(std::string_view contents, const std::string& path,
+                    const PointCloudLimits& limits) {
   std::vector<Eigen::Vector3d> pts;
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
+  detail::LineSplitter lines(contents);
+  std::string_view text;
+  while (lines.next(text)) {
+    const int line = lines.lineNumber();
     std::string_view s(text);
     const std::size_t hash = s.find('#');
     if (hash != std::string_view::npos) s = s.substr(0, hash);
@@ -248,25 +289,29 @@ PointCloud loadXyz(const std::string& path) {
     for (int c = 0; c < 3; ++c) {
       double v;
       if (!parseDouble(t[static_cast<std::size_t>(c)], v)) {
-        throw ConfigError(atLine(path, line) + ": " + "xyz"[c] + std::string(" value '") +
-                          std::string(t[static_cast<std::size_t>(c)]) + "' is not a number");
+        throw ConfigError(atLine(path, line) + ": " + "xyz"[c] + std::string(" value ") +
+                          detail::quote(t[static_cast<std::size_t>(c)]) + " is not a number");
       }
       if (!std::isfinite(v)) {
         throw ConfigError(atLine(path, line) + ": " + "xyz"[c] + std::string(" is not finite"));
       }
       p[c] = v;
     }
+    if (static_cast<long long>(pts.size()) >= limits.maxPoints) {
+      throw ConfigError(atLine(path, line) + ": more than " + std::to_string(limits.maxPoints) +
+                        " points, the limit PointCloudLimits::maxPoints (raise it for larger "
+                        "clouds)");
+    }
     pts.push_back(p);
   }
-  if (in.bad()) throw ConfigError(inFile(path) + ": read error");
   return toCloud(pts);
 }
 
-PointCloud loadPointCloud(const std::string& path) {
+PointCloud loadPointCloud(const std::string& path, const PointCloudLimits& limits) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".ply" ? loadPly(path) : loadXyz(path);
+  return ext == ".ply" ? loadPly(path, limits) : loadXyz(path, limits);
 }
 
 // ---- ground fit ----------------------------------------------------------------------------
@@ -291,6 +336,7 @@ void GroundFitParams::validate() const {
   }
   if (min_points < 3) throw ConfigError("GroundFitParams: min_points must be >= 3");
   if (cluster_support < 1) throw ConfigError("GroundFitParams: cluster_support must be >= 1");
+  if (max_cells < 16) throw ConfigError("GroundFitParams: max_cells must be >= 16");
   if (smoothing_passes < 0 || smoothing_passes > 100) {
     throw ConfigError("GroundFitParams: smoothing_passes must lie in [0, 100]");
   }
@@ -576,7 +622,7 @@ void smooth(Eigen::MatrixXd& Z) {
 
 }  // namespace
 
-GroundFit fitGround(const PointCloud& cloud, const GroundFitParams& P) {
+static GroundFit fitGroundImpl(const PointCloud& cloud, const GroundFitParams& P) {
   P.validate();
   for (Eigen::Index k = 0; k < cloud.cols(); ++k) {
     if (!cloud.col(k).allFinite()) {
@@ -605,9 +651,13 @@ GroundFit fitGround(const PointCloud& cloud, const GroundFitParams& P) {
                       " m must span more than 2 spacings (" + num(h) +
                       " m) per axis: a C2 spline needs 4 nodes");
   }
-  if (cellsX * cellsY > 5e7) {
-    throw ConfigError("fitGround: " + num(cellsX * cellsY) +
-                      " grid cells is too many; increase spacing");
+  if (!((cellsX + 1.0) * (cellsY + 1.0) <= static_cast<double>(P.max_cells))) {
+    throw ConfigError("fitGround: the area " + num(size.x()) + " m x " + num(size.y()) +
+                      " m at a spacing of " + num(h) + " m needs " +
+                      num((cellsX + 1.0) * (cellsY + 1.0)) + " grid nodes, more than max_cells = " +
+                      std::to_string(P.max_cells) +
+                      "; use a larger spacing, a smaller area (a cloud with stray far points has a "
+                      "large bounding box), or raise max_cells");
   }
   const int nx = static_cast<int>(cellsX) + 1, ny = static_cast<int>(cellsY) + 1;
   const Eigen::Vector2d origin = area.min();
@@ -809,6 +859,15 @@ GroundFit fitGround(const PointCloud& cloud, const GroundFitParams& P) {
   for (int pass = 0; pass < P.smoothing_passes; ++pass) smooth(grid.heights);
   grid.validate("fitGround");
   return GroundFit{std::move(grid), std::move(measured), rep};
+}
+
+GroundFit fitGround(const PointCloud& cloud, const GroundFitParams& params) {
+  try {
+    return fitGroundImpl(cloud, params);
+  } catch (const std::bad_alloc&) {
+    throw ConfigError("fitGround: out of memory fitting " + std::to_string(cloud.cols()) +
+                      " points (use a larger spacing or a smaller area, or lower max_cells)");
+  }
 }
 
 std::shared_ptr<const GridSurface> fitGroundSurface(const PointCloud& cloud,

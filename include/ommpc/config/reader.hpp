@@ -33,6 +33,15 @@
 
 namespace ommpc::config {
 
+/// Limits on a configuration document, checked before it is parsed (the size) and in one linear
+/// pass after (the nodes, with the duplicate-key check), so that a huge or hostile file fails
+/// with a ConfigError naming the limit. Raise them through loadFile's / loadString's argument.
+struct ReaderLimits {
+  std::uintmax_t maxBytes = std::uintmax_t{4} << 20;  ///< file or text size: 4 MiB
+  /// Keys, values and sequence entries of the document, each use of an alias counted again.
+  long long maxNodes = 1'000'000;
+};
+
 namespace detail {
 struct ReaderState;  // the parsed section and the keys asked for (defined in reader.cpp)
 }  // namespace detail
@@ -47,11 +56,14 @@ class Reader {
   Reader(Reader&&) noexcept;
   Reader& operator=(Reader&&) noexcept;
 
-  /// Parses a file. ConfigError naming the file if it cannot be read, with file and line on a
-  /// YAML syntax error, duplicate key, or a document whose top level is not a mapping.
-  static Reader loadFile(const std::string& path);
+  /// Parses a file. ConfigError naming the file if it is not a regular file (a directory, FIFO
+  /// or device is refused before opening), cannot be read or exceeds `limits`; with file and
+  /// line on a YAML syntax error, a duplicate key (anywhere in the document), a second document
+  /// ("---"), or a document whose top level is not a mapping.
+  static Reader loadFile(const std::string& path, const ReaderLimits& limits = {});
   /// Parses text; `name` stands for the file name in messages.
-  static Reader loadString(const std::string& text, const std::string& name = "<string>");
+  static Reader loadString(const std::string& text, const std::string& name = "<string>",
+                           const ReaderLimits& limits = {});
 
   /// The sub-section `key`. Absent or null: an empty section (all defaults). Present but not a
   /// mapping: ConfigError. Marks `key` as known; this section's finish() also checks the child.
@@ -71,18 +83,22 @@ class Reader {
   /// A sequence of exactly 3 numbers, each in [lo, hi].
   bool get(const std::string& key, Eigen::Vector3d& value, double lo, double hi) const;
   /// A sequence of numbers, each in [lo, hi]; `size` >= 0 requires exactly that many, -1 any
-  /// non-empty length (the vector is resized; not for real-time code).
+  /// non-empty length (the vector is resized; not for real-time code). An empty entry — also a
+  /// trailing comma, [1, 2, ], which YAML would drop silently — is an error.
   bool getVector(const std::string& key, Eigen::VectorXd& value, int size, double lo,
                  double hi) const;
 
   /// Throws ConfigError for the first key of this section, or of any section obtained from it
-  /// through child(), that no getter or child() asked for. Listing the known keys.
+  /// through child(), that no getter, child() or has() asked for. Listing the known keys, with a
+  /// "did you mean" for a close one (case-insensitive edit distance at most 1 for keys of up to
+  /// 4 characters, 2 for longer ones) or the section where that key belongs.
   void finish() const;
 
   /// Throws a ConfigError located at `key` of this section ("file:line: path.key: message"),
   /// or at the section itself when `key` is empty. For checks that involve several values.
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
 
+  /// Whether `key` is present; marks it as known (for finish()), like the getters.
   bool has(const std::string& key) const;
   /// The keys present in this section, in document order.
   std::vector<std::string> keys() const;

@@ -24,8 +24,10 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "ommpc/reference/csv_limits.hpp"
 #include "ommpc/reference/spline.hpp"
 #include "ommpc/reference/trajectory.hpp"
 
@@ -109,6 +111,19 @@ PiecewisePolynomial minSnapThrough(const std::vector<Eigen::Vector3d>& points,
 /// Waypoints from a CSV file (docs/trajectory-files.md): header `x,y,z` (or p.x,p.y,p.z /
 /// px,py,pz) with optional `heading` (alias yaw, psi; rad) and optional `t` (s); one waypoint
 /// per line; `#` comments and blank lines are skipped.  Throws ConfigError "file:line: …".
-std::vector<Waypoint> readWaypointFile(const std::string& path);
+/// (Defined with the other CSV readers, in trajectory_file.cpp.)
+std::vector<Waypoint> readWaypointFile(const std::string& path, const CsvLimits& limits = {});
+/// The same for the text of a file in memory; `name` stands for the file in messages.
+std::vector<Waypoint> parseWaypointCsv(std::string_view text, const std::string& name,
+                                       const CsvLimits& limits = {});
+/// The min-snap trajectory through the waypoints of a file (`params` give everything else;
+/// their waypoints are replaced).  Every problem with the file is a ConfigError naming the file
+/// (and the lines) in terms of its contents — e.g. waypoints too close in time for their
+/// distance — never an internal function.
+TrajectoryPtr readMinSnapFile(const std::string& path, const MinSnapParams& params = {},
+                              const CsvLimits& limits = {});
+/// readMinSnapFile for the text of a file in memory.
+TrajectoryPtr parseMinSnapCsv(std::string_view text, const std::string& name,
+                              const MinSnapParams& params = {}, const CsvLimits& limits = {});
 
 }  // namespace ommpc::reference

@@ -23,7 +23,10 @@
 #include <Eigen/Geometry>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "ommpc/reference/csv_limits.hpp"
 
 namespace ommpc::reference {
 
@@ -144,6 +147,13 @@ Path2dPtr makePath(const std::string& nameOrFile);
 /// p.y/py/p_y), one waypoint a row, comments `#`; a comment line `# closed: true` (or false;
 /// also yes/no/1/0) makes the path closed (default open). Every problem is a ConfigError
 /// beginning "<file>:<line>: " (or "<file>: "). name() is the file name without directories.
-Path2dPtr readPathFile(const std::string& file, const Path2d::Options& options = {});
+/// A waypoint where the chords to its neighbours turn by more than 150° (a reversal, a cusp
+/// that a ground vehicle cannot drive forwards) is rejected with its line; so are coordinates
+/// beyond 1e15 m and files beyond `limits`.
+Path2dPtr readPathFile(const std::string& file, const Path2d::Options& options = {},
+                       const CsvLimits& limits = {});
+/// The same for the text of a file in memory; `name` stands for the file in messages.
+Path2dPtr parsePathCsv(std::string_view text, const std::string& name,
+                       const Path2d::Options& options = {}, const CsvLimits& limits = {});
 
 }  // namespace ommpc::reference

@@ -13,13 +13,16 @@
 /// [0, duration()].
 ///
 /// Every problem is a ConfigError whose message begins "<file>:<line>: " (or "<file>: " when
-/// no line applies).
+/// no line applies); offending text is quoted truncated to 40 characters, non-printable bytes
+/// escaped.  A UTF-8 byte order mark and LF, CRLF or CR line ends are accepted.
+#include <cstdint>
 #include <initializer_list>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "ommpc/models/quadrotor.hpp"
+#include "ommpc/reference/csv_limits.hpp"
 #include "ommpc/reference/trajectory.hpp"
 
 namespace ommpc::reference {
@@ -29,10 +32,14 @@ struct TrajectoryFileOptions {
   bool checkThrust = true;
   /// Gravity, frame (ENU: g = (0, 0, −|g|), NED: (0, 0, +|g|)) and thrust limits.
   models::QuadrotorParams vehicle{};
+  CsvLimits limits{};
 };
 
 /// Reads a trajectory file; name() is the file name without directories.
 TrajectoryPtr readTrajectoryFile(const std::string& path,
+                                 const TrajectoryFileOptions& options = {});
+/// The same for the text of a file in memory; `name` stands for the file in messages.
+TrajectoryPtr parseTrajectoryCsv(std::string_view text, const std::string& name,
                                  const TrajectoryFileOptions& options = {});
 
 /// Which optional columns writeTrajectoryFile writes (t and p.x, p.y, p.z always).
@@ -76,9 +83,14 @@ struct CsvTable {
 
 /// Reads a CSV file of numbers: the first line that is neither blank nor a comment (`#`) is the
 /// header; every other such line has as many comma-separated fields as the header, each a
-/// finite decimal number (surrounding spaces and a trailing '\r' are ignored).  ConfigError
-/// "path:line: …" for an unreadable file, an empty or duplicate column name, a wrong number
-/// of fields, a field that is empty, not a number or not finite.
-CsvTable readNumericCsv(const std::string& path);
+/// finite decimal number (surrounding spaces are ignored; a field may be enclosed in double
+/// quotes, "t","p.x" as spreadsheets write them).  ConfigError "path:line: …" for a path that is
+/// not a readable regular file (a directory, FIFO or device is refused before opening), a file
+/// beyond the limits, an empty or duplicate column name, a wrong number of fields, a field that
+/// is empty, not a number or not finite.
+CsvTable readNumericCsv(const std::string& path, const CsvLimits& limits = {});
+/// The same for text in memory; `name` stands for the file in messages.
+CsvTable parseNumericCsv(std::string_view text, const std::string& name,
+                         const CsvLimits& limits = {});
 
 }  // namespace ommpc::reference

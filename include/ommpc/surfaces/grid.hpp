@@ -19,11 +19,17 @@
 ///    samples are big-endian); height = offset + scale · count; origin and spacing come from the
 ///    caller. The image's top row is the largest y by default (a map seen from above).
 ///  PNG is not read (convert with `pngtopnm` or `convert in.png out.pgm`).
+///  Both accept only regular files (a directory, FIFO or device is refused before opening) no
+///  larger than GridLimits::maxBytes, with at most GridLimits::maxNodes nodes (checked before
+///  the heights are stored); the CSV reader accepts a UTF-8 byte order mark and LF, CRLF or CR
+///  line ends. Offending text is quoted truncated to 40 characters, non-printable bytes escaped.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/StdVector>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ommpc/manifold/surface.hpp"
@@ -84,8 +90,21 @@ class GridSurface final : public SurfaceFunction {
 /// rows, spacing h). Exposed for tests and for other grids.
 Eigen::MatrixXd splineSlopes(const Eigen::MatrixXd& values, double h, SplineEnd end);
 
+/// Size limits of the grid readers, checked before anything is allocated so that a huge or
+/// hostile file fails at once with a ConfigError naming the limit. A GridSurface takes about
+/// 200 bytes per node (the 4 × 4 patch of each cell and the node slopes), so the default node
+/// limit bounds it near 850 MB. Raise them (PgmOptions::limits, the `limits` argument) for
+/// larger maps.
+struct GridLimits {
+  std::uintmax_t maxBytes = std::uintmax_t{512} << 20;  ///< file size: 512 MiB
+  long long maxNodes = 4'194'304;                       ///< nx · ny: 2048 × 2048
+};
+
 /// Reads the CSV format above.
-ElevationGrid loadElevationCsv(const std::string& path);
+ElevationGrid loadElevationCsv(const std::string& path, const GridLimits& limits = {});
+/// The same for the text of a file in memory; `name` stands for the file in messages.
+ElevationGrid parseElevationCsv(std::string_view text, const std::string& name,
+                                const GridLimits& limits = {});
 /// Writes the CSV format above (17 significant digits, so a load reproduces the grid).
 void saveElevationCsv(const std::string& path, const ElevationGrid& grid);
 
@@ -97,15 +116,21 @@ struct PgmOptions {
   double dy = 1.0;
   /// true: image row 0 is the largest y (north up); false: image row 0 is y = origin.y.
   bool top_row_is_max_y = true;
+  GridLimits limits{};
   void validate() const;
 };
 
-/// Reads a P5 (binary) or P2 (ASCII) greymap with maxval 1…65535.
+/// Reads a P5 (binary) or P2 (ASCII) greymap with maxval 1…65535 (one image: bytes after the
+/// raster of a P5 file, or samples beyond width × height in a P2 file, are an error).
 ElevationGrid loadElevationPgm(const std::string& path, const PgmOptions& options);
+/// The same for the bytes of a file in memory; `name` stands for the file in messages.
+ElevationGrid parseElevationPgm(std::string_view data, const std::string& name,
+                                const PgmOptions& options);
 
 /// loadElevationCsv + GridSurface (the surface is named after the file).
 std::shared_ptr<const GridSurface> loadGridSurfaceCsv(const std::string& path,
-                                                      SplineEnd end = SplineEnd::NotAKnot);
+                                                      SplineEnd end = SplineEnd::NotAKnot,
+                                                      const GridLimits& limits = {});
 /// loadElevationPgm + GridSurface.
 std::shared_ptr<const GridSurface> loadGridSurfacePgm(const std::string& path,
                                                       const PgmOptions& options,

@@ -9,6 +9,9 @@
 ///    `end_header`, then one vertex per line.
 ///  * XYZ text (`loadXyz`): `x y z` per line (blanks or commas; further columns such as intensity
 ///    are ignored); '#' starts a comment; blank lines are skipped.
+///  Both accept only regular files (a directory, FIFO or device is refused before opening) within
+///  PointCloudLimits, a UTF-8 byte order mark and LF, CRLF or CR line ends. In a PLY file every
+///  line after the declared elements must be blank (data beyond the vertex count is an error).
 ///
 /// `fitGround` turns a cloud into an `ElevationGrid` (then `GridSurface`, the C² spline of
 /// grid.hpp) on nodes origin + (i, j)·spacing over the requested area (default: the cloud's
@@ -39,9 +42,11 @@
 /// edges; ask for an area a little inside the cloud.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "ommpc/surfaces/grid.hpp"
 
@@ -50,10 +55,24 @@ namespace ommpc::surfaces {
 /// 3 × N points.
 using PointCloud = Eigen::Matrix3Xd;
 
-PointCloud loadPly(const std::string& path);
-PointCloud loadXyz(const std::string& path);
+/// Size limits of the point-cloud readers, checked before the points are stored (a PLY vertex
+/// count against maxPoints before anything is allocated), so that a huge or hostile file fails
+/// at once with a ConfigError naming the limit. Reading takes about 48 bytes per point. Raise
+/// them (the `limits` argument) for larger clouds.
+struct PointCloudLimits {
+  std::uintmax_t maxBytes = std::uintmax_t{1} << 30;  ///< file size: 1 GiB
+  long long maxPoints = 10'000'000;                   ///< points
+};
+
+PointCloud loadPly(const std::string& path, const PointCloudLimits& limits = {});
+PointCloud loadXyz(const std::string& path, const PointCloudLimits& limits = {});
 /// By extension: ".ply" → loadPly, anything else → loadXyz.
-PointCloud loadPointCloud(const std::string& path);
+PointCloud loadPointCloud(const std::string& path, const PointCloudLimits& limits = {});
+/// loadPly and loadXyz for the text of a file in memory; `name` stands for the file in messages.
+PointCloud parsePly(std::string_view text, const std::string& name,
+                    const PointCloudLimits& limits = {});
+PointCloud parseXyz(std::string_view text, const std::string& name,
+                    const PointCloudLimits& limits = {});
 
 struct GroundFitParams {
   double spacing = 0.5;                     ///< grid spacing (m)
@@ -68,6 +87,9 @@ struct GroundFitParams {
   double noise_floor = 0.01;                ///< m, step 3
   double max_hole_size = 3.0;               ///< m, step 4
   int smoothing_passes = 1;                 ///< step 5 (0: none)
+  /// Limit on the grid's nodes (area / spacing², checked before anything is allocated; the fit
+  /// takes about 1 kB per node): ConfigError beyond it. Raise it for larger maps.
+  long long max_cells = 4'000'000;
   SplineEnd end = SplineEnd::NotAKnot;
   void validate() const;
 };
