@@ -43,13 +43,13 @@ std::string quote(std::string_view text, std::size_t maxChars, char mark) {
 }
 
 std::string readInputFile(const std::string& path, const std::string& where,
-                          std::uintmax_t maxBytes, const char* limitName) {
+                          std::uintmax_t maxBytes, const char* limitName,
+                          const std::function<std::string(const std::string&)>& cannotOpen) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) {
-    throw ConfigError(where + ": cannot open file (" +
-                      (ec ? ec.message() : std::string("no such file or directory")) + ")");
+    throw ConfigError(cannotOpen(ec ? ec.message() : std::string("No such file or directory")));
   }
   if (!fs::is_regular_file(st)) {
     const char* kind = fs::is_directory(st)   ? "a directory"
@@ -69,9 +69,7 @@ std::string readInputFile(const std::string& path, const std::string& where,
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;
-    throw ConfigError(where + ": cannot open file (" +
-                      (err ? std::string(std::strerror(err)) : std::string("unknown error")) +
-                      ")");
+    throw ConfigError(cannotOpen(err ? std::string(std::strerror(err)) : "unknown error"));
   }
   std::string data;
   if (!ec) data.reserve(static_cast<std::size_t>(size));

@@ -4,6 +4,7 @@
 /// PGM, PLY and XYZ, YAML): checked opening of input files, line splitting that accepts every
 /// line end, and quoting of offending text in messages. Not installed, not public API.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -17,9 +18,11 @@ std::string quote(std::string_view text, std::size_t maxChars = 40, char mark = 
 /// Reads the whole file `path`, after checking (std::filesystem::status) that it is a regular
 /// file — not a directory, FIFO, socket or device, which would block or misbehave — and that
 /// it is no larger than `maxBytes`. Errors are ConfigError "<where>: <reason>"; the size error
-/// names `limitName` (e.g. "CsvLimits::maxBytes") as the setting to raise.
+/// names `limitName` (e.g. "CsvLimits::maxBytes") as the setting to raise; a file that does not
+/// exist or cannot be opened gives `cannotOpen(reason)` (each reader keeps its wording).
 std::string readInputFile(const std::string& path, const std::string& where,
-                          std::uintmax_t maxBytes, const char* limitName);
+                          std::uintmax_t maxBytes, const char* limitName,
+                          const std::function<std::string(const std::string&)>& cannotOpen);
 
 /// Lines of a text: '\n', "\r\n" and a lone '\r' all end a line; a UTF-8 byte order mark at
 /// the start is skipped. The lines do not include their end.

@@ -288,7 +288,14 @@ Reader Reader::loadFile(const std::string& path, const ReaderLimits& limits) {
   where.push_back('\'');
   std::string text;
   try {
-    text = ommpc::detail::readInputFile(path, where, limits.maxBytes, "ReaderLimits::maxBytes");
+    text = ommpc::detail::readInputFile(
+        path, where, limits.maxBytes, "ReaderLimits::maxBytes", [&](const std::string& why) {
+          std::string m = "cannot read configuration file '";
+          m.append(path);
+          m.append("': ");
+          m.append(why);
+          return m;
+        });
   } catch (const std::bad_alloc&) {
     throw ConfigError(where + ": out of memory reading it");
   }

@@ -270,7 +270,8 @@ Path2dPtr readPathFile(const std::string& file, const Path2d::Options& options,
   options.validate();
   try {
     const std::string text =
-        detail::readInputFile(file, file, limits.maxBytes, "CsvLimits::maxBytes");
+        detail::readInputFile(file, file, limits.maxBytes, "CsvLimits::maxBytes",
+                              [&](const std::string& why) { return file + ": cannot open file (" + why + ")"; });
     return pathFromText(text, file, options, limits);
   } catch (const std::bad_alloc&) {
     throw ConfigError(file + ": out of memory while reading the path (see CsvLimits)");

@@ -170,10 +170,14 @@ std::string_view unquote(std::string_view f, const std::function<std::string()>&
 
 }  // namespace
 
+static std::function<std::string(const std::string&)> cannotOpen(const std::string& path) {
+  return [path](const std::string& why) { return path + ": cannot open file (" + why + ")"; };
+}
+
 CsvTable readNumericCsv(const std::string& path, const CsvLimits& limits) {
   try {
     const std::string text =
-        detail::readInputFile(path, path, limits.maxBytes, "CsvLimits::maxBytes");
+        detail::readInputFile(path, path, limits.maxBytes, "CsvLimits::maxBytes", cannotOpen(path));
     return parseNumericCsv(text, path, limits);
   } catch (const std::bad_alloc&) {
     throw ConfigError(path + ": out of memory while reading the file (see CsvLimits)");
@@ -553,11 +557,9 @@ std::vector<Waypoint> waypointsFromTable(const CsvTable& table) {
     if (r == 0) continue;
     if (ct >= 0 && !(*w[r].t > *w[r - 1].t)) {
       throw ConfigError(table.where(r) + ": time " + num(*w[r].t) +
-                        (*w[r].t == *w[r - 1].t ? " is the previous row's: two waypoints at the "
-                                                  "same time"
-                                                : " is before the previous row's " +
-                                                      num(*w[r - 1].t)) +
-                        " (times must increase strictly)");
+                        " is not after the previous row's " + num(*w[r - 1].t) +
+                        (*w[r].t == *w[r - 1].t ? " (two waypoints at the same time)" : "") +
+                        "; times must increase strictly");
     }
     if (ct < 0 && (w[r].p - w[r - 1].p).norm() < 1e-9) {
       throw ConfigError(table.where(r) +

@@ -86,7 +86,8 @@ struct PlyElement {
 PointCloud loadPly(const std::string& path, const PointCloudLimits& limits) {
   try {
     const std::string text =
-        detail::readInputFile(path, inFile(path), limits.maxBytes, "PointCloudLimits::maxBytes");
+        detail::readInputFile(path, inFile(path), limits.maxBytes, "PointCloudLimits::maxBytes",
+        [&](const std::string& why) { return inFile(path) + ": cannot be opened for reading (" + why + ")"; });
     return parsePly(text, path, limits);
   } catch (const std::bad_alloc&) {
     throw ConfigError(inFile(path) + ": out of memory while reading the cloud (see PointCloudLimits)");
@@ -262,7 +263,8 @@ PointCloud parsePly(std::string_view contents, const std::string& path,
 PointCloud loadXyz(const std::string& path, const PointCloudLimits& limits) {
   try {
     const std::string text =
-        detail::readInputFile(path, inFile(path), limits.maxBytes, "PointCloudLimits::maxBytes");
+        detail::readInputFile(path, inFile(path), limits.maxBytes, "PointCloudLimits::maxBytes",
+        [&](const std::string& why) { return inFile(path) + ": cannot be opened for reading (" + why + ")"; });
     return parseXyz(text, path, limits);
   } catch (const std::bad_alloc&) {
     throw ConfigError(inFile(path) + ": out of memory while reading the cloud (see PointCloudLimits)");

@@ -268,8 +268,9 @@ TEST(Reader, SyntaxErrorsNameFileAndLine) {
 TEST(Reader, DuplicateKeysAndNonMappingDocumentsAreErrors) {
   EXPECT_EQ(configError([] { Reader::loadString("a: 1\nb: 2\na: 3\n", "d.yaml"); }),
             "d.yaml:3: duplicate key 'a' (first at line 1)");
-  const Reader r = Reader::loadString("s:\n  x: 1\n  x: 2\n", "d.yaml");
-  EXPECT_EQ(configError([&] { r.child("s"); }), "d.yaml:3: duplicate key 's.x' (first at line 2)");
+  // Anywhere in the document, at load (one linear pass), not only in the sections read.
+  EXPECT_EQ(configError([] { Reader::loadString("s:\n  x: 1\n  x: 2\n", "d.yaml"); }),
+            "d.yaml:3: duplicate key 's.x' (first at line 2)");
   EXPECT_TRUE(contains(configError([] { Reader::loadString("- 1\n- 2\n", "l.yaml"); }),
                        "l.yaml:1: expected a mapping"));
   EXPECT_TRUE(contains(configError([] { Reader::loadString("just text", "t.yaml"); }),

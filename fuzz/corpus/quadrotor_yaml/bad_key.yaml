@@ -1,0 +1,3 @@
+mpc:
+  horizon: 8
+  horizn: 9

@@ -1,0 +1,4 @@
+sim:
+  plant: realistic
+mpc:
+  dt: fast

@@ -1,0 +1,11 @@
+// Elevation-grid CSV (surfaces::parseElevationCsv) and the spline surface built on it.
+#include "fuzz_common.hpp"
+#include "ommpc/surfaces/grid.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return ommpc_fuzz::expectOnlyOmmpcErrors([&] {
+    ommpc::surfaces::GridSurface s(
+        ommpc::surfaces::parseElevationCsv(ommpc_fuzz::asText(data, size), "fuzz.csv"));
+    (void)s.evaluate(s.domainBox().center());
+  });
+}
