@@ -1,15 +1,34 @@
 # libFuzzer targets, one per parser/loader (fuzz/README.md). Configured only with
-# -DOMMPC_FUZZ=ON and clang (scripts/fuzz.sh does both, in build-fuzz/). The library is compiled
-# with the same instrumentation (coverage for the fuzzer, AddressSanitizer,
-# UndefinedBehaviorSanitizer including float-cast-overflow, nothing recoverable).
+# -DOMMPC_FUZZ=ON and clang (scripts/fuzz.sh does both, in build-fuzz/). The library sources a
+# loader runs through (config/, reference/, surfaces/, models/, the sim configuration readers)
+# are compiled with the targets' instrumentation: coverage for the fuzzer, AddressSanitizer and
+# UndefinedBehaviorSanitizer including float-cast-overflow, nothing recoverable. The rest of the
+# library (solvers, controllers: linked, never run by a loader) is compiled plainly, which keeps
+# the build within minutes on two cores.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "OMMPC_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
 
 set(OMMPC_FUZZ_SANITIZE -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
-                        -fno-omit-frame-pointer -g)
-target_compile_options(ommpc PRIVATE -fsanitize=fuzzer-no-link ${OMMPC_FUZZ_SANITIZE})
-target_link_options(ommpc INTERFACE -fsanitize=address,undefined,float-cast-overflow)
+                        -fno-omit-frame-pointer -gline-tables-only)
+file(GLOB OMMPC_FUZZ_INSTRUMENTED ${PROJECT_SOURCE_DIR}/src/config/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/reference/*.cpp ${PROJECT_SOURCE_DIR}/src/surfaces/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/models/*.cpp ${PROJECT_SOURCE_DIR}/src/sim/*_params.cpp
+     ${PROJECT_SOURCE_DIR}/src/sim/*_scenario.cpp)
+set_source_files_properties(${OMMPC_FUZZ_INSTRUMENTED} DIRECTORY ${PROJECT_SOURCE_DIR}
+                            PROPERTIES COMPILE_OPTIONS
+                            "-fsanitize=fuzzer-no-link;${OMMPC_FUZZ_SANITIZE}")
+
+# The file formats need only these layers: a small instrumented library of them builds in a few
+# minutes, so those targets need not wait for the whole library (which the YAML targets need,
+# through the sim configuration loaders).
+file(GLOB OMMPC_FUZZ_PARSER_SOURCES ${PROJECT_SOURCE_DIR}/src/config/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/reference/*.cpp ${PROJECT_SOURCE_DIR}/src/surfaces/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/models/*.cpp ${PROJECT_SOURCE_DIR}/src/manifold/*.cpp)
+add_library(ommpc_fuzz_parsers STATIC ${OMMPC_FUZZ_PARSER_SOURCES})
+target_include_directories(ommpc_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(ommpc_fuzz_parsers PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_compile_options(ommpc_fuzz_parsers PRIVATE -fsanitize=fuzzer-no-link ${OMMPC_FUZZ_SANITIZE})
 
 set(OMMPC_FUZZ_TARGETS trajectory_csv waypoint_csv path_csv quadrotor_yaml ugv_yaml pgm grid_csv
                        ply xyz)
@@ -17,7 +36,11 @@ foreach(t IN LISTS OMMPC_FUZZ_TARGETS)
   add_executable(fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${t}.cpp)
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer ${OMMPC_FUZZ_SANITIZE} -Wall -Wextra)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer ${OMMPC_FUZZ_SANITIZE})
-  target_link_libraries(fuzz_${t} PRIVATE ommpc::ommpc)
+  if(t MATCHES "_yaml$")
+    target_link_libraries(fuzz_${t} PRIVATE ommpc::ommpc)
+  else()
+    target_link_libraries(fuzz_${t} PRIVATE ommpc_fuzz_parsers)
+  endif()
   # Replay (cheap, for CI): every file of the seed corpus and of the regressions, once each.
   add_test(NAME fuzz.replay.${t}
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --replay-one $<TARGET_FILE:fuzz_${t}> ${t})

@@ -4,8 +4,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return ommpc_fuzz::expectOnlyOmmpcErrors([&] {
-    const auto t =
-        ommpc::reference::parseTrajectoryCsv(ommpc_fuzz::asText(data, size), "fuzz.csv");
+    const auto t = ommpc::reference::parseTrajectoryCsv(ommpc_fuzz::asText(data, size), "fuzz.csv");
     for (int k = 0; k <= 4; ++k) (void)t->evaluate(t->duration() * k / 4.0);
   });
 }

@@ -18,7 +18,7 @@ OPTS=(-max_len=4096 -timeout=10 -rss_limit_mb=2048)
 
 configure() {
   if [[ ! -f "$BUILD/CMakeCache.txt" ]]; then
-    cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
       -DCMAKE_CXX_COMPILER="${CXX:-clang++}" -DOMMPC_FUZZ=ON -DOMMPC_BUILD_TESTS=OFF \
       -DOMMPC_BUILD_BENCH=OFF -DOMMPC_BUILD_APPS=OFF >/dev/null
   fi

@@ -18,10 +18,18 @@ std::string quote(std::string_view text, std::size_t maxChars, char mark) {
   for (std::size_t i = 0; i < n; ++i) {
     const auto c = static_cast<unsigned char>(text[i]);
     switch (c) {
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      case '\\': out += "\\\\"; break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
       default:
         if (c == static_cast<unsigned char>(mark) && mark) {
           out += '\\';
@@ -52,9 +60,9 @@ std::string readInputFile(const std::string& path, const std::string& where,
     throw ConfigError(cannotOpen(ec ? ec.message() : std::string("No such file or directory")));
   }
   if (!fs::is_regular_file(st)) {
-    const char* kind = fs::is_directory(st)   ? "a directory"
-                       : fs::is_fifo(st)      ? "a FIFO (named pipe)"
-                       : fs::is_socket(st)    ? "a socket"
+    const char* kind = fs::is_directory(st)                                 ? "a directory"
+                       : fs::is_fifo(st)                                    ? "a FIFO (named pipe)"
+                       : fs::is_socket(st)                                  ? "a socket"
                        : fs::is_block_file(st) || fs::is_character_file(st) ? "a device"
                                                                             : "not a regular file";
     throw ConfigError(where + ": cannot read: is " + std::string(kind) +

@@ -288,14 +288,14 @@ Reader Reader::loadFile(const std::string& path, const ReaderLimits& limits) {
   where.push_back('\'');
   std::string text;
   try {
-    text = ommpc::detail::readInputFile(
-        path, where, limits.maxBytes, "ReaderLimits::maxBytes", [&](const std::string& why) {
-          std::string m = "cannot read configuration file '";
-          m.append(path);
-          m.append("': ");
-          m.append(why);
-          return m;
-        });
+    text = ommpc::detail::readInputFile(path, where, limits.maxBytes, "ReaderLimits::maxBytes",
+                                        [&](const std::string& why) {
+                                          std::string m = "cannot read configuration file '";
+                                          m.append(path);
+                                          m.append("': ");
+                                          m.append(why);
+                                          return m;
+                                        });
   } catch (const std::bad_alloc&) {
     throw ConfigError(where + ": out of memory reading it");
   }
@@ -391,8 +391,9 @@ double numberOf(const Impl& impl, const std::string& key, const YAML::Node& v, d
   if (!v.IsScalar() || !parseDouble(v.Scalar(), x)) typeError(impl, key, v, "a number");
   if (!std::isfinite(x)) typeError(impl, key, v, "a finite number");
   if (!(x >= lo && x <= hi)) {
-    throw ConfigError(location(impl.source, lineOf(v)) + join(impl.path, key) + " = " + ommpc::detail::quote(v.Scalar(), 40, 0) +
-                      " is out of range [" + formatPlain(lo) + ", " + formatPlain(hi) + "]");
+    throw ConfigError(location(impl.source, lineOf(v)) + join(impl.path, key) + " = " +
+                      ommpc::detail::quote(v.Scalar(), 40, 0) + " is out of range [" +
+                      formatPlain(lo) + ", " + formatPlain(hi) + "]");
   }
   return x;
 }
@@ -413,8 +414,8 @@ bool Reader::get(const std::string& key, int& value, int lo, int hi) const {
   if (!v.IsScalar() || !parseInteger(v.Scalar(), x)) typeError(*impl_, key, v, "an integer");
   if (x < lo || x > hi) {
     throw ConfigError(location(impl_->source, lineOf(v)) + join(impl_->path, key) + " = " +
-                      ommpc::detail::quote(v.Scalar(), 40, 0) + " is out of range [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "]");
+                      ommpc::detail::quote(v.Scalar(), 40, 0) + " is out of range [" +
+                      std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
   value = static_cast<int>(x);
   return true;

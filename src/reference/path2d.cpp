@@ -134,6 +134,15 @@ Path2d::Path2d(std::vector<Eigen::Vector2d> waypoints, bool closed, std::string 
                         "add waypoints or smooth the corners");
     }
     M = std::min(2 * M, kMaxSamplesPerSegment);
+    // The table is uniform (M nodes in every segment): bound its size, and the time to build
+    // it, before growing it.
+    if (static_cast<long long>(segmentCount()) * M + 1 > kMaxTableNodes) {
+      throw ConfigError(who + "the spline turns too sharply between some of its " +
+                        std::to_string(segmentCount()) + " segments: its arc-length table would " +
+                        "need more than " + std::to_string(kMaxTableNodes) +
+                        " nodes (Path2d::kMaxTableNodes); smooth the sharpest corners or add "
+                        "waypoints around them");
+    }
   }
 }
 

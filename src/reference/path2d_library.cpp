@@ -10,10 +10,10 @@
 #include <string_view>
 #include <vector>
 
+#include "../config/input.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/path2d.hpp"
 #include "ommpc/reference/trajectory_file.hpp"
-#include "../config/input.hpp"
 
 namespace ommpc::reference {
 namespace {
@@ -269,9 +269,9 @@ Path2dPtr readPathFile(const std::string& file, const Path2d::Options& options,
                        const CsvLimits& limits) {
   options.validate();
   try {
-    const std::string text =
-        detail::readInputFile(file, file, limits.maxBytes, "CsvLimits::maxBytes",
-                              [&](const std::string& why) { return file + ": cannot open file (" + why + ")"; });
+    const std::string text = detail::readInputFile(
+        file, file, limits.maxBytes, "CsvLimits::maxBytes",
+        [&](const std::string& why) { return file + ": cannot open file (" + why + ")"; });
     return pathFromText(text, file, options, limits);
   } catch (const std::bad_alloc&) {
     throw ConfigError(file + ": out of memory while reading the path (see CsvLimits)");

@@ -15,10 +15,10 @@
 #include <system_error>
 #include <utility>
 
+#include "../config/input.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/min_snap.hpp"
 #include "ommpc/reference/spline.hpp"
-#include "../config/input.hpp"
 
 namespace ommpc::reference {
 namespace {
@@ -148,8 +148,8 @@ int CsvTable::find(std::initializer_list<std::string_view> aliases) const {
 void CsvTable::rejectOthers(const std::vector<int>& used, const std::string& knownNames) const {
   for (int c = 0; c < columnCount(); ++c) {
     if (std::find(used.begin(), used.end(), c) == used.end()) {
-      throw ConfigError(where(-1) + ": unknown column " + detail::quote(columns[c]) + " (known: " + knownNames +
-                        "; the first line that is not a comment must be the header)");
+      throw ConfigError(where(-1) + ": unknown column " + detail::quote(columns[c]) + " (known: " +
+                        knownNames + "; the first line that is not a comment must be the header)");
     }
   }
 }
@@ -184,13 +184,13 @@ CsvTable readNumericCsv(const std::string& path, const CsvLimits& limits) {
   }
 }
 
-CsvTable parseNumericCsv(std::string_view text, const std::string& path,
-                         const CsvLimits& limits) {
+CsvTable parseNumericCsv(std::string_view text, const std::string& path, const CsvLimits& limits) {
   CsvTable table;
   table.path = path;
   if (text.size() > limits.maxBytes) {
-    throw ConfigError(path + ": " + std::to_string(text.size()) + " bytes, more than the limit of " +
-                      std::to_string(limits.maxBytes) + " (CsvLimits::maxBytes)");
+    throw ConfigError(path + ": " + std::to_string(text.size()) +
+                      " bytes, more than the limit of " + std::to_string(limits.maxBytes) +
+                      " (CsvLimits::maxBytes)");
   }
   detail::LineSplitter lines(text);
   std::string_view raw;
@@ -245,7 +245,8 @@ CsvTable parseNumericCsv(std::string_view text, const std::string& path,
       if (res.ec != std::errc() || res.ptr != f.data() + f.size()) {
         throw ConfigError(where() + ": " + col() + ": " + shown + " is not a number");
       }
-      if (!std::isfinite(v)) throw ConfigError(where() + ": " + col() + ": " + shown + " is not finite");
+      if (!std::isfinite(v))
+        throw ConfigError(where() + ": " + col() + ": " + shown + " is not finite");
       table.values.push_back(v);
     }
     table.lines.push_back(lineNo);
@@ -275,7 +276,8 @@ std::string explainSplineFailure(const CsvTable& table, int timeColumn) {
     }
   }
   const double step = table.at(shortest, timeColumn) - table.at(shortest - 1, timeColumn);
-  return table.path + ": the rows cannot be joined by a finite spline (the derivatives overflow): " +
+  return table.path +
+         ": the rows cannot be joined by a finite spline (the derivatives overflow): " +
          "the shortest time step is " + num(step) + " s (lines " +
          std::to_string(table.lines[shortest - 1]) + "-" + std::to_string(table.lines[shortest]) +
          "), the largest value " + num(table.at(bigRow, bigCol)) + " (line " +
@@ -581,7 +583,8 @@ TrajectoryPtr minSnapFromTable(const CsvTable& table, const MinSnapParams& param
   p.waypoints = waypointsFromTable(table);
   const bool timed = p.waypoints.front().t.has_value();
   if (timed && p.duration > 0.0) {
-    throw ConfigError(table.path + ": the file gives a time for every waypoint (column t), so a "
+    throw ConfigError(table.path +
+                      ": the file gives a time for every waypoint (column t), so a "
                       "total duration cannot also be imposed");
   }
   if (p.headingMode == HeadingMode::Waypoints && !p.waypoints.front().heading) {
@@ -599,14 +602,14 @@ TrajectoryPtr minSnapFromTable(const CsvTable& table, const MinSnapParams& param
         closest = i;
       }
     }
-    std::string msg = table.path +
-                      ": no finite minimum-snap trajectory passes through these waypoints: the "
-                      "largest coordinate is " +
-                      num(w[far].p.cwiseAbs().maxCoeff()) + " m (line " +
-                      std::to_string(table.lines[far]) + "), the closest consecutive waypoints are " +
-                      num((w[closest].p - w[closest - 1].p).norm()) + " m apart (lines " +
-                      std::to_string(table.lines[closest - 1]) + "-" +
-                      std::to_string(table.lines[closest]) + ")";
+    std::string msg =
+        table.path +
+        ": no finite minimum-snap trajectory passes through these waypoints: the "
+        "largest coordinate is " +
+        num(w[far].p.cwiseAbs().maxCoeff()) + " m (line " + std::to_string(table.lines[far]) +
+        "), the closest consecutive waypoints are " +
+        num((w[closest].p - w[closest - 1].p).norm()) + " m apart (lines " +
+        std::to_string(table.lines[closest - 1]) + "-" + std::to_string(table.lines[closest]) + ")";
     if (timed) {
       std::size_t shortest = 1;
       for (std::size_t i = 2; i < w.size(); ++i) {

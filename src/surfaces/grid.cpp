@@ -225,9 +225,10 @@ std::vector<double> parseHeaderNumbers(std::string_view s, const std::string& pa
 
 ElevationGrid loadElevationCsv(const std::string& path, const GridLimits& limits) {
   try {
-    const std::string text =
-        detail::readInputFile(path, inFile(path), limits.maxBytes, "GridLimits::maxBytes",
-        [&](const std::string& why) { return inFile(path) + ": cannot be opened for reading (" + why + ")"; });
+    const std::string text = detail::readInputFile(
+        path, inFile(path), limits.maxBytes, "GridLimits::maxBytes", [&](const std::string& why) {
+          return inFile(path) + ": cannot be opened for reading (" + why + ")";
+        });
     return parseElevationCsv(text, path, limits);
   } catch (const std::bad_alloc&) {
     throw ConfigError(inFile(path) + ": out of memory while reading the grid (see GridLimits)");
@@ -411,9 +412,11 @@ struct PgmReader {
 ElevationGrid loadElevationPgm(const std::string& path, const PgmOptions& options) {
   options.validate();
   try {
-    const std::string data = detail::readInputFile(path, inFile(path), options.limits.maxBytes,
-                                                   "PgmOptions::limits.maxBytes",
-        [&](const std::string& why) { return inFile(path) + ": cannot be opened for reading (" + why + ")"; });
+    const std::string data = detail::readInputFile(
+        path, inFile(path), options.limits.maxBytes, "PgmOptions::limits.maxBytes",
+        [&](const std::string& why) {
+          return inFile(path) + ": cannot be opened for reading (" + why + ")";
+        });
     return parseElevationPgm(data, path, options);
   } catch (const std::bad_alloc&) {
     throw ConfigError(inFile(path) + ": out of memory while reading the image (see GridLimits)");

@@ -85,12 +85,15 @@ struct PlyElement {
 
 PointCloud loadPly(const std::string& path, const PointCloudLimits& limits) {
   try {
-    const std::string text =
-        detail::readInputFile(path, inFile(path), limits.maxBytes, "PointCloudLimits::maxBytes",
-        [&](const std::string& why) { return inFile(path) + ": cannot be opened for reading (" + why + ")"; });
+    const std::string text = detail::readInputFile(
+        path, inFile(path), limits.maxBytes, "PointCloudLimits::maxBytes",
+        [&](const std::string& why) {
+          return inFile(path) + ": cannot be opened for reading (" + why + ")";
+        });
     return parsePly(text, path, limits);
   } catch (const std::bad_alloc&) {
-    throw ConfigError(inFile(path) + ": out of memory while reading the cloud (see PointCloudLimits)");
+    throw ConfigError(inFile(path) +
+                      ": out of memory while reading the cloud (see PointCloudLimits)");
   }
 }
 
@@ -152,8 +155,7 @@ PointCloud parsePly(std::string_view contents, const std::string& path,
                           detail::quote(text));
       }
     } else {
-      throw ConfigError(atLine(path, line) + ": unknown PLY header keyword " +
-                        detail::quote(t[0]));
+      throw ConfigError(atLine(path, line) + ": unknown PLY header keyword " + detail::quote(t[0]));
     }
   }
   if (!haveEnd) throw ConfigError(inFile(path) + ": PLY header has no 'end_header'");
@@ -167,9 +169,10 @@ PointCloud parsePly(std::string_view contents, const std::string& path,
   }
   const PlyElement& V = elements[vertexElement];
   if (V.count > limits.maxPoints) {
-    throw ConfigError(inFile(path) + ": 'element vertex " + std::to_string(V.count) +
-                      "' declares more than " + std::to_string(limits.maxPoints) +
-                      " points, the limit PointCloudLimits::maxPoints (raise it for larger clouds)");
+    throw ConfigError(
+        inFile(path) + ": 'element vertex " + std::to_string(V.count) + "' declares more than " +
+        std::to_string(limits.maxPoints) +
+        " points, the limit PointCloudLimits::maxPoints (raise it for larger clouds)");
   }
   int ix = -1, iy = -1, iz = -1;
   bool hasList = false;
@@ -262,12 +265,15 @@ PointCloud parsePly(std::string_view contents, const std::string& path,
 
 PointCloud loadXyz(const std::string& path, const PointCloudLimits& limits) {
   try {
-    const std::string text =
-        detail::readInputFile(path, inFile(path), limits.maxBytes, "PointCloudLimits::maxBytes",
-        [&](const std::string& why) { return inFile(path) + ": cannot be opened for reading (" + why + ")"; });
+    const std::string text = detail::readInputFile(
+        path, inFile(path), limits.maxBytes, "PointCloudLimits::maxBytes",
+        [&](const std::string& why) {
+          return inFile(path) + ": cannot be opened for reading (" + why + ")";
+        });
     return parseXyz(text, path, limits);
   } catch (const std::bad_alloc&) {
-    throw ConfigError(inFile(path) + ": out of memory while reading the cloud (see PointCloudLimits)");
+    throw ConfigError(inFile(path) +
+                      ": out of memory while reading the cloud (see PointCloudLimits)");
   }
 }
 
@@ -656,8 +662,8 @@ static GroundFit fitGroundImpl(const PointCloud& cloud, const GroundFitParams& P
   if (!((cellsX + 1.0) * (cellsY + 1.0) <= static_cast<double>(P.max_cells))) {
     throw ConfigError("fitGround: the area " + num(size.x()) + " m x " + num(size.y()) +
                       " m at a spacing of " + num(h) + " m needs " +
-                      num((cellsX + 1.0) * (cellsY + 1.0)) + " grid nodes, more than max_cells = " +
-                      std::to_string(P.max_cells) +
+                      num((cellsX + 1.0) * (cellsY + 1.0)) +
+                      " grid nodes, more than max_cells = " + std::to_string(P.max_cells) +
                       "; use a larger spacing, a smaller area (a cloud with stray far points has a "
                       "large bounding box), or raise max_cells");
   }

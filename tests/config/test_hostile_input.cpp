@@ -57,7 +57,8 @@ TEST(HostileYaml, SectionsAskedForWithHasAreKnown) {
   if (r.has("plant")) r.child("plant").finish();
   if (r.has("sim")) r.child("sim").finish();
   const std::string msg = errorOf([&] { r.finish(); });
-  EXPECT_TRUE(contains(msg, "s.yaml:1: unknown key 'simm' (known: plant, sim; did you mean 'sim'?)"))
+  EXPECT_TRUE(
+      contains(msg, "s.yaml:1: unknown key 'simm' (known: plant, sim; did you mean 'sim'?)"))
       << msg;
 }
 

@@ -66,7 +66,8 @@ TEST(HostileCsv, HugeAndBinaryFieldsAreQuotedShortAndEscaped) {
   EXPECT_LT(msg.size(), 300u) << msg.substr(0, 300);
   EXPECT_TRUE(contains(msg, "'" + std::string(40, 'A') + "'… (1048576 bytes) is not a number"))
       << msg.substr(0, 300);
-  const std::string q = dir.write("b.csv", std::string("t,x,y,z\n0,0,0,1\n1,\x01\xff\x1b[2J,0,1\n"));
+  const std::string q =
+      dir.write("b.csv", std::string("t,x,y,z\n0,0,0,1\n1,\x01\xff\x1b[2J,0,1\n"));
   msg = errorOf([&] { readTrajectoryFile(q, noThrust()); });
   EXPECT_TRUE(contains(msg, "'\\x01\\xFF\\x1B[2J' is not a number")) << msg;
   const std::string r = dir.write("c.csv", "t,x,y," + huge + "\n");
@@ -148,9 +149,8 @@ TEST(HostilePath, AReversalIsRejectedWithItsLine) {
   EXPECT_EQ(errorOf([&] { readPathFile(q); }), "");
   // Closed: the corner at the first waypoint is checked too.
   const std::string r = dir.write("r.csv", "# closed: true\nx,y\n0,0\n3,0.1\n6,0\n3,0.05\n");
-  EXPECT_TRUE(contains(errorOf([&] { readPathFile(r); }), "reverses")) << errorOf([&] {
-    readPathFile(r);
-  });
+  EXPECT_TRUE(contains(errorOf([&] { readPathFile(r); }), "reverses"))
+      << errorOf([&] { readPathFile(r); });
 }
 
 TEST(HostilePath, HugeCoordinatesAreAClearError) {

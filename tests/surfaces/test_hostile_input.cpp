@@ -46,9 +46,8 @@ TEST(HostileGrid, ByteOrderMarkAndEveryLineEndAreAccepted) {
 
 TEST(HostileGrid, HugeAndBinaryFieldsAreQuotedShort) {
   const test::HostileDir dir("gridhuge");
-  const std::string p =
-      dir.write("g.csv", "# origin: 0, 0\n# spacing: 1\n0, " + std::string(1 << 20, '9') +
-                             "x, 1, 2\n");
+  const std::string p = dir.write(
+      "g.csv", "# origin: 0, 0\n# spacing: 1\n0, " + std::string(1 << 20, '9') + "x, 1, 2\n");
   std::string msg = errorOf([&] { loadElevationCsv(p); });
   EXPECT_LT(msg.size(), 300u) << msg.substr(0, 300);
   EXPECT_TRUE(contains(msg, "… (1048577 bytes) is not a number")) << msg.substr(0, 300);

@@ -42,6 +42,9 @@ struct PathPoint {
 
 class Path2d {
  public:
+  /// Bound on the arc-length table (segments × nodes per segment, ~24 bytes a node): a path
+  /// whose turns would need more is a ConfigError (checked before the table grows).
+  static constexpr long long kMaxTableNodes = 1LL << 22;
   struct Options {
     /// Arc-length table nodes per spline segment (doubled automatically, up to 4096, while the
     /// tangent turns by more than 0.25 rad between nodes).
