@@ -134,6 +134,15 @@ Path2d::Path2d(std::vector<Eigen::Vector2d> waypoints, bool closed, std::string 
                         "add waypoints or smooth the corners");
     }
     M = std::min(2 * M, kMaxSamplesPerSegment);
+    // The table is uniform (M nodes in every segment): bound its size, and the time to build
+    // it, before growing it.
+    if (static_cast<long long>(segmentCount()) * M + 1 > kMaxTableNodes) {
+      throw ConfigError(who + "the spline turns too sharply between some of its " +
+                        std::to_string(segmentCount()) + " segments: its arc-length table would " +
+                        "need more than " + std::to_string(kMaxTableNodes) +
+                        " nodes (Path2d::kMaxTableNodes); smooth the sharpest corners or add "
+                        "waypoints around them");
+    }
   }
 }
 
@@ -187,12 +196,15 @@ void Path2d::solveSpline() {
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
   lu.compute(A);
   if (lu.info() != Eigen::Success) {
-    throw ConfigError("path '" + name_ + "': the spline system is singular (" +
-                      lu.lastErrorMessage() + ")");
+    throw ConfigError("path '" + name_ +
+                      "': no spline through these waypoints can be computed in double precision "
+                      "(consecutive waypoints are too close together or too unevenly spaced)");
   }
   const Eigen::MatrixXd sol = lu.solve(rhs);
   if (lu.info() != Eigen::Success || !sol.allFinite()) {
-    throw ConfigError("path '" + name_ + "': the spline system could not be solved");
+    throw ConfigError("path '" + name_ +
+                      "': no finite spline through these waypoints (consecutive waypoints are too "
+                      "close together or too unevenly spaced)");
   }
   for (int i = 0; i < S; ++i) {
     const int a = i, b = (i + 1) % N;
