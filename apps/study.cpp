@@ -2,7 +2,6 @@
 // seeds (sim/study.hpp).
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -156,9 +155,7 @@ int runSeeds(const StudyOptions& opt) {
 }
 
 int runIdentify(const IdentifyOptions& opt) {
-  std::ifstream in(opt.log);
-  if (!in) throw Error("cannot open " + opt.log);
-  const sim::InnerLoopFit f = sim::identifyInnerLoop(in, opt.log, opt.maxDelay);
+  const sim::InnerLoopFit f = sim::identifyInnerLoopFile(opt.log, opt.maxDelay);
   std::printf("%-8s %10s %10s %12s %8s\n", "lag", "tau_s", "delay_s", "rms_resid", "samples");
   const auto row = [](const char* n, const sim::LagFit& l) {
     std::printf("%-8s %10.4f %10.4f %12.4g %8d\n", n, l.tau, l.delay, l.rmsResidual, l.samples);

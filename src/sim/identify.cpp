@@ -1,5 +1,7 @@
 #include "ommpc/sim/identify.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <istream>
 #include <limits>
@@ -7,6 +9,7 @@
 #include <sstream>
 
 #include "ommpc/errors.hpp"
+#include "ommpc/reference/trajectory_file.hpp"
 
 namespace ommpc::sim {
 
@@ -50,55 +53,49 @@ LagFit fitFirstOrderLag(const std::vector<const std::vector<double>*>& commands,
   return best;
 }
 
-InnerLoopFit identifyInnerLoop(std::istream& in, const std::string& name, double maxDelay) {
-  std::string line;
-  int lineNo = 1;
-  if (!std::getline(in, line)) throw ConfigError(name + ": empty log");
-  std::map<std::string, int> col;
-  {
-    std::stringstream ss(line);
-    std::string h;
-    int i = 0;
-    while (std::getline(ss, h, ',')) col[h] = i++;
-  }
+namespace {
+
+InnerLoopFit identifyFromTable(const reference::CsvTable& table, double maxDelay) {
   const char* need[] = {"t",       "u.a_T",   "u.wx",    "u.wy",         "u.wz",
                         "omega.x", "omega.y", "omega.z", "thrust_actual"};
-  for (const char* k : need)
-    if (!col.count(k)) throw ConfigError(name + ":1: missing column '" + k + "'");
   std::map<std::string, std::vector<double>> v;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    if (line.empty()) continue;
-    std::vector<double> row;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
-      char* end = nullptr;
-      const double x = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || *end != '\0' || !std::isfinite(x))
-        throw ConfigError(name + ":" + std::to_string(lineNo) + ": not a finite number: '" + cell +
-                          "'");
-      row.push_back(x);
-    }
-    for (const char* k : need) {
-      const int c = col[k];
-      if (c >= static_cast<int>(row.size()))
-        throw ConfigError(name + ":" + std::to_string(lineNo) + ": missing column '" + k + "'");
-      v[k].push_back(row[static_cast<std::size_t>(c)]);
-    }
+  for (const char* k : need) {
+    std::string lower = k;  // the table's names are lower-cased
+    for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    const int c = table.find({lower});
+    if (c < 0) throw ConfigError(table.where(-1) + ": missing column '" + k + "'");
+    std::vector<double>& col = v[k];
+    col.reserve(static_cast<std::size_t>(table.rowCount()));
+    for (int r = 0; r < table.rowCount(); ++r) col.push_back(table.at(r, c));
   }
   const auto& t = v["t"];
-  if (t.size() < 20) throw ConfigError(name + ": fewer than 20 rows");
+  if (t.size() < 20) throw ConfigError(table.path + ": fewer than 20 rows");
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  if (!(dt > 0.0 && std::isfinite(dt))) throw ConfigError(table.path + ": t does not increase");
   for (std::size_t k = 1; k < t.size(); ++k)
     if (std::abs(t[k] - t[k - 1] - dt) > 1e-6 + 1e-3 * dt)
-      throw ConfigError(name + ":" + std::to_string(k + 2) + ": rows are not evenly spaced in t");
-  const int md = static_cast<int>(std::lround(maxDelay / dt));
+      throw ConfigError(table.where(static_cast<int>(k)) + ": rows are not evenly spaced in t");
+  if (!(std::isfinite(maxDelay) && maxDelay >= 0.0))
+    throw ConfigError("identify: the largest delay must be a finite number >= 0");
+  // at most the log's length: a delay beyond it leaves nothing to fit
+  const int md = static_cast<int>(std::min(std::round(maxDelay / dt), double(t.size())));
   InnerLoopFit fit;
   fit.rate = fitFirstOrderLag({&v["u.wx"], &v["u.wy"]}, {&v["omega.x"], &v["omega.y"]}, dt, md);
   fit.yaw = fitFirstOrderLag({&v["u.wz"]}, {&v["omega.z"]}, dt, md);
   fit.thrust = fitFirstOrderLag({&v["u.a_T"]}, {&v["thrust_actual"]}, dt, md);
   return fit;
+}
+
+}  // namespace
+
+InnerLoopFit identifyInnerLoop(std::istream& in, const std::string& name, double maxDelay) {
+  std::ostringstream text;
+  text << in.rdbuf();
+  return identifyFromTable(reference::parseNumericCsv(text.str(), name), maxDelay);
+}
+
+InnerLoopFit identifyInnerLoopFile(const std::string& path, double maxDelay) {
+  return identifyFromTable(reference::readNumericCsv(path), maxDelay);
 }
 
 }  // namespace ommpc::sim

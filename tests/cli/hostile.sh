@@ -143,6 +143,8 @@ expect 0 "--help" -- "$OMMPC" --help
 mkfifo fifo.yaml
 TIMEOUT=20 expect 1 "--config FIFO" -- "$OMMPC" sim quadrotor -t hover -q -c fifo.yaml
 contains "fifo.yaml"
+TIMEOUT=20 expect 1 "identify on a FIFO" -- "$OMMPC" identify fifo.yaml
+contains "fifo.yaml"
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures check(s) failed"

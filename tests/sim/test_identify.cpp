@@ -69,7 +69,12 @@ TEST(Identify, BadLogsNameTheProblem) {
   EXPECT_NE(msg("t,u.a_T\n0,1\n").find("log.csv:1: missing column 'u.wx'"), std::string::npos);
   std::string bad = "t,u.a_T,u.wx,u.wy,u.wz,omega.x,omega.y,omega.z,thrust_actual\n";
   bad += "0,1,0,0,0,0,0,0,1\n0.01,1,0,0,nan,0,0,0,1\n";
-  EXPECT_NE(msg(bad).find("log.csv:3: not a finite number"), std::string::npos);
+  EXPECT_NE(msg(bad).find("log.csv:3: "), std::string::npos) << msg(bad);
+  EXPECT_NE(msg(bad).find("is not finite"), std::string::npos) << msg(bad);
+  // a 10 MB field is quoted, not echoed whole
+  std::string huge = "t,u.a_T,u.wx,u.wy,u.wz,omega.x,omega.y,omega.z,thrust_actual\n0,1,0,0,";
+  huge += std::string(10'000'000, '7') + "x,0,0,0,1\n";
+  EXPECT_LT(msg(huge).size(), 400u);
   std::string flat = "t,u.a_T,u.wx,u.wy,u.wz,omega.x,omega.y,omega.z,thrust_actual\n";
   for (int k = 0; k < 50; ++k) flat += std::to_string(k * 0.01) + ",9.81,0,0,0,0,0,0,9.81\n";
   EXPECT_NE(msg(flat).find("does not excite"), std::string::npos);

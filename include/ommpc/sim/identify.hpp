@@ -36,6 +36,9 @@ LagFit fitFirstOrderLag(const std::vector<const std::vector<double>*>& commands,
 
 /// Reads a simulator CSV log (columns t, u.a_T, u.wx, u.wy, u.wz, omega.x, omega.y, omega.z,
 /// thrust_actual) and fits the three lags. Errors name the file and line.
+/// The CSV is read by reference::parseNumericCsv (quoted fields, any line end, limits).
 InnerLoopFit identifyInnerLoop(std::istream& csv, const std::string& name, double maxDelay = 0.05);
+/// The same for a file (a regular file within reference::CsvLimits; a FIFO is refused).
+InnerLoopFit identifyInnerLoopFile(const std::string& path, double maxDelay = 0.05);
 
 }  // namespace ommpc::sim
