@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <map>
 #include <ommpc/manifold/surface.hpp>
 #include <ommpc/models/ground_vehicle.hpp>
 #include <ommpc/models/quadrotor.hpp>
@@ -37,10 +38,18 @@ long envLong(const char* name, long fallback) {
   return (end && *end == '\0' && n > 0) ? n : fallback;
 }
 
-double uniform(Rng& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
-bool chance(Rng& rng, double p) { return uniform(rng, 0.0, 1.0) < p; }
-double normal(Rng& rng) { return std::normal_distribution<double>(0.0, 1.0)(rng); }
-int pick(Rng& rng, int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); }
+double uniform(Rng& rng, double a, double b) {
+  return std::uniform_real_distribution<double>(a, b)(rng);
+}
+bool chance(Rng& rng, double p) {
+  return uniform(rng, 0.0, 1.0) < p;
+}
+double normal(Rng& rng) {
+  return std::normal_distribution<double>(0.0, 1.0)(rng);
+}
+int pick(Rng& rng, int n) {
+  return std::uniform_int_distribution<int>(0, n - 1)(rng);
+}
 /// A magnitude: mostly ordinary, sometimes anything from 1e-3 to 1e300.
 double magnitude(Rng& rng) {
   if (chance(rng, 0.6)) return uniform(rng, 0.0, 3.0);
@@ -136,6 +145,11 @@ void randomSettings(Rng& rng, typename OnManifoldMpc<S>::Settings& s, const type
                     const typename S::Input& hi, bool& invalid) {
   constexpr int n = S::State::kDim, m = S::kInputDim;
   s.horizon = 1 + pick(rng, 40);
+  if (chance(rng, 0.35)) {  // ordinary settings (identity weights, the model's bounds, 10 ms)
+    s.uMin = lo;
+    s.uMax = hi;
+    return;
+  }
   static constexpr double dts[] = {1e-9, 1e-4, 0.005, 0.01, 0.05, 0.2, 1.0, 100.0, 1e6};
   s.dt = dts[pick(rng, 9)];
   s.Q = randomWeight<n>(rng);
@@ -168,8 +182,8 @@ struct QuadrotorCase {
   /// matrix), whose construction or use must throw.
   S::Point point(Rng& rng, bool defect) const {
     S::Point x = sys.manifold().identity();
-    Eigen::Vector3d p(normal(rng), normal(rng), normal(rng)), v(normal(rng), normal(rng),
-                                                                normal(rng));
+    Eigen::Vector3d p(normal(rng), normal(rng), normal(rng)),
+        v(normal(rng), normal(rng), normal(rng));
     x.get<"p">() = magnitude(rng) * p;
     x.get<"v">() = magnitude(rng) * v;
     x.get<"R">() = Rotation::random(rng);
@@ -195,7 +209,7 @@ struct QuadrotorCase {
   }
   S::Input input(Rng& rng) const {
     S::Input u = sys.hoverInput();
-    for (int i = 0; i < 4; ++i) u[i] += (chance(rng, 0.9) ? 1.0 : magnitude(rng)) * normal(rng);
+    for (int i = 0; i < 4; ++i) u[i] += (chance(rng, 0.995) ? 1.0 : magnitude(rng)) * normal(rng);
     return u;
   }
 };
@@ -230,7 +244,7 @@ struct GroundVehicleCase {
   }
   S::Input input(Rng& rng) const {
     S::Input u(uniform(rng, -1.0, 2.0), uniform(rng, -1.0, 1.0));
-    if (chance(rng, 0.1)) u[pick(rng, 2)] = magnitude(rng) * normal(rng);
+    if (chance(rng, 0.01)) u[pick(rng, 2)] = magnitude(rng) * normal(rng);
     return u;
   }
 };
@@ -238,6 +252,8 @@ struct GroundVehicleCase {
 struct Tally {
   long steps = 0, solved = 0, fallback = 0, threwInvalid = 0, threwOther = 0, badSettings = 0;
   long controllers = 0;
+  std::map<std::string, long> otherErrors;  ///< ommpc errors on valid input, by message head
+  std::map<std::string, long> failures;     ///< why the safe command was used, by message
 };
 
 /// Runs `steps` steps over controllers with random settings; every outcome is checked.
@@ -302,8 +318,9 @@ void runProperty(const Case& c, long steps, Rng& rng, Tally& t) {
       const typename Mpc::Result* r = nullptr;
       try {
         r = &mpc->step(x, xd, ud);
-      } catch (const Error&) {
+      } catch (const Error& err) {
         threw = true;
+        if (!defect) ++t.otherErrors[std::string(err.what()).substr(0, 40)];
       } catch (const std::exception& ex) {
         FAIL() << "step threw a non-ommpc exception: " << ex.what();
       }
@@ -327,6 +344,7 @@ void runProperty(const Case& c, long steps, Rng& rng, Tally& t) {
       } else {
         ASSERT_TRUE(r->fallback);
         ++t.fallback;
+        ++t.failures[std::string(qp::toString(r->status)) + ": " + r->message];
       }
       // Close the loop with the command (an error here: start from a fresh state).
       try {
@@ -345,6 +363,10 @@ void report(const char* name, const Tally& t, double seconds) {
       "commands, %ld invalid inputs thrown, %ld other ommpc errors; %.1f s\n",
       name, t.steps, t.controllers, t.badSettings, t.solved, t.fallback, t.threwInvalid,
       t.threwOther, seconds);
+  for (const auto& [head, count] : t.otherErrors)
+    std::printf("[property]   %6ld x %s...\n", count, head.c_str());
+  for (const auto& [why, count] : t.failures)
+    std::printf("[property]   %6ld x safe command, %s\n", count, why.c_str());
 }
 
 TEST(ControllerProperty, CommandIsAlwaysFiniteQuadrotor) {

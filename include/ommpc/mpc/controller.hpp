@@ -63,7 +63,7 @@ class OnManifoldMpc {
   static constexpr int kDefaultMaxHorizon = 10000;
 
   struct Settings {
-    int horizon = 8;              ///< N, 1 ≤ N ≤ maxHorizon
+    int horizon = 8;  ///< N, 1 ≤ N ≤ maxHorizon
     /// Upper limit on N, checked before anything is allocated: memory and construction time grow
     /// linearly in N (a few kB per stage). Raise it for longer horizons.
     int maxHorizon = kDefaultMaxHorizon;

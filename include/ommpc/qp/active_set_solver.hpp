@@ -247,8 +247,8 @@ void ActiveSetSolver<NX, NU>::warmStart(const Sol& prev, double shift) {
         {lmax, prev.lam_lbu[k].cwiseAbs().maxCoeff(), prev.lam_ubu[k].cwiseAbs().maxCoeff()});
   const double thr = 1e-7 * std::max(1.0, lmax);
   for (int k = 0; k < N_; ++k) {
-    const int j = std::clamp(static_cast<int>(std::lround(std::clamp(k + shift, -1.0, 1.0 * N_))),
-                             0, N_ - 1);
+    const int j =
+        std::clamp(static_cast<int>(std::lround(std::clamp(k + shift, -1.0, 1.0 * N_))), 0, N_ - 1);
     unsigned lo = 0u, hi = 0u;
     for (int i = 0; i < NU; ++i) {
       if (prev.lam_lbu[j][i] > thr) lo |= 1u << i;

@@ -155,7 +155,7 @@ struct OcpQp {
 /// docs/qp.md (each divided by max(1, magnitude of the terms that make it up)).
 struct SolveInfo {
   Status status = Status::InvalidInput;
-  const char* message = "not solved";    ///< static string, never owned
+  const char* message = "not solved";  ///< static string, never owned
   int stage = -1;  ///< InvalidInput: the stage k of the offending data (-1: none, or not a stage's)
   SolverKind solver = SolverKind::Auto;  ///< solver that actually ran
   int iterations = 0;
@@ -175,8 +175,8 @@ struct Solution {
   explicit Solution(int N, int ngMax = 0) { setup(N, ngMax); }
   void setup(int N, int ngMax = 0) {
     if (N < 0 || ngMax < 0) {
-      throw ConfigError("Solution::setup: N and ngMax must be >= 0, got N = " +
-                        std::to_string(N) + ", ngMax = " + std::to_string(ngMax));
+      throw ConfigError("Solution::setup: N and ngMax must be >= 0, got N = " + std::to_string(N) +
+                        ", ngMax = " + std::to_string(ngMax));
     }
     N_ = N;
     const auto n = static_cast<std::size_t>(N_);
@@ -208,8 +208,8 @@ struct Solution {
 
 struct SolverSettings {
   SolverKind kind = SolverKind::Auto;
-  int maxIterations = 100;    ///< IPM iterations / active-set Newton iterations, >= 1
-  double tolerance = 1e-9;    ///< on every scaled KKT measure, in (0, 1)
+  int maxIterations = 100;  ///< IPM iterations / active-set Newton iterations, >= 1
+  double tolerance = 1e-9;  ///< on every scaled KKT measure, in (0, 1)
   /// Finite data, lb <= ub, 0 <= ng_k <= ngMax. The horizon and stage-array sizes are checked on
   /// every solve whatever this says (a mismatch throws ConfigError).
   bool validateInput = true;

@@ -41,8 +41,8 @@ bool quickValid(const OcpQp<NX, NU>& qp, int N, bool abFinite) {
   bool ok = true;
   for (int k = 0; k < N; ++k) {
     acc += (s.diagonalQ ? nonFinite(qp.Q[k].diagonal()) : nonFinite(qp.Q[k])) +
-           (s.diagonalR ? nonFinite(qp.R[k].diagonal()) : nonFinite(qp.R[k])) +
-           nonFinite(qp.q[k]) + nonFinite(qp.r[k]);
+           (s.diagonalR ? nonFinite(qp.R[k].diagonal()) : nonFinite(qp.R[k])) + nonFinite(qp.q[k]) +
+           nonFinite(qp.r[k]);
     if (!abFinite) acc += nonFinite(qp.A[k]) + nonFinite(qp.B[k]);
     if (s.hasAffine) acc += nonFinite(qp.c[k]);
     if (s.hasCrossTerm) acc += nonFinite(qp.S[k]);
@@ -52,11 +52,10 @@ bool quickValid(const OcpQp<NX, NU>& qp, int N, bool abFinite) {
   return ok && acc == 0.0;
 }
 
-[[noreturn, gnu::cold, gnu::noinline]] inline void throwStructure(const char* who,
-                                                                  const char* what, long got,
-                                                                  long expected) {
-  throw ConfigError(std::string(who) + ": " + what + " is " + std::to_string(got) +
-                    ", expected " + std::to_string(expected) +
+[[noreturn, gnu::cold, gnu::noinline]] inline void throwStructure(const char* who, const char* what,
+                                                                  long got, long expected) {
+  throw ConfigError(std::string(who) + ": " + what + " is " + std::to_string(got) + ", expected " +
+                    std::to_string(expected) +
                     " (set the QP, the solver and the solution up with the same N)");
 }
 
@@ -115,8 +114,7 @@ template <int NX, int NU>
 const char* validate(const OcpQp<NX, NU>& qp, int N, int ngMax, bool abFinite, int& stage) {
   stage = -1;
   const QpStructure& s = qp.structure;
-  if (!s.hasStateBounds && !s.hasGeneralConstraints && quickValid(qp, N, abFinite))
-    return nullptr;
+  if (!s.hasStateBounds && !s.hasGeneralConstraints && quickValid(qp, N, abFinite)) return nullptr;
   if (!qp.x0.allFinite()) return "x0 is not finite";
   for (int k = 0; k <= N; ++k) {
     stage = k;

@@ -42,35 +42,33 @@ const char* verifySolution(const OcpQp<NX, NU>& qp, const Solution<NX, NU>& s,
   const int N = qp.N();
   const QpStructure& f = qp.structure;
   double fin = nonFinite(s.x[0] - qp.x0);  // NaN-propagating: 0 while everything is finite
-  double st = 0.0, sts = 1.0, pr = absMax(s.x[0] - qp.x0) / std::max(1.0, absMax(qp.x0)), du = 0.0, cp = 0.0;
-  double lmax = 1.0;
-  // First pass: the largest multiplier (the scale of the dual and complementarity measures).
-  for (int k = 0; k <= N; ++k) {
-    if (k < N) lmax = std::max({lmax, absMax(s.lam_lbu[k]), absMax(s.lam_ubu[k])});
-    if (f.hasStateBounds && k >= 1)
-      lmax = std::max({lmax, absMax(s.lam_lbx[k]), absMax(s.lam_ubx[k])});
-    const int m = f.hasGeneralConstraints ? qp.ng[k] : 0;
-    if (m > 0) lmax = std::max(lmax, absMax(s.lam_g[k].head(m)));
-  }
+  double st = 0.0, sts = 1.0, pr = absMax(s.x[0] - qp.x0) / std::max(1.0, absMax(qp.x0));
+  // Dual and complementarity measures before their division by max(1, ‖μ‖∞), a global factor
+  // applied at the end (one pass).
+  double neg = 0.0, stray = 0.0, cpRaw = 0.0, lmax = 1.0;
   auto side = [&](double lam, double slack, double bnd, double val) {
-    const double sc = std::max({1.0, std::abs(bnd), std::abs(val)});
+    const double sc = std::max(1.0, std::max(std::abs(bnd), std::abs(val)));
     fin += (lam + slack) * 0.0;
-    du = std::max(du, -lam / lmax);
+    neg = std::max(neg, -lam);
+    lmax = std::max(lmax, std::abs(lam));
     pr = std::max(pr, -slack / sc);
-    cp = std::max(cp, std::abs(lam * slack) / (lmax * sc));
+    cpRaw = std::max(cpRaw, std::abs(lam * slack) / sc);
   };
   auto box = [&](const auto& lb, const auto& ub, const auto& z, const auto& ll, const auto& lu) {
     for (int i = 0; i < z.size(); ++i) {
-      fin += (ll[i] + lu[i]) * 0.0;
       if (lb[i] > -kInf)
         side(ll[i], z[i] - lb[i], lb[i], z[i]);
       else
-        du = std::max(du, std::abs(ll[i]));
+        stray = std::max(stray, std::abs(ll[i])) + ll[i] * 0.0;
       if (ub[i] < kInf)
         side(lu[i], ub[i] - z[i], ub[i], z[i]);
       else
-        du = std::max(du, std::abs(lu[i]));
+        stray = std::max(stray, std::abs(lu[i])) + lu[i] * 0.0;
     }
+  };
+  // max(|a|, |b|, |c|) over the entries, in one reduction.
+  auto absMax3 = [](const auto& a, const auto& b, const auto& c) {
+    return a.cwiseAbs().cwiseMax(b.cwiseAbs()).cwiseMax(c.cwiseAbs()).maxCoeff();
   };
   for (int k = 0; k <= N; ++k) {
     const int m = f.hasGeneralConstraints ? qp.ng[k] : 0;
@@ -85,19 +83,19 @@ const char* verifySolution(const OcpQp<NX, NU>& qp, const Solution<NX, NU>& s,
       const VecU ru = hz + et + gl;
       fin += nonFinite(ru);
       st = std::max(st, absMax(ru));
-      sts = std::max({sts, absMax(hz), absMax(et), absMax(gl)});
+      sts = std::max(sts, absMax3(hz, et, gl));
       box(qp.lbu[k], qp.ubu[k], u, s.lam_lbu[k], s.lam_ubu[k]);
       VecX ax = VecX::Zero(), bu = VecX::Zero();
       pat.addA(qp.A[k], s.x[k], ax);
       pat.addB(qp.B[k], u, bu);
       VecX e = ax + bu - s.x[k + 1];
-      double sc = std::max({1.0, absMax(ax), absMax(bu), absMax(s.x[k + 1])});
+      double sc = absMax3(ax, bu, s.x[k + 1]);
       if (f.hasAffine) {
         e += qp.c[k];
         sc = std::max(sc, absMax(qp.c[k]));
       }
       fin += nonFinite(e);
-      pr = std::max(pr, absMax(e) / sc);
+      pr = std::max(pr, absMax(e) / std::max(1.0, sc));
     }
     if (k >= 1) {
       const VecX& x = s.x[k];
@@ -116,7 +114,7 @@ const char* verifySolution(const OcpQp<NX, NU>& qp, const Solution<NX, NU>& s,
       const VecX rx = hz + et + gl;
       fin += nonFinite(rx);
       st = std::max(st, absMax(rx));
-      sts = std::max({sts, absMax(hz), absMax(et), absMax(gl)});
+      sts = std::max(sts, absMax3(hz, et, gl));
     }
     for (int i = 0; i < m; ++i) {
       double v = qp.C[k].row(i).dot(s.x[k]);
@@ -124,6 +122,7 @@ const char* verifySolution(const OcpQp<NX, NU>& qp, const Solution<NX, NU>& s,
       side(s.lam_g[k][i], qp.d[k][i] - v, qp.d[k][i], v);
     }
   }
+  const double du = std::max(neg / lmax, stray), cp = cpRaw / lmax;
   if (!(fin == 0.0)) return "final check: the solution is not finite or its KKT terms overflow";
   const double lim = std::max(kVerifyFactor * tolerance, kVerifyFloor);
   if (!(pr <= lim)) return "final check: primal residual above tolerance";
