@@ -199,6 +199,40 @@ class DocumentCheck {
   std::vector<std::string> path_;
 };
 
+/// The line of the start of a second document in `text` (0: none): a "---" line after content,
+/// or content after a "..." line. Markers are recognised at the start of a line only, where no
+/// scalar can begin with them (YAML 1.2, c-forbidden), so the scan needs no parse.
+int secondDocumentLine(const std::string& text) {
+  bool content = false, ended = false;
+  int line = 0;
+  for (std::size_t pos = 0; pos < text.size();) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string_view l(text.data() + pos, end - pos);
+    pos = end + 1;
+    ++line;
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    auto marker = [&](std::string_view m) {
+      return l.substr(0, 3) == m && (l.size() == 3 || l[3] == ' ' || l[3] == '\t');
+    };
+    if (marker("---")) {
+      if (content || ended) return line;
+      content = true;  // the first document starts here (its content may follow on this line)
+      continue;
+    }
+    if (marker("...")) {
+      ended = true;
+      continue;
+    }
+    const std::size_t first = l.find_first_not_of(" \t");
+    if (first == std::string_view::npos || l[first] == '#') continue;
+    if (l.front() == '%' && !content) continue;  // a directive
+    if (ended) return line;
+    content = true;
+  }
+  return 0;
+}
+
 /// Whether the flow sequence starting at `pos` in `text` ('[') has an empty entry that YAML
 /// drops: a comma right before the closing ']' (comments, quotes and nesting skipped).
 bool hasTrailingComma(const std::string& text, std::size_t pos) {
@@ -257,13 +291,15 @@ Reader Reader::loadString(const std::string& text, const std::string& name,
                       " (ReaderLimits::maxBytes)");
   }
   try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      throw ConfigError(location(name, lineOf(docs[1])) +
-                        "a second YAML document (after '---'); a configuration file holds one "
-                        "(remove the '---' line or split the file)");
+    // Not YAML::LoadAll: yaml-cpp 0.7 can loop forever, allocating, looking for a second
+    // document in malformed text (fuzz/regressions/quadrotor_yaml/); the markers are found
+    // by a scan instead.
+    if (const int second = secondDocumentLine(text); second > 0) {
+      throw ConfigError(location(name, second) +
+                        "a second YAML document (after '---' or '...'); a configuration file "
+                        "holds one (remove the marker or split the file)");
     }
-    if (!docs.empty()) impl->node = docs.front();
+    impl->node = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
     throw ConfigError(location(name, line) + "YAML syntax error: " + e.msg);
