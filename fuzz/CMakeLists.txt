@@ -1,24 +1,17 @@
 # libFuzzer targets, one per parser/loader (fuzz/README.md). Configured only with
 # -DOMMPC_FUZZ=ON and clang (scripts/fuzz.sh does both, in build-fuzz/). The library sources a
-# loader runs through (config/, reference/, surfaces/, models/, the sim configuration readers)
-# are compiled with the targets' instrumentation: coverage for the fuzzer, AddressSanitizer and
-# UndefinedBehaviorSanitizer including float-cast-overflow, nothing recoverable. The rest of the
-# library (solvers, controllers: linked, never run by a loader) is compiled plainly, which keeps
-# the build within minutes on two cores.
+# loader runs through (config/, reference/, surfaces/, models/, manifold/ and the sim
+# configuration readers) are compiled again here with the targets' instrumentation: coverage for
+# the fuzzer, AddressSanitizer and UndefinedBehaviorSanitizer including float-cast-overflow,
+# nothing recoverable. The rest of the library, which the YAML targets link but no loader runs
+# (solvers, controllers, the closed loops), is compiled plainly at -O0: the fuzz build then takes
+# minutes, not an hour, on two cores. The `ommpc` target itself is not built.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "OMMPC_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
 
 set(OMMPC_FUZZ_SANITIZE -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
                         -fno-omit-frame-pointer -gline-tables-only)
-file(GLOB OMMPC_FUZZ_INSTRUMENTED ${PROJECT_SOURCE_DIR}/src/config/*.cpp
-     ${PROJECT_SOURCE_DIR}/src/reference/*.cpp ${PROJECT_SOURCE_DIR}/src/surfaces/*.cpp
-     ${PROJECT_SOURCE_DIR}/src/models/*.cpp ${PROJECT_SOURCE_DIR}/src/sim/*_params.cpp
-     ${PROJECT_SOURCE_DIR}/src/sim/*_scenario.cpp)
-set_source_files_properties(${OMMPC_FUZZ_INSTRUMENTED} DIRECTORY ${PROJECT_SOURCE_DIR}
-                            PROPERTIES COMPILE_OPTIONS
-                            "-fsanitize=fuzzer-no-link;${OMMPC_FUZZ_SANITIZE}")
-
 # The file formats need only these layers: a small instrumented library of them builds in a few
 # minutes, so those targets need not wait for the whole library (which the YAML targets need,
 # through the sim configuration loaders).
@@ -30,6 +23,19 @@ target_include_directories(ommpc_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR}/inclu
 target_link_libraries(ommpc_fuzz_parsers PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
 target_compile_options(ommpc_fuzz_parsers PRIVATE -fsanitize=fuzzer-no-link ${OMMPC_FUZZ_SANITIZE})
 
+file(GLOB OMMPC_FUZZ_SIM_READERS ${PROJECT_SOURCE_DIR}/src/sim/*_params.cpp
+     ${PROJECT_SOURCE_DIR}/src/sim/*_scenario.cpp)
+add_library(ommpc_fuzz_sim_readers STATIC ${OMMPC_FUZZ_SIM_READERS})
+target_link_libraries(ommpc_fuzz_sim_readers PUBLIC ommpc_fuzz_parsers)
+target_compile_options(ommpc_fuzz_sim_readers PRIVATE -fsanitize=fuzzer-no-link
+                                                      ${OMMPC_FUZZ_SANITIZE})
+file(GLOB OMMPC_FUZZ_REST ${PROJECT_SOURCE_DIR}/src/control/*.cpp ${PROJECT_SOURCE_DIR}/src/mpc/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/qp/*.cpp ${PROJECT_SOURCE_DIR}/src/sim/*.cpp)
+list(REMOVE_ITEM OMMPC_FUZZ_REST ${OMMPC_FUZZ_SIM_READERS})
+add_library(ommpc_fuzz_rest STATIC ${OMMPC_FUZZ_REST})
+target_link_libraries(ommpc_fuzz_rest PUBLIC ommpc_fuzz_parsers)
+target_compile_options(ommpc_fuzz_rest PRIVATE -O0)
+
 set(OMMPC_FUZZ_TARGETS trajectory_csv waypoint_csv path_csv quadrotor_yaml ugv_yaml pgm grid_csv
                        ply xyz)
 foreach(t IN LISTS OMMPC_FUZZ_TARGETS)
@@ -37,7 +43,9 @@ foreach(t IN LISTS OMMPC_FUZZ_TARGETS)
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer ${OMMPC_FUZZ_SANITIZE} -Wall -Wextra)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer ${OMMPC_FUZZ_SANITIZE})
   if(t MATCHES "_yaml$")
-    target_link_libraries(fuzz_${t} PRIVATE ommpc::ommpc)
+    # Twice: the two libraries refer to each other.
+    target_link_libraries(fuzz_${t} PRIVATE ommpc_fuzz_sim_readers ommpc_fuzz_rest
+                                            ommpc_fuzz_sim_readers ommpc_fuzz_rest)
   else()
     target_link_libraries(fuzz_${t} PRIVATE ommpc_fuzz_parsers)
   endif()
