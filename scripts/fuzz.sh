@@ -13,7 +13,7 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${OMMPC_FUZZ_BUILD:-$ROOT/build-fuzz}"
-TARGETS=(trajectory_csv waypoint_csv path_csv quadrotor_yaml ugv_yaml pgm grid_csv ply xyz)
+TARGETS=(trajectory_csv waypoint_csv path_csv quadrotor_yaml ugv_yaml pgm grid_csv ply xyz cli)
 OPTS=(-max_len=4096 -timeout=10 -rss_limit_mb=2048)
 
 configure() {
