@@ -86,8 +86,10 @@ void expectSecondOrder(const Sys& sys, std::mt19937_64& rng, double dt, int samp
         SCOPED_TRACE(::testing::Message()
                      << "sample " << i << " residuals " << r.r1 << " " << r.r2 << " " << r.r4);
         if (r.r1 < 1e-11) continue;  // locally linear: nothing to compare
+        // r(h) = a h² + b h³: the coarsest pair may carry some of the cubic term (up to ~5.3
+        // with clang's floating point); the finer pair below pins the order down.
         EXPECT_GT(r.r1 / r.r2, 3.0);
-        EXPECT_LT(r.r1 / r.r2, 5.0);
+        EXPECT_LT(r.r1 / r.r2, 6.0);
         EXPECT_GT(r.r2 / r.r4, 3.3);
         EXPECT_LT(r.r2 / r.r4, 4.7);
         ++checked;
