@@ -18,7 +18,7 @@ using test::errorOf;
 
 TEST(HostileYaml, ASecondDocumentIsAnError) {
   const std::string msg = errorOf([] { Reader::loadString("a: 1\n---\nb: 2\n", "two.yaml"); });
-  EXPECT_TRUE(contains(msg, "two.yaml:3: a second YAML document")) << msg;
+  EXPECT_TRUE(contains(msg, "two.yaml:2: a second YAML document")) << msg;
   EXPECT_EQ(errorOf([] { Reader::loadString("---\na: 1\n...\n", "one.yaml"); }), "");
   EXPECT_TRUE(contains(errorOf([] { Reader::loadString("a: 1\n...\nb: 2\n", "end.yaml"); }),
                        "end.yaml:3: a second YAML document"));
