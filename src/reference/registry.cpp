@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <system_error>
 
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/library.hpp"
@@ -30,7 +31,8 @@ TrajectoryPtr makeTrajectory(const std::string& name, const TrajectoryOptions& o
   }
   const std::vector<std::string> lib = libraryNames();
   if (std::find(lib.begin(), lib.end(), name) != lib.end()) return makeLibraryTrajectory(name);
-  if (std::filesystem::is_regular_file(name)) {
+  std::error_code ec;  // a name the system refuses (e.g. too long) is not a file, not an exception
+  if (std::filesystem::is_regular_file(name, ec)) {
     TrajectoryFileOptions fo;
     fo.vehicle = options.vehicle;
     return readTrajectoryFile(name, fo);

@@ -162,5 +162,12 @@ TEST(HostilePath, HugeCoordinatesAreAClearError) {
   EXPECT_FALSE(contains(msg, "singular")) << msg;
 }
 
+TEST(HostileNames, ANameTheSystemRefusesIsAConfigError) {
+  // std::filesystem::is_regular_file without an error_code throws filesystem_error here.
+  const std::string longName(5000, 'a');
+  const std::string msg = errorOf([&] { makeTrajectory(longName); });
+  EXPECT_TRUE(contains(msg, "unknown trajectory")) << msg.substr(0, 200);
+}
+
 }  // namespace
 }  // namespace ommpc::reference
