@@ -117,7 +117,8 @@ std::shared_ptr<const SurfaceFunction> makeSurface(const std::string& name,
   const std::vector<std::string> names = surfaces::analyticSurfaceNames();
   if (std::find(names.begin(), names.end(), name) != names.end())
     return surfaces::makeAnalyticSurface(name);
-  if (!std::filesystem::is_regular_file(name)) {
+  std::error_code ec;  // a name the file system refuses (too long) is not a file either
+  if (!std::filesystem::is_regular_file(name, ec)) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
     throw ConfigError("unknown surface '" + name + "': not a file, and not one of " + list);
