@@ -17,6 +17,8 @@ struct Row {
   std::string name;
   double median, p99, max, iters;
   int failures;
+  double stateActive = -1.0;  ///< constrained family: QPs with an active state bound or row
+  int infeasible = -1;        ///< constrained family: QPs reported infeasible (not timed)
 };
 }  // namespace
 
@@ -27,6 +29,15 @@ int runBench(const BenchOptions& opt) {
       const auto s = bench::runQpFamilyCase(N, warm, qp::SolverKind::ActiveSet, opt.qps);
       rows.push_back({"qp-family/N=" + std::to_string(N) + (warm ? "/warm" : "/cold"), s.median_us,
                       s.p99_us, s.max_us, s.iters_mean, s.count - s.solved});
+    }
+  }
+  for (int N : {8, 20, 40}) {
+    for (bool warm : {false, true}) {
+      const auto s =
+          bench::runQpFamilyCase(N, warm, qp::SolverKind::ActiveSet, opt.qps, 20240601, true);
+      rows.push_back({"qp-family-constrained/N=" + std::to_string(N) + (warm ? "/warm" : "/cold"),
+                      s.median_us, s.p99_us, s.max_us, s.iters_mean, s.count - s.solved,
+                      s.state_active_fraction, s.infeasible});
     }
   }
   for (int N : {8, 20, 40}) {
@@ -76,23 +87,31 @@ int runBench(const BenchOptions& opt) {
   }
   if (opt.json) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();
-    for (const Row& r : rows)
-      a.push_back({{"case", r.name},
-                   {"median_us", r.median},
-                   {"p99_us", r.p99},
-                   {"max_us", r.max},
-                   {"iters_mean", r.iters},
-                   {"failures", r.failures}});
+    for (const Row& r : rows) {
+      nlohmann::ordered_json o = {{"case", r.name},        {"median_us", r.median},
+                                  {"p99_us", r.p99},       {"max_us", r.max},
+                                  {"iters_mean", r.iters}, {"failures", r.failures}};
+      if (r.infeasible >= 0) {
+        o["state_active_fraction"] = r.stateActive;
+        o["infeasible"] = r.infeasible;
+      }
+      a.push_back(o);
+    }
     std::printf("%s\n", a.dump(2).c_str());
   } else {
-    std::printf("%-30s %10s %10s %10s %10s %9s\n", "case", "median_us", "p99_us", "max_us", "iters",
+    std::printf("%-34s %10s %10s %10s %8s %8s\n", "case", "median_us", "p99_us", "max_us", "iters",
                 "failures");
     for (const Row& r : rows) {
-      std::printf("%-30s %10.2f %10.2f %10.2f %10.2f %9d\n", r.name.c_str(), r.median, r.p99, r.max,
+      std::printf("%-34s %10.2f %10.2f %10.2f %8.2f %8d", r.name.c_str(), r.median, r.p99, r.max,
                   r.iters, r.failures);
+      if (r.infeasible >= 0)
+        std::printf("   (%.1f %% with an active state bound or row, %d infeasible)",
+                    100.0 * r.stateActive, r.infeasible);
+      std::printf("\n");
     }
     std::printf(
-        "\nqp-family: %d QPs per case (docs/qp.md); step cases: %d closed-loop steps "
+        "\nqp-family: %d QPs per case (docs/qp.md; -constrained: with velocity-error boxes and "
+        "attitude-error rows, infeasible QPs counted, not timed); step cases: %d closed-loop steps "
         "(linearize + build + solve); controller/*: every step of a helix-flips flight on the "
         "realistic plant (kinematic: ideal plant; period 2.5 ms at 400 Hz, 10 ms for paper).\n",
         opt.qps, opt.steps);

@@ -11,10 +11,11 @@ namespace {
 
 using ommpc::qp::SolverKind;
 
-void reportCase(benchmark::State& state, int N, bool warm, SolverKind kind, int count) {
+void reportCase(benchmark::State& state, int N, bool warm, SolverKind kind, int count,
+                bool constrained = false) {
   ommpc::bench::QpFamilyStats s;
   for (auto _ : state) {
-    s = ommpc::bench::runQpFamilyCase(N, warm, kind, count);
+    s = ommpc::bench::runQpFamilyCase(N, warm, kind, count, 20240601, constrained);
     state.SetIterationTime(s.mean_us * 1e-6);  // manual time = mean per-QP time
   }
   state.counters["median_us"] = s.median_us;
@@ -23,6 +24,18 @@ void reportCase(benchmark::State& state, int N, bool warm, SolverKind kind, int 
   state.counters["iters"] = s.iters_mean;
   state.counters["solved"] = s.solved;
   state.counters["active"] = s.active_fraction;
+  if (constrained) {
+    state.counters["state_active"] = s.state_active_fraction;
+    state.counters["infeasible"] = s.infeasible;
+  }
+}
+
+// The constrained family (velocity-error boxes and attitude-error rows, shared/bench).
+void BM_QpFamilyConstrained(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  const bool warm = state.range(1) != 0;
+  const auto kind = static_cast<SolverKind>(state.range(2));
+  reportCase(state, N, warm, kind, 2000, true);
 }
 
 void BM_QpFamily(benchmark::State& state) {
@@ -56,6 +69,11 @@ void scalingArgs(benchmark::internal::Benchmark* b) {
 
 }  // namespace
 
+BENCHMARK(BM_QpFamilyConstrained)
+    ->Apply(familyArgs)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(1);
 BENCHMARK(BM_QpFamily)
     ->Apply(familyArgs)
     ->UseManualTime()

@@ -17,10 +17,11 @@ const Eigen::Vector4d kUmin(0.5, -12, -12, -12);
 const Eigen::Vector4d kUmax(39, 12, 12, 12);
 }  // namespace
 
-QpFamily::QpFamily(int N, std::uint64_t seed) : N_(N), rng_(seed) {}
+QpFamily::QpFamily(int N, std::uint64_t seed, bool constrained)
+    : N_(N), constrained_(constrained), rng_(seed) {}
 
 void QpFamily::setupQp(FamilyQp& qp) const {
-  qp.setup(N_, 0);
+  qp.setup(N_, constrained_ ? kRows : 0);
   // family cost x'Qx + u'Ru  ->  1/2 convention: Q = 2 diag(Q), R = 2 diag(R)
   for (int k = 0; k <= N_; ++k) qp.Q[k] = (2.0 * kQdiag).asDiagonal();
   for (int k = 0; k < N_; ++k) qp.R[k] = (2.0 * kRdiag).asDiagonal();
@@ -30,6 +31,21 @@ void QpFamily::setupQp(FamilyQp& qp) const {
   qp.structure.hasAffine = false;
   qp.structure.hasStateBounds = false;
   qp.structure.hasGeneralConstraints = false;
+  if (!constrained_) return;
+  qp.structure.hasStateBounds = true;
+  qp.structure.hasGeneralConstraints = true;
+  for (int k = 1; k <= N_; ++k) {
+    qp.lbx[k].segment<3>(3).setConstant(-3.0);
+    qp.ubx[k].segment<3>(3).setConstant(3.0);
+    // +-(dth_x + dth_y) <= 0.6, +-(dth_x - dth_y) <= 0.6
+    const double rows[kRows][2] = {{1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
+    qp.ng[k] = kRows;
+    for (int i = 0; i < kRows; ++i) {
+      qp.C[k](i, 6) = rows[i][0];
+      qp.C[k](i, 7) = rows[i][1];
+      qp.d[k][i] = 0.6;
+    }
+  }
 }
 
 void QpFamily::fillStages(FamilyQp& qp, const QpReference& ref) const {
@@ -72,7 +88,8 @@ void QpFamily::drawCold(FamilyQp& qp, QpReference& ref) {
   fillStages(qp, ref);
   for (int i = 0; i < 3; ++i) qp.x0[i] = U(-0.5, 0.5);
   for (int i = 3; i < 6; ++i) qp.x0[i] = U(-1, 1);
-  for (int i = 6; i < 9; ++i) qp.x0[i] = U(-0.5, 0.5);
+  const double th = constrained_ ? 0.2 : 0.5;
+  for (int i = 6; i < 9; ++i) qp.x0[i] = U(-th, th);
 }
 
 void QpFamily::advanceWarm(FamilyQp& qp, QpReference& ref, const Eigen::Matrix<double, 9, 1>& x1) {
@@ -100,16 +117,17 @@ void loadChangingData(const FamilyQp& src, FamilyQp& dst) {
   dst.x0 = src.x0;
 }
 
-QpFamilyStats runQpFamilyCase(int N, bool warm, qp::SolverKind kind, int count,
-                              std::uint64_t seed) {
-  QpFamily fam(N, seed);
+QpFamilyStats runQpFamilyCase(int N, bool warm, qp::SolverKind kind, int count, std::uint64_t seed,
+                              bool constrained) {
+  QpFamily fam(N, seed, constrained);
   FamilyQp src, dst;
   fam.setupQp(src);
   fam.setupQp(dst);
   qp::SolverSettings st;
   st.kind = kind;
-  qp::Solver<9, 4> solver(N, 0, st);
-  qp::Solution<9, 4> sol(N);
+  const int ng = constrained ? QpFamily::kRows : 0;
+  qp::Solver<9, 4> solver(N, ng, st);
+  qp::Solution<9, 4> sol(N, ng);
   std::vector<double> times;
   times.reserve(static_cast<std::size_t>(count));
   QpFamilyStats out;
@@ -118,7 +136,7 @@ QpFamilyStats runQpFamilyCase(int N, bool warm, qp::SolverKind kind, int count,
   out.solver = kind;
   out.count = count;
   long iters = 0;
-  int activeQps = 0;
+  int activeQps = 0, stateActiveQps = 0;
   QpReference ref;
   constexpr int kEpisode = 100;
   auto timedSolve = [&]() {
@@ -126,6 +144,10 @@ QpFamilyStats runQpFamilyCase(int N, bool warm, qp::SolverKind kind, int count,
     loadChangingData(src, dst);
     const qp::Status s = solver.solve(dst, sol);
     const auto t1 = std::chrono::steady_clock::now();
+    if (s == qp::Status::Infeasible) {
+      ++out.infeasible;
+      return;
+    }
     times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     if (s == qp::Status::Solved) ++out.solved;
     iters += sol.info.iterations;
@@ -134,6 +156,11 @@ QpFamilyStats runQpFamilyCase(int N, bool warm, qp::SolverKind kind, int count,
     for (int k = 0; k < N && !act; ++k)
       act = (sol.lam_lbu[k].array() > 1e-9).any() || (sol.lam_ubu[k].array() > 1e-9).any();
     activeQps += act ? 1 : 0;
+    bool sact = false;
+    for (int k = 1; k <= N && constrained && !sact; ++k)
+      sact = (sol.lam_lbx[k].array() > 1e-9).any() || (sol.lam_ubx[k].array() > 1e-9).any() ||
+             (sol.lam_g[k].array() > 1e-9).any();
+    stateActiveQps += sact ? 1 : 0;
   };
   int done = 0;
   while (done < count) {
@@ -154,9 +181,11 @@ QpFamilyStats runQpFamilyCase(int N, bool warm, qp::SolverKind kind, int count,
       ++done;
     }
   }
+  out.count = static_cast<int>(times.size());
   std::vector<double> sorted = times;
   std::sort(sorted.begin(), sorted.end());
-  const auto n = sorted.size();
+  const auto n = std::max<std::size_t>(1, sorted.size());
+  if (sorted.empty()) sorted.push_back(0.0);
   auto pct = [&](double p) {
     const double idx = p * static_cast<double>(n - 1);
     const auto lo = static_cast<std::size_t>(std::floor(idx));
@@ -171,6 +200,7 @@ QpFamilyStats runQpFamilyCase(int N, bool warm, qp::SolverKind kind, int count,
   out.mean_us = sum / static_cast<double>(n);
   out.iters_mean = static_cast<double>(iters) / static_cast<double>(n);
   out.active_fraction = static_cast<double>(activeQps) / static_cast<double>(n);
+  out.state_active_fraction = static_cast<double>(stateActiveQps) / static_cast<double>(n);
   return out;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 /// \file
 /// The standard quadrotor error-state OCP-QP benchmark family (see docs/qp.md):
-/// NX = 9 (dp, dv, dtheta), NU = 4 (da_T, domega), dt = 0.01, input boxes only.
+/// NX = 9 (dp, dv, dtheta), NU = 4 (da_T, domega), dt = 0.01, input boxes only; and its
+/// constrained variant (velocity-error boxes |dv_k,i| <= 3 and the four attitude-error rows
+/// |dtheta_x +- dtheta_y| <= 0.6 at stages 1..N, initial attitude error drawn in [-0.2, 0.2]).
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -26,8 +28,11 @@ class QpFamily {
  public:
   static constexpr double kDt = 0.01;
 
-  QpFamily(int N, std::uint64_t seed);
+  static constexpr int kRows = 4;  ///< general rows per stage of the constrained family
+
+  QpFamily(int N, std::uint64_t seed, bool constrained = false);
   int N() const { return N_; }
+  bool constrained() const { return constrained_; }
 
   /// Allocates `qp` for this family (N stages, structure flags, constant Q/R/P).
   void setupQp(FamilyQp& qp) const;
@@ -43,6 +48,7 @@ class QpFamily {
 
  private:
   int N_;
+  bool constrained_;
   std::mt19937_64 rng_;
 };
 
@@ -60,12 +66,17 @@ struct QpFamilyStats {
   double iters_mean = 0;
   int iters_max = 0;
   double active_fraction = 0;  ///< QPs with at least one active bound at the optimum
+  /// Constrained family: QPs with an active state bound or general row at the optimum.
+  double state_active_fraction = 0;
+  int infeasible = 0;  ///< QPs reported Infeasible (not timed into the statistics)
 };
 
 /// Times `count` QPs of the family (cold: independent draws; warm: 100-step episodes of the
 /// receding-horizon sequence, each episode starting from a cold draw that is not timed).
 /// Per-QP time = load changing data + solve.  Self-contained (sets up its own solver).
+/// QPs reported Infeasible are counted, not timed (the constrained warm sequences contain a few
+/// whose x_0 no solver can keep inside the state bounds).
 QpFamilyStats runQpFamilyCase(int N, bool warm, qp::SolverKind solver, int count = 2000,
-                              std::uint64_t seed = 20240601);
+                              std::uint64_t seed = 20240601, bool constrained = false);
 
 }  // namespace ommpc::bench

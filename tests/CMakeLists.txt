@@ -29,6 +29,9 @@ foreach(src IN LISTS OMMPC_TEST_SOURCES)
   target_precompile_headers(${target} REUSE_FROM ommpc_test_pch)
   target_link_libraries(${target} PRIVATE ommpc::ommpc GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json ommpc_build_flags)
+  if(area STREQUAL "qp")  # the benchmark QP families and the dense reference (benchcases/)
+    target_link_libraries(${target} PRIVATE ommpc_benchcases)
+  endif()
   add_test(NAME ${area}.${name} COMMAND ${target})
 endforeach()
 

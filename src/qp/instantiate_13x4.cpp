@@ -6,6 +6,7 @@ namespace ommpc::qp {
 
 template class InteriorPointSolver<13, 4>;
 template class ActiveSetSolver<13, 4>;
+template class AugmentedLagrangianSolver<13, 4>;
 template class Solver<13, 4>;
 
 }  // namespace ommpc::qp

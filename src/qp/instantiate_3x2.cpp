@@ -6,6 +6,7 @@ namespace ommpc::qp {
 
 template class InteriorPointSolver<3, 2>;
 template class ActiveSetSolver<3, 2>;
+template class AugmentedLagrangianSolver<3, 2>;
 template class Solver<3, 2>;
 
 }  // namespace ommpc::qp

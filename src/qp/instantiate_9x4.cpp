@@ -6,6 +6,7 @@ namespace ommpc::qp {
 
 template class InteriorPointSolver<9, 4>;
 template class ActiveSetSolver<9, 4>;
+template class AugmentedLagrangianSolver<9, 4>;
 template class Solver<9, 4>;
 
 }  // namespace ommpc::qp

@@ -68,3 +68,11 @@ TEST(QpAlloc, InteriorPointAllConstraints) {
   o.x0Scale = 0.3;
   noAlloc<3, 2>(SolverKind::InteriorPoint, o);
 }
+TEST(QpAlloc, ActiveSetAllConstraints) {  // the augmented-Lagrangian outer loop
+  qptest::RandomQpOptions o;
+  o.N = 12;
+  o.ng = 2;
+  o.stateBounds = true;
+  o.x0Scale = 0.3;
+  noAlloc<3, 2>(SolverKind::ActiveSet, o);
+}

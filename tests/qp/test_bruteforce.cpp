@@ -108,3 +108,6 @@ TEST(QpBruteForce, InteriorPointInputBounds) {
 TEST(QpBruteForce, InteriorPointStateBounds) {
   compare(SolverKind::InteriorPoint, true, 13);
 }
+TEST(QpBruteForce, ActiveSetStateBounds) {  // the augmented-Lagrangian outer loop
+  compare(SolverKind::ActiveSet, true, 13);
+}

@@ -154,7 +154,7 @@ TEST(QpInvalid, StatusStrings) {
   EXPECT_STREQ(toString(SolverKind::ActiveSet), "ActiveSet");
 }
 
-TEST(QpInvalid, ActiveSetRejectsStateBoundsButFacadeFallsBack) {
+TEST(QpInvalid, ActiveSetRejectsStateBoundsButFacadeAddsTheOuterLoop) {
   auto q = base(0);
   q.ubx[2][0] = 10.0;
   q.structure.hasStateBounds = true;
@@ -165,5 +165,5 @@ TEST(QpInvalid, ActiveSetRejectsStateBoundsButFacadeFallsBack) {
   st.kind = SolverKind::ActiveSet;
   Solver<3, 2> solver(q.N(), 0, st);
   EXPECT_EQ(solver.solve(q, sol), Status::Solved);
-  EXPECT_EQ(sol.info.solver, SolverKind::InteriorPoint);
+  EXPECT_EQ(sol.info.solver, SolverKind::ActiveSet);  // the augmented-Lagrangian outer loop
 }

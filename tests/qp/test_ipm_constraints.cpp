@@ -1,4 +1,5 @@
-// Interior point: state bounds and general constraints (dense KKT check), infeasibility.
+// State bounds and general constraints (dense KKT check), infeasibility: the interior point and
+// the active set (augmented-Lagrangian outer loop), each on the same QPs.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -14,11 +15,12 @@ using namespace ommpc::qp;
 namespace {
 
 template <int NX, int NU>
-void checkFamily(const qptest::RandomQpOptions& o, int count, std::uint64_t seed, int minSolved) {
+void checkFamily(const qptest::RandomQpOptions& o, int count, std::uint64_t seed, int minSolved,
+                 SolverKind kind) {
   std::mt19937_64 rng(seed);
   OcpQp<NX, NU> qp;
   SolverSettings st;
-  st.kind = SolverKind::Auto;  // must pick the IPM for these QPs
+  st.kind = kind;
   Solver<NX, NU> solver(o.N, o.ng, st);
   Solution<NX, NU> sol(o.N, o.ng);
   int solved = 0, activeState = 0;
@@ -26,7 +28,7 @@ void checkFamily(const qptest::RandomQpOptions& o, int count, std::uint64_t seed
   for (int n = 0; n < count; ++n) {
     qptest::randomQp(qp, rng, o);
     const Status s = solver.solve(qp, sol);
-    EXPECT_EQ(sol.info.solver, SolverKind::InteriorPoint);
+    EXPECT_EQ(sol.info.solver, kind);
     if (s != Status::Solved) {  // random data: some instances are infeasible
       EXPECT_NE(s, Status::InvalidInput) << sol.info.message;
       ++notSolved[static_cast<int>(s)];
@@ -56,7 +58,8 @@ TEST(QpIpmConstraints, StateBoundsQuadrotorSize) {
   o.N = 15;
   o.stateBounds = true;
   o.x0Scale = 0.6;
-  checkFamily<9, 4>(o, 150, 21, 100);
+  for (SolverKind kind : {SolverKind::InteriorPoint, SolverKind::ActiveSet})
+    checkFamily<9, 4>(o, 150, 21, 100, kind);
 }
 
 TEST(QpIpmConstraints, GeneralConstraintsGroundVehicle) {
@@ -65,7 +68,8 @@ TEST(QpIpmConstraints, GeneralConstraintsGroundVehicle) {
   o.ng = 2;
   o.x0Scale = 0.3;
   o.diagonal = false;
-  checkFamily<3, 2>(o, 150, 22, 100);
+  for (SolverKind kind : {SolverKind::InteriorPoint, SolverKind::ActiveSet})
+    checkFamily<3, 2>(o, 150, 22, 100, kind);
 }
 
 TEST(QpIpmConstraints, MixedConstraintsQuadrotorSize) {
@@ -74,7 +78,8 @@ TEST(QpIpmConstraints, MixedConstraintsQuadrotorSize) {
   o.ng = 3;
   o.stateBounds = true;
   o.x0Scale = 0.3;
-  checkFamily<9, 4>(o, 100, 23, 60);
+  for (SolverKind kind : {SolverKind::InteriorPoint, SolverKind::ActiveSet})
+    checkFamily<9, 4>(o, 100, 23, 60, kind);
 }
 
 TEST(QpIpmConstraints, InfeasibleStateBoundsReported) {
@@ -92,16 +97,21 @@ TEST(QpIpmConstraints, InfeasibleStateBoundsReported) {
     qp.x0 << 5.0, 0.0;
     qp.ubx[1][0] = 1.0;
     qp.detectStructure();
-    Solver<2, 1> solver(N);
-    Solution<2, 1> sol(N);
-    const auto t0 = std::chrono::steady_clock::now();
-    const Status s = solver.solve(qp, sol);
-    const double secs =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_EQ(s, Status::Infeasible)
-        << "N " << N << " " << sol.info.message << " it " << sol.info.iterations;
-    EXPECT_LT(sol.info.iterations, 60);
-    EXPECT_LT(secs, 0.5);
+    for (SolverKind kind : {SolverKind::InteriorPoint, SolverKind::ActiveSet}) {
+      SolverSettings st;
+      st.kind = kind;
+      Solver<2, 1> solver(N, 0, st);
+      Solution<2, 1> sol(N);
+      const auto t0 = std::chrono::steady_clock::now();
+      const Status s = solver.solve(qp, sol);
+      const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      EXPECT_EQ(s, Status::Infeasible) << toString(kind) << " N " << N << " " << sol.info.message
+                                       << " it " << sol.info.iterations;
+      EXPECT_LT(sol.info.iterations, 60);
+      EXPECT_LT(secs, 0.5);
+      EXPECT_TRUE(sol.x[1].allFinite() && sol.u[0].allFinite());
+    }
   }
 }
 
@@ -120,7 +130,11 @@ TEST(QpIpmConstraints, InfeasibleGeneralConstraintReported) {
   qp.d[3][0] = -1.0;
   qp.lbu[3][0] = 1.0;
   qp.detectStructure();
-  Solver<3, 2> solver(N, 1);
-  Solution<3, 2> sol(N, 1);
-  EXPECT_EQ(solver.solve(qp, sol), Status::Infeasible) << sol.info.message;
+  for (SolverKind kind : {SolverKind::InteriorPoint, SolverKind::ActiveSet}) {
+    SolverSettings st;
+    st.kind = kind;
+    Solver<3, 2> solver(N, 1, st);
+    Solution<3, 2> sol(N, 1);
+    EXPECT_EQ(solver.solve(qp, sol), Status::Infeasible) << toString(kind) << sol.info.message;
+  }
 }

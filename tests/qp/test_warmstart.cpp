@@ -28,7 +28,7 @@ void sequence(SolverKind kind, double& coldMean, double& warmMean, bool stateBou
     qp.ubu[k] = qp.ubu[0];
   }
   for (int k = 0; k < o.N; ++k) qp.A[k] *= 0.9;
-  if (stateBounds) {  // loose state boxes: the facade must run (and warm-start) the IPM
+  if (stateBounds) {  // loose state boxes: the facade runs the outer loop over the active set
     qp.structure.hasStateBounds = true;
     for (int k = 1; k <= o.N; ++k) {
       qp.lbx[k].setConstant(-1e3);
@@ -45,9 +45,8 @@ void sequence(SolverKind kind, double& coldMean, double& warmMean, bool stateBou
   for (int t = 0; t < steps; ++t) {
     ASSERT_EQ(cold.solve(qp, sc), Status::Solved);
     ASSERT_EQ(warm.solve(qp, sw), Status::Solved);
-    ASSERT_EQ(sw.info.solver, stateBounds || kind == SolverKind::InteriorPoint
-                                  ? SolverKind::InteriorPoint
-                                  : SolverKind::ActiveSet);
+    ASSERT_EQ(sw.info.solver, kind == SolverKind::InteriorPoint ? SolverKind::InteriorPoint
+                                                                : SolverKind::ActiveSet);
     ASSERT_LE((qptest::DenseBuilder<3, 2>::check(qp, sw).max()), 1e-8);
     ASSERT_LE((sc.u[0] - sw.u[0]).cwiseAbs().maxCoeff(), 1e-6);
     itc += sc.info.iterations;
@@ -75,12 +74,11 @@ TEST(QpWarmStart, InteriorPointNotWorse) {
   EXPECT_LE(w, c + 0.5) << "cold " << c << " warm " << w;
 }
 
-TEST(QpWarmStart, AutoWithStateBoundsRunsTheInteriorPointAndMatchesCold) {
-  // Auto on QPs with state bounds runs the interior point every step (asserted in sequence()),
-  // warm-started through the facade; every warm solution passes the KKT check and matches the
-  // cold one. (The IPM's warm start barely changes its iteration count, so this checks that it
-  // does no harm, not that it happened.)
+TEST(QpWarmStart, AutoWithStateBoundsRunsTheActiveSetAndMatchesCold) {
+  // Auto on QPs with state bounds runs the augmented-Lagrangian active set every step (asserted
+  // in sequence()), warm-started through the facade; every warm solution passes the KKT check
+  // and matches the cold one, in fewer inner iterations.
   double c = 0, w = 0;
   sequence(SolverKind::Auto, c, w, true);
-  EXPECT_LE(w, c + 0.5) << "cold " << c << " warm " << w;
+  EXPECT_LT(w, c) << "cold " << c << " warm " << w;
 }

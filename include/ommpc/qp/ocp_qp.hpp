@@ -40,8 +40,10 @@ const char* toString(Status s) noexcept;
 
 enum class SolverKind {
   InteriorPoint,  ///< Riccati-based Mehrotra primal-dual IPM; every constraint type.
-  ActiveSet,      ///< Riccati-based projected-Newton active set; input boxes only.
-  Auto            ///< ActiveSet when the QP has only input bounds, otherwise InteriorPoint.
+  /// Riccati-based projected-Newton active set on the input boxes; state bounds and general rows
+  /// by an augmented-Lagrangian outer loop whose subproblems it solves exactly (alm_solver.hpp).
+  ActiveSet,
+  Auto  ///< ActiveSet, and the interior point where it fails (never after it proved infeasibility)
 };
 const char* toString(SolverKind s) noexcept;
 
