@@ -90,6 +90,13 @@ class AugmentedLagrangianSolver {
   /// stage) as the first estimate, and its input-bound active set for the inner solver.
   void warmStart(const Sol& prev, double shift = 1.0) {
     if (prev.N() != N_ || N_ <= 0 || !std::isfinite(shift)) return;
+    // Multipliers below 1e-7 of the largest are taken as zero (an interior point's inactive
+    // rows), so that they do not switch their penalty terms on.
+    double lmax = 0.0;
+    for (int k = 0; k <= N_; ++k)
+      lmax = std::max({lmax, prev.lam_lbx[k].cwiseAbs().maxCoeff(),
+                       prev.lam_ubx[k].cwiseAbs().maxCoeff(), detail::absMax(prev.lam_g[k])});
+    thr_ = 1e-7 * std::max(1.0, lmax);
     for (int k = 0; k <= N_; ++k) {
       const int j =
           std::clamp(static_cast<int>(std::lround(std::clamp(k + shift, -1.0, 1.0 * N_))), 0, N_);
@@ -310,6 +317,7 @@ class AugmentedLagrangianSolver {
   std::vector<double> y_, rho_, cap_, g_, e_, gam_;
   std::vector<char> on_;
   std::vector<Event> events_;
+  double thr_ = 0.0;  ///< warm-start multipliers at or below it count as zero
   bool haveGuess_ = false;
 };
 
@@ -369,7 +377,7 @@ Status AugmentedLagrangianSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
       if (r.kind == kUpper) y0 = wUx_[r.k][r.i];
       if (r.kind == kRow && r.i < wG_[r.k].size()) y0 = wG_[r.k][r.i];
     }
-    y_[j] = std::isfinite(y0) ? std::max(0.0, y0) : 0.0;
+    y_[j] = std::isfinite(y0) && y0 > thr_ ? y0 : 0.0;
     e_[j] = kInf;
     on_[j] = y_[j] > 0.0 ? 1 : 0;
   }
