@@ -209,16 +209,32 @@ TEST(QpHostile, HorizonMismatchWithoutValidationIsAnError) {
 }
 
 TEST(QpHostile, RowCountOutOfRangeWithoutValidation) {
-  SolverSettings st;
-  st.kind = SolverKind::InteriorPoint;
-  st.validateInput = false;
-  auto q = base(6, 1);
-  Solver<3, 2> solver(q.N(), 1, st);
-  Solution<3, 2> sol(q.N(), 1);
-  q.ng[2] = 7;  // > ngMax
-  EXPECT_EQ(solver.solve(q, sol), Status::InvalidInput);
-  q.ng[2] = -3;
-  EXPECT_EQ(solver.solve(q, sol), Status::InvalidInput);
+  for (SolverKind kind : {SolverKind::InteriorPoint, SolverKind::ActiveSet, SolverKind::Auto}) {
+    SolverSettings st;
+    st.kind = kind;
+    st.validateInput = false;
+    auto q = base(6, 1);
+    Solver<3, 2> solver(q.N(), 1, st);
+    Solution<3, 2> sol(q.N(), 1);
+    q.ng[2] = 7;  // > ngMax
+    EXPECT_EQ(solver.solve(q, sol), Status::InvalidInput) << toString(kind);
+    q.ng[2] = -3;
+    EXPECT_EQ(solver.solve(q, sol), Status::InvalidInput) << toString(kind);
+    // Rows that fit the QP's arrays but not the solver's setup (ngMax 0): with every state bound
+    // finite too, more constraints than the active set's buffers were sized for.
+    auto big = base(6, 4);
+    for (int k = 0; k <= big.N(); ++k) {
+      big.ng[k] = 4;
+      big.C[k].setOnes();
+      big.d[k].setConstant(10.0);
+      big.lbx[k].setConstant(-10.0);
+      big.ubx[k].setConstant(10.0);
+    }
+    big.structure.hasGeneralConstraints = big.structure.hasStateBounds = true;
+    Solver<3, 2> small(big.N(), 0, st);
+    Solution<3, 2> sol0(big.N(), 0);
+    EXPECT_EQ(small.solve(big, sol0), Status::InvalidInput) << toString(kind);
+  }
 }
 
 TEST(QpHostile, SettingsAreValidated) {

@@ -333,6 +333,15 @@ Status AugmentedLagrangianSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
     if (const char* msg = detail::validate(qp, N, qp.ngMax(), pattern_.finite, sol.info.stage))
       return fail(sol, Status::InvalidInput, msg);
   }
+  // (always checked: the row count sizes this solver's buffers, set up for ngMax_ rows)
+  if (qp.structure.hasGeneralConstraints) {
+    for (int k = 0; k <= N; ++k) {
+      if (!detail::rowsInRange(qp, k, ngMax_)) {
+        sol.info.stage = k;
+        return fail(sol, Status::InvalidInput, "ng_k out of range [0, ngMax]");
+      }
+    }
+  }
   if (sol.N() != N) sol.setup(N, qp.ngMax());
   if (!haveGuess_) inner_.coldStart();  // (the last solve leaves its own final guess there)
   inner_.settings = settings;
