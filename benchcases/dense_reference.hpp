@@ -8,6 +8,8 @@
 /// complete orthogonal decomposition: rows violated at the solution are added, rows with negative
 /// multipliers dropped, until the point is feasible with nonnegative multipliers (then it is the
 /// unique optimum of the strictly convex QP) or the iteration limit is reached (unverified).
+/// Soft state bounds and rows (weights zx/Zx/zg/Zg) become explicit slack variables s >= 0 with
+/// cost z s + 1/2 Z s^2 and rows a'u - s <= b.
 /// Nothing here shares code with the solvers of ommpc::qp: it reads the QP's stage data only.
 #include <Eigen/Dense>
 #include <algorithm>
@@ -39,7 +41,12 @@ class DenseReferenceSolver {
   DenseReference solve(const Eigen::VectorXd& uGuess, double actTol = 1e-7, int maxIt = 60) const {
     const int m = rows(), n = static_cast<int>(H_.rows());
     std::vector<char> W(static_cast<std::size_t>(m), 0);
-    const Eigen::VectorXd s0 = h_ - G_ * uGuess;
+    Eigen::VectorXd zGuess = Eigen::VectorXd::Zero(n);
+    zGuess.head(nu_) = uGuess;
+    for (std::size_t i = 0; i < softRow_.size(); ++i)  // slack = the guess's violation
+      zGuess[nu_ + static_cast<int>(i)] =
+          std::max(0.0, G_.row(softRow_[i]).head(nu_).dot(uGuess) - h_[softRow_[i]]);
+    const Eigen::VectorXd s0 = h_ - G_ * zGuess;
     for (int i = 0; i < m; ++i) W[i] = s0[i] <= actTol * scale(i) ? 1 : 0;
     DenseReference out;
     for (int it = 1; it <= maxIt; ++it) {
@@ -72,7 +79,7 @@ class DenseReferenceSolver {
         const double v = -mu[j] / mmax;
         if (v > 1e-9 && v > vDrop) vDrop = v, worstDrop = idx[j];
       }
-      out.u = u;
+      out.u = u.head(nu_);
       if (worstAdd < 0 && worstDrop < 0) {
         out.verified = true;
         return out;
@@ -117,10 +124,13 @@ class DenseReferenceSolver {
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(NX, n);  // x_k = M u + v
     Eigen::Matrix<double, NX, 1> v = qp.x0;
     std::vector<Eigen::VectorXd> rows;
-    std::vector<double> rhs;
-    auto add = [&](const Eigen::VectorXd& r, double b) {
+    std::vector<double> rhs, w1, w2;
+    const bool softOn = f.hasSoftConstraints;
+    auto add = [&](const Eigen::VectorXd& r, double b, double z = 0.0, double Z = 0.0) {
       rows.push_back(r);
       rhs.push_back(b);
+      w1.push_back(softOn ? z : 0.0);
+      w2.push_back(softOn ? Z : 0.0);
     };
     for (int k = 0; k <= N; ++k) {
       if (k >= 1) {
@@ -129,8 +139,9 @@ class DenseReferenceSolver {
         g_ += M.transpose() * (Q * v + qp.q[k]);
         if (f.hasStateBounds) {
           for (int i = 0; i < NX; ++i) {
-            if (std::isfinite(qp.lbx[k][i])) add(-M.row(i).transpose(), v[i] - qp.lbx[k][i]);
-            if (std::isfinite(qp.ubx[k][i])) add(M.row(i).transpose(), qp.ubx[k][i] - v[i]);
+            const double z = qp.zx[k][i], Z = qp.Zx[k][i];
+            if (std::isfinite(qp.lbx[k][i])) add(-M.row(i).transpose(), v[i] - qp.lbx[k][i], z, Z);
+            if (std::isfinite(qp.ubx[k][i])) add(M.row(i).transpose(), qp.ubx[k][i] - v[i], z, Z);
           }
         }
       }
@@ -139,7 +150,7 @@ class DenseReferenceSolver {
         Eigen::VectorXd r = (k >= 1) ? Eigen::VectorXd(M.transpose() * qp.C[k].row(i).transpose())
                                      : Eigen::VectorXd::Zero(n);
         if (k < N) r.segment<NU>(k * NU) += qp.D[k].row(i).transpose();
-        add(r, qp.d[k][i] - qp.C[k].row(i).dot(v));
+        add(r, qp.d[k][i] - qp.C[k].row(i).dot(v), qp.zg[k][i], qp.Zg[k][i]);
       }
       if (k == N) break;
       H_.block<NU, NU>(k * NU, k * NU) += Rm(k);
@@ -164,13 +175,36 @@ class DenseReferenceSolver {
       v = qp.A[k] * v;
       if (f.hasAffine) v += qp.c[k];
     }
-    G_.setZero(static_cast<Eigen::Index>(rows.size()), n);
-    h_.setZero(static_cast<Eigen::Index>(rows.size()));
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      G_.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
-      h_[static_cast<Eigen::Index>(i)] = rhs[i];
+    // soft rows: one slack each, a'u - s <= b, -s <= 0, cost z s + 1/2 Z s^2
+    nu_ = n;
+    softRow_.clear();
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      if (w1[i] > 0.0 || w2[i] > 0.0) softRow_.push_back(static_cast<int>(i));
+    const int ns = static_cast<int>(softRow_.size());
+    const int mr = static_cast<int>(rows.size());
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n + ns, n + ns);
+    H.topLeftCorner(n, n) = H_;
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(n + ns);
+    g.head(n) = g_;
+    G_.setZero(mr + ns, n + ns);
+    h_.setZero(mr + ns);
+    for (int i = 0; i < mr; ++i) {
+      G_.row(i).head(n) = rows[static_cast<std::size_t>(i)].transpose();
+      h_[i] = rhs[static_cast<std::size_t>(i)];
     }
+    for (int j = 0; j < ns; ++j) {
+      const auto i = static_cast<std::size_t>(softRow_[static_cast<std::size_t>(j)]);
+      G_(softRow_[static_cast<std::size_t>(j)], n + j) = -1.0;
+      G_(mr + j, n + j) = -1.0;
+      H(n + j, n + j) = w2[i];
+      g[n + j] = w1[i];
+    }
+    H_ = H;
+    g_ = g;
   }
+
+  int nu_ = 0;                ///< input variables (the slacks follow them)
+  std::vector<int> softRow_;  ///< rows with a slack, in slack order
 
   Eigen::MatrixXd H_, G_;
   Eigen::VectorXd g_, h_;

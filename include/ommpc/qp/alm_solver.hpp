@@ -80,8 +80,9 @@ class AugmentedLagrangianSolver {
     e_.assign(m, 0.0);
     gam_.assign(m, 0.0);
     on_.assign(m, 0);
+    cur_.assign(m, 0);
     events_.clear();
-    events_.reserve(m);
+    events_.reserve(2 * m);
     haveGuess_ = false;
   }
   int N() const { return N_; }
@@ -130,8 +131,21 @@ class AugmentedLagrangianSolver {
   enum Kind : int { kLower, kUpper, kRow };
   struct Row {
     int k, i, kind;
-    double s, b;  ///< g = s * value - b
+    double s, b;      ///< g = s * value - b
+    double z = kInf;  ///< L1 weight of a soft row (its multiplier's cap at s = 0); inf: hard
+    double Z = 0.0;   ///< L2 weight of a soft row
+    bool soft() const { return z < kInf; }
   };
+
+  // Regime of a row for w = y + rho g: 0 off (w <= 0), 1 quadratic (0 < w <= z: the multiplier
+  // is w), 2 a violated soft row (w > z: the multiplier is (Z w + rho z) / (Z + rho)).
+  static char regime(const Row& r, double w) { return w <= 0.0 ? 0 : (w <= r.z ? 1 : 2); }
+  // The multiplier for w in that regime (the gradient of the row's term in g).
+  static double multiplier(const Row& r, double w, double rho) {
+    if (w <= 0.0) return 0.0;
+    if (w <= r.z) return w;
+    return (r.Z * w + rho * r.z) / (r.Z + rho);
+  }
 
   Status fail(Sol& sol, Status st, const char* msg) {
     sol.info.message = msg;
@@ -156,14 +170,26 @@ class AugmentedLagrangianSolver {
     rows_.clear();
     const QpStructure& f = qp.structure;
     for (int k = 0; k <= N_; ++k) {
+      const bool soft = f.hasSoftConstraints;
+      auto weights = [&](Row r, double z, double Z) {
+        if (soft && (z > 0.0 || Z > 0.0)) {
+          r.z = z;
+          r.Z = Z;
+        }
+        return r;
+      };
       if (f.hasStateBounds && k >= 1) {
         for (int i = 0; i < NX; ++i) {
-          if (qp.lbx[k][i] > -kInf) rows_.push_back({k, i, kLower, -1.0, -qp.lbx[k][i]});
-          if (qp.ubx[k][i] < kInf) rows_.push_back({k, i, kUpper, 1.0, qp.ubx[k][i]});
+          const double z = qp.zx[k][i], Z = qp.Zx[k][i];
+          if (qp.lbx[k][i] > -kInf)
+            rows_.push_back(weights({k, i, kLower, -1.0, -qp.lbx[k][i]}, z, Z));
+          if (qp.ubx[k][i] < kInf)
+            rows_.push_back(weights({k, i, kUpper, 1.0, qp.ubx[k][i]}, z, Z));
         }
       }
       const int m = f.hasGeneralConstraints ? qp.ng[k] : 0;
-      for (int i = 0; i < m; ++i) rows_.push_back({k, i, kRow, 1.0, qp.d[k][i]});
+      for (int i = 0; i < m; ++i)
+        rows_.push_back(weights({k, i, kRow, 1.0, qp.d[k][i]}, qp.zg[k][i], qp.Zg[k][i]));
     }
   }
 
@@ -190,7 +216,15 @@ class AugmentedLagrangianSolver {
     for (std::size_t j = 0; j < rows_.size(); ++j) {
       if (!on_[j]) continue;
       const Row& r = rows_[j];
-      const double rho = rho_[j], lin = r.s * (y_[j] - rho * r.b);
+      // regime 1: 1/2 rho g^2 + y g; regime 2: 1/2 rho' g^2 + c g (rho' = rho Z / (rho + Z),
+      // c = (Z y + rho z) / (Z + rho)), g = s a'z - b: Hessian rho a a', linear s a (c - rho b).
+      double rho = rho_[j], c0 = y_[j];
+      if (on_[j] == 2) {
+        c0 = (r.Z * y_[j] + rho * r.z) / (r.Z + rho);
+        rho = rho * r.Z / (rho + r.Z);
+        if (rho == 0.0 && c0 == 0.0) continue;
+      }
+      const double lin = r.s * (c0 - rho * r.b);
       if (r.kind != kRow) {
         work_.Q[r.k](r.i, r.i) += rho;
         work_.q[r.k][r.i] += lin;
@@ -225,32 +259,59 @@ class AugmentedLagrangianSolver {
       c1 += 2.0 * Ops::quad(qp, k, dx_[k], du_[k]);
     }
     c1 += 2.0 * Ops::quad(qp, N_, dx_[N_], VecU::Zero());
+    // Each row adds mu(w(t)) gam to the derivative, w(t) = al + be t, mu piecewise linear in w
+    // (regimes above); an event is a t in (0, 1) where w crosses 0 or z.
     events_.clear();
+    auto piece = [&](std::size_t j, char reg, double& a0, double& a1) {
+      const Row& r = rows_[j];
+      const double al = y_[j] + rho_[j] * g_[j], be = rho_[j] * gam_[j], gam = gam_[j];
+      a0 = a1 = 0.0;
+      if (reg == 1) {
+        a0 = al * gam;
+        a1 = be * gam;
+      } else if (reg == 2) {
+        const double den = r.Z + rho_[j];
+        a0 = (r.Z * al + rho_[j] * r.z) / den * gam;
+        a1 = r.Z * be / den * gam;
+      }
+    };
     for (std::size_t j = 0; j < rows_.size(); ++j) {
       const Row& r = rows_[j];
       const double gam = r.s * value(qp, r, dx_, du_);
       const double al = y_[j] + rho_[j] * g_[j], be = rho_[j] * gam;
       gam_[j] = gam;
-      if (al > 0.0) {
-        c0 += al * gam;
-        c1 += be * gam;
-        if (be < 0.0) events_.push_back({-al / be, static_cast<int>(j)});  // leaves
-      } else if (be > 0.0) {
-        events_.push_back({-al / be, static_cast<int>(j)});  // enters
+      const char reg = regime(r, al);
+      double a0, a1;
+      piece(j, reg, a0, a1);
+      c0 += a0;
+      c1 += a1;
+      if (be == 0.0) continue;
+      for (double level : {0.0, r.z}) {
+        if (!(level < kInf)) continue;
+        const double t = (level - al) / be;
+        if (t > 0.0 && t < 1.0) events_.push_back({t, static_cast<int>(j)});
       }
     }
     std::sort(events_.begin(), events_.end(),
               [](const Event& a, const Event& b) { return a.t < b.t; });
+    // the regime of each row along the walk starts at its t = 0 regime (stored in e_'s sign-free
+    // twin: cur_), and moves by one per event in the direction of be
+    for (std::size_t j = 0; j < rows_.size(); ++j)
+      cur_[j] = regime(rows_[j], y_[j] + rho_[j] * g_[j]);
     double tPrev = 0.0;
     for (const Event& ev : events_) {
-      if (ev.t >= 1.0) break;
       // root in [tPrev, ev.t] ?
       if (c0 + c1 * ev.t >= 0.0) return c1 > 0.0 ? std::clamp(-c0 / c1, tPrev, ev.t) : tPrev;
       const std::size_t j = static_cast<std::size_t>(ev.j);
-      const double al = y_[j] + rho_[j] * g_[j], be = rho_[j] * gam_[j], gam = gam_[j];
-      const double sgn = be > 0.0 ? 1.0 : -1.0;  // entering adds, leaving removes
-      c0 += sgn * al * gam;
-      c1 += sgn * be * gam;
+      double a0, a1;
+      piece(j, cur_[j], a0, a1);
+      c0 -= a0;
+      c1 -= a1;
+      const char next = static_cast<char>(cur_[j] + (gam_[j] > 0.0 ? 1 : -1));
+      cur_[j] = std::clamp<char>(next, 0, rows_[j].soft() ? 2 : 1);
+      piece(j, cur_[j], a0, a1);
+      c0 += a0;
+      c1 += a1;
       tPrev = ev.t;
     }
     if (c0 + c1 >= 0.0 && c1 > 0.0) return std::clamp(-c0 / c1, tPrev, 1.0);
@@ -263,6 +324,7 @@ class AugmentedLagrangianSolver {
     // p_k: adjoint of the state part; gradient in u_k, value at the current iterate.
     double val = 0.0, scale = 0.0;
     for (std::size_t j = 0; j < rows_.size(); ++j) {
+      if (rows_[j].soft()) continue;
       val += y_[j] * g_[j];
       scale = std::max(scale, y_[j] * std::max(1.0, std::abs(rows_[j].b)));
     }
@@ -273,6 +335,7 @@ class AugmentedLagrangianSolver {
     }
     for (std::size_t j = 0; j < rows_.size(); ++j) {
       const Row& r = rows_[j];
+      if (r.soft()) continue;  // a soft row can always hold
       const double w = y_[j] * r.s;
       if (w == 0.0) continue;
       if (r.kind != kRow) {
@@ -315,7 +378,7 @@ class AugmentedLagrangianSolver {
   std::vector<Eigen::VectorXd> wG_;
   std::vector<Row> rows_;
   std::vector<double> y_, rho_, cap_, g_, e_, gam_;
-  std::vector<char> on_;
+  std::vector<char> on_, cur_;  ///< regimes: of the subproblem, along the line search
   std::vector<Event> events_;
   double thr_ = 0.0;  ///< warm-start multipliers at or below it count as zero
   bool haveGuess_ = false;
@@ -388,7 +451,7 @@ Status AugmentedLagrangianSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
     }
     y_[j] = std::isfinite(y0) && y0 > thr_ ? y0 : 0.0;
     e_[j] = kInf;
-    on_[j] = y_[j] > 0.0 ? 1 : 0;
+    on_[j] = regime(r, y_[j]);
   }
   haveGuess_ = false;
 
@@ -419,7 +482,7 @@ Status AugmentedLagrangianSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
       bool same = true;
       for (std::size_t j = 0; j < m && same; ++j) {
         const double gj = rows_[j].s * value(qp, rows_[j], isol_.x, isol_.u) - rows_[j].b;
-        same = (y_[j] + rho_[j] * gj > 0.0 ? 1 : 0) == on_[j];
+        same = regime(rows_[j], y_[j] + rho_[j] * gj) == on_[j];
       }
       double t = 1.0;
       if (haveZ && !same) {
@@ -438,7 +501,7 @@ Status AugmentedLagrangianSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
       haveZ = true;
       for (std::size_t j = 0; j < m; ++j) {
         g_[j] = rows_[j].s * value(qp, rows_[j], x_, u_) - rows_[j].b;
-        on_[j] = y_[j] + rho_[j] * g_[j] > 0.0 ? 1 : 0;
+        on_[j] = regime(rows_[j], y_[j] + rho_[j] * g_[j]);
       }
       if (same) {
         converged = true;
@@ -452,14 +515,14 @@ Status AugmentedLagrangianSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
     // ---- multiplier update and the remaining KKT measures (feasibility, complementarity)
     double eMax = 0.0;
     for (std::size_t j = 0; j < m; ++j) {
-      const double yn = std::max(0.0, y_[j] + rho_[j] * g_[j]);
-      const double ej =
-          std::abs(std::max(g_[j], -y_[j] / rho_[j])) / std::max(1.0, std::abs(rows_[j].b));
+      const double yn = multiplier(rows_[j], y_[j] + rho_[j] * g_[j], rho_[j]);
+      // |y+ - y| / rho: for a hard row |max(g, -y / rho)| (feasibility and complementarity)
+      const double ej = std::abs(yn - y_[j]) / rho_[j] / std::max(1.0, std::abs(rows_[j].b));
       if (ej > 0.25 * e_[j]) rho_[j] = std::min(10.0 * rho_[j], cap_[j]);
       e_[j] = ej;
       eMax = std::max(eMax, ej);
       y_[j] = yn;
-      on_[j] = yn + rho_[j] * g_[j] > 0.0 ? 1 : 0;
+      on_[j] = regime(rows_[j], yn + rho_[j] * g_[j]);
     }
     if (eMax <= eTol) {
       for (int k = 0; k <= N; ++k) {

@@ -569,6 +569,9 @@ Status InteriorPointSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
     if (const char* msg = detail::validate(qp, N, ngMax_, false, sol.info.stage))
       return fail(sol, Status::InvalidInput, msg);
   }
+  if (detail::hasSoftConstraints(qp))
+    return fail(sol, Status::InvalidInput,
+                "soft constraints need the active set (SolverKind::ActiveSet or Auto)");
   if (sol.N() != N) sol.setup(N, ngMax_);
   const QpStructure& s = qp.structure;
   general_ = false;

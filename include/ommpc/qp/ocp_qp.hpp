@@ -11,6 +11,13 @@
 ///        lbx_k <= x_k <= ubx_k                        (k = 1..N)    lam_lbx[k], lam_ubx[k]
 ///        C_k x_k + D_k u_k <= d_k   (ng[k] rows)      (k = 0..N; D_N unused) lam_g[k]
 ///
+/// SOFT CONSTRAINTS: a state-bound component (both of its sides) or a general row with a positive
+/// weight zx/Zx (zg/Zg) is soft: its violation s = max(0, value - bound) >= 0 is allowed and costs
+/// z s + 1/2 Z s^2 (L1 + L2, like acados' zl/Zl). With z above the multiplier the hard constraint
+/// would have, the L1 term is exact: s = 0 whenever the hard problem is feasible. A soft row's
+/// multiplier lies in [0, z + Z s] (= z + Z s where it is violated). The active set solves them;
+/// the interior point does not (InvalidInput).
+///
 /// COST CONVENTION: the 1/2 factor applies to Q and R (not to S, q, r). A cost written as
 /// x'Wx + u'Vu must be passed as Q = 2W, R = 2V.  S is NU x NX (the cross term is x'S'u = u'Sx).
 /// Bounds may be +-infinity per component (use ommpc::qp::kInf).
@@ -56,6 +63,7 @@ struct QpStructure {
   bool hasAffine = true;              ///< false: c_k treated as zero.
   bool hasStateBounds = true;         ///< false: lbx/ubx ignored.
   bool hasGeneralConstraints = true;  ///< false: C/D/d ignored.
+  bool hasSoftConstraints = true;     ///< false: the soft weights zx/Zx/zg/Zg ignored (all hard).
 };
 
 template <int NX, int NU>
@@ -104,6 +112,10 @@ struct OcpQp {
     C.assign(n + 1, MatGX::Zero(ngMax_, NX));
     D.assign(n + 1, MatGU::Zero(ngMax_, NU));
     d.assign(n + 1, VecG::Zero(ngMax_));
+    zx.assign(n + 1, VecX::Zero());
+    Zx.assign(n + 1, VecX::Zero());
+    zg.assign(n + 1, VecG::Zero(ngMax_));
+    Zg.assign(n + 1, VecG::Zero(ngMax_));
     structure = QpStructure{};
   }
 
@@ -115,7 +127,11 @@ struct OcpQp {
     QpStructure s;
     s.diagonalQ = s.diagonalR = true;
     s.hasCrossTerm = s.hasAffine = s.hasStateBounds = s.hasGeneralConstraints = false;
+    s.hasSoftConstraints = false;
     for (int k = 0; k <= N_; ++k) {
+      if ((zx[k].array() != 0.0).any() || (Zx[k].array() != 0.0).any() ||
+          (zg[k].head(ng[k]).array() != 0.0).any() || (Zg[k].head(ng[k]).array() != 0.0).any())
+        s.hasSoftConstraints = true;
       const MatXX& Qk = Q[k];
       if (!(Qk - MatXX(Qk.diagonal().asDiagonal())).isZero(0.0)) s.diagonalQ = false;
       if (k >= 1 && ((lbx[k].array() > -kInf).any() || (ubx[k].array() < kInf).any()))
@@ -146,6 +162,10 @@ struct OcpQp {
   std::vector<MatGX> C;   ///< k = 0..N, ngMax rows allocated
   std::vector<MatGU> D;   ///< k = 0..N (D_N ignored), ngMax rows allocated
   std::vector<VecG> d;    ///< k = 0..N, ngMax rows allocated
+  std::vector<VecX> zx;   ///< k = 0..N: L1 weight of state-bound component i (0: hard)
+  std::vector<VecX> Zx;   ///< k = 0..N: L2 weight of state-bound component i (0: hard)
+  std::vector<VecG> zg;   ///< k = 0..N: L1 weight of general row i (0: hard)
+  std::vector<VecG> Zg;   ///< k = 0..N: L2 weight of general row i (0: hard)
   QpStructure structure;
 
  private:

@@ -76,7 +76,7 @@ class Solver {
     lastAlm_ = true;
     const Status st = alm_.solve(qp, sol);
     if (settings_.kind != SolverKind::Auto || st == Status::Solved || st == Status::Infeasible ||
-        st == Status::InvalidInput)
+        st == Status::InvalidInput || detail::hasSoftConstraints(qp))
       return st;
     last_ = SolverKind::InteriorPoint;  // Auto: the interior point where the active set failed
     ipm_.coldStart();

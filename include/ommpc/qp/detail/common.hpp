@@ -1,6 +1,7 @@
 #pragma once
 /// \file
 /// Internal helpers shared by the solvers: input validation, flags, timing.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -88,6 +89,26 @@ void requireStructure(const OcpQp<NX, NU>& qp, int N, const char* who) {
   check(qp.C.size(), n + 1, "the size of the QP's stage array C");
   check(qp.D.size(), n + 1, "the size of the QP's stage array D");
   check(qp.d.size(), n + 1, "the size of the QP's stage array d");
+  check(qp.zx.size(), n + 1, "the size of the QP's stage array zx");
+  check(qp.Zx.size(), n + 1, "the size of the QP's stage array Zx");
+  check(qp.zg.size(), n + 1, "the size of the QP's stage array zg");
+  check(qp.Zg.size(), n + 1, "the size of the QP's stage array Zg");
+}
+
+/// True when the QP (as flagged) has a soft state bound or row (a positive weight).
+template <int NX, int NU>
+bool hasSoftConstraints(const OcpQp<NX, NU>& qp) {
+  const QpStructure& s = qp.structure;
+  if (!s.hasSoftConstraints) return false;
+  for (int k = 0; k <= qp.N(); ++k) {
+    if (s.hasStateBounds && k >= 1 &&
+        ((qp.zx[k].array() != 0.0) || (qp.Zx[k].array() != 0.0)).any())
+      return true;
+    const int m = s.hasGeneralConstraints ? std::min<int>(qp.ng[k], qp.zg[k].size()) : 0;
+    if (m > 0 && ((qp.zg[k].head(m).array() != 0.0) || (qp.Zg[k].head(m).array() != 0.0)).any())
+      return true;
+  }
+  return false;
 }
 
 /// True when stage k's row count fits its arrays and the solver's ngMax.
@@ -95,7 +116,8 @@ template <int NX, int NU>
 bool rowsInRange(const OcpQp<NX, NU>& qp, int k, int ngMax) {
   const int ngk = qp.ng[k];
   return ngk >= 0 && ngk <= ngMax && ngk <= static_cast<int>(qp.d[k].size()) &&
-         ngk <= static_cast<int>(qp.C[k].rows()) && ngk <= static_cast<int>(qp.D[k].rows());
+         ngk <= static_cast<int>(qp.C[k].rows()) && ngk <= static_cast<int>(qp.D[k].rows()) &&
+         ngk <= static_cast<int>(qp.zg[k].size()) && ngk <= static_cast<int>(qp.Zg[k].size());
 }
 
 template <class V>
@@ -124,6 +146,10 @@ const char* validate(const OcpQp<NX, NU>& qp, int N, int ngMax, bool abFinite, i
       return boundsError(qp.lbx[k], qp.ubx[k], "state bound lbx_k or ubx_k is NaN",
                          "state bounds crossed: lbx_k > ubx_k",
                          "state bound lbx_k = +inf or ubx_k = -inf");
+    if (s.hasSoftConstraints && k >= 1 && s.hasStateBounds &&
+        !((qp.zx[k].array() >= 0.0).all() && (qp.Zx[k].array() >= 0.0).all() &&
+          qp.zx[k].allFinite() && qp.Zx[k].allFinite()))
+      return "soft-constraint weight zx_k or Zx_k is negative or not finite";
     if (s.hasGeneralConstraints) {
       const int ngk = qp.ng[k];
       if (!rowsInRange(qp, k, ngMax)) return "ng_k out of range [0, ngMax]";
@@ -131,6 +157,11 @@ const char* validate(const OcpQp<NX, NU>& qp, int N, int ngMax, bool abFinite, i
         if (!qp.C[k].topRows(ngk).allFinite() || !qp.d[k].head(ngk).allFinite())
           return "C_k or d_k is not finite";
         if (k < N && !qp.D[k].topRows(ngk).allFinite()) return "D_k is not finite";
+        if (s.hasSoftConstraints &&
+            !((qp.zg[k].head(ngk).array() >= 0.0).all() &&
+              (qp.Zg[k].head(ngk).array() >= 0.0).all() && qp.zg[k].head(ngk).allFinite() &&
+              qp.Zg[k].head(ngk).allFinite()))
+          return "soft-constraint weight zg_k or Zg_k is negative or not finite";
       }
     }
     if (k == N) break;

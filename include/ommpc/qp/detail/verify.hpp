@@ -54,14 +54,29 @@ const char* verifySolution(const OcpQp<NX, NU>& qp, const Solution<NX, NU>& s,
     pr = std::max(pr, -slack / sc);
     cpRaw = std::max(cpRaw, std::abs(lam * slack) / sc);
   };
-  auto box = [&](const auto& lb, const auto& ub, const auto& z, const auto& ll, const auto& lu) {
+  // A soft side (weights w1 = z, w2 = Z not both 0): violation v = max(0, -slack) allowed, the
+  // multiplier in [0, z + Z v], complementary to the slack and (where violated) to the cap.
+  auto soft = [&](double lam, double slack, double bnd, double val, double w1, double w2) {
+    if (!(w1 > 0.0 || w2 > 0.0)) return side(lam, slack, bnd, val);
+    const double sc = std::max(1.0, std::max(std::abs(bnd), std::abs(val)));
+    const double v = std::max(0.0, -slack), cap = w1 + w2 * v;
+    fin += (lam + slack) * 0.0;
+    neg = std::max(neg, std::max(-lam, lam - cap));
+    lmax = std::max(lmax, std::abs(lam));
+    cpRaw = std::max(
+        cpRaw, std::max(std::abs(lam * std::max(0.0, slack)), std::abs((cap - lam) * v)) / sc);
+  };
+  const bool softOn = f.hasSoftConstraints;
+  auto box = [&](const auto& lb, const auto& ub, const auto& z, const auto& ll, const auto& lu,
+                 const VecX* w1, const VecX* w2) {
     for (int i = 0; i < z.size(); ++i) {
+      const double a = w1 ? (*w1)[i] : 0.0, b = w2 ? (*w2)[i] : 0.0;
       if (lb[i] > -kInf)
-        side(ll[i], z[i] - lb[i], lb[i], z[i]);
+        soft(ll[i], z[i] - lb[i], lb[i], z[i], a, b);
       else
         stray = std::max(stray, std::abs(ll[i])) + ll[i] * 0.0;
       if (ub[i] < kInf)
-        side(lu[i], ub[i] - z[i], ub[i], z[i]);
+        soft(lu[i], ub[i] - z[i], ub[i], z[i], a, b);
       else
         stray = std::max(stray, std::abs(lu[i])) + lu[i] * 0.0;
     }
@@ -84,7 +99,7 @@ const char* verifySolution(const OcpQp<NX, NU>& qp, const Solution<NX, NU>& s,
       fin += nonFinite(ru);
       st = std::max(st, absMax(ru));
       sts = std::max(sts, absMax3(hz, et, gl));
-      box(qp.lbu[k], qp.ubu[k], u, s.lam_lbu[k], s.lam_ubu[k]);
+      box(qp.lbu[k], qp.ubu[k], u, s.lam_lbu[k], s.lam_ubu[k], nullptr, nullptr);
       VecX ax = VecX::Zero(), bu = VecX::Zero();
       pat.addA(qp.A[k], s.x[k], ax);
       pat.addB(qp.B[k], u, bu);
@@ -108,7 +123,8 @@ const char* verifySolution(const OcpQp<NX, NU>& qp, const Solution<NX, NU>& s,
       VecX gl = VecX::Zero();
       if (f.hasStateBounds) {
         gl = s.lam_ubx[k] - s.lam_lbx[k];
-        box(qp.lbx[k], qp.ubx[k], x, s.lam_lbx[k], s.lam_ubx[k]);
+        box(qp.lbx[k], qp.ubx[k], x, s.lam_lbx[k], s.lam_ubx[k], softOn ? &qp.zx[k] : nullptr,
+            softOn ? &qp.Zx[k] : nullptr);
       }
       if (m > 0) gl.noalias() += qp.C[k].topRows(m).transpose().lazyProduct(s.lam_g[k].head(m));
       const VecX rx = hz + et + gl;
@@ -119,7 +135,8 @@ const char* verifySolution(const OcpQp<NX, NU>& qp, const Solution<NX, NU>& s,
     for (int i = 0; i < m; ++i) {
       double v = qp.C[k].row(i).dot(s.x[k]);
       if (k < N) v += qp.D[k].row(i).dot(s.u[k]);
-      side(s.lam_g[k][i], qp.d[k][i] - v, qp.d[k][i], v);
+      soft(s.lam_g[k][i], qp.d[k][i] - v, qp.d[k][i], v, softOn ? qp.zg[k][i] : 0.0,
+           softOn ? qp.Zg[k][i] : 0.0);
     }
   }
   const double du = std::max(neg / lmax, stray), cp = cpRaw / lmax;
