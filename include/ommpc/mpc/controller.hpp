@@ -27,6 +27,15 @@
 /// NumericalFailure and the safe command, not Solved. The command is always finite and within
 /// [u_min, u_max].
 ///
+/// Constraints. Besides the input box, Settings::constraints holds stage constraints h(x, u) ≤ 0
+/// on the manifold (constraints.hpp), linearized each step about the previous plan shifted by the
+/// elapsed time (the reference when there is none) and solved as QP rows; soft ones carry their
+/// L1/L2 weights. Settings::uRateMax bounds the input rate: the command differs from the previous
+/// command by at most uRateMax·T (T the time since that command: the shift of the window times
+/// Δt), exactly, on every applied command (the safe command included); the predicted inputs obey
+/// the relaxation |u_k − u_prev| ≤ uRateMax·(T + kΔt), a box per stage, not the exact
+/// |u_k − u_{k−1}| ≤ uRateMax·Δt (which couples stages; see docs/constraints.md).
+///
 /// Real time. All buffers are allocated at construction; `step` does not touch the heap (a test
 /// counts allocations).
 #include <Eigen/Cholesky>
@@ -38,10 +47,24 @@
 #include <vector>
 
 #include "ommpc/errors.hpp"
+#include "ommpc/mpc/constraints.hpp"
 #include "ommpc/mpc/linearize.hpp"
 #include "ommpc/qp/solver.hpp"
 
 namespace ommpc {
+
+/// Where the error system is linearized (docs/constraints.md).
+///  * `Reference`: along the reference window, x = x^d_k ⊞ δx (the paper, eqs. 8–13).
+///  * `Plan`: along the previous plan shifted by the elapsed time and rolled out through the
+///    model from the measured state, x̄_0 = x, x̄_{k+1} = x̄_k ⊕ Δt f̄(x̄_k, ū_k), with
+///    x = x̄_k ⊞ ε_k, u = ū_k + η_k and the cost ‖(x̄_k ⊞ ε_k) ⊟ x^d_k‖²_Q linearized by
+///    Gauss–Newton: e_k + T_k ε_k with e_k = x̄_k ⊟ x^d_k, T_k = ∂((x̄_k ⊞ ε) ⊟ x^d_k)/∂ε
+///    (one real-time iteration per step). Exact at the plan rather than at the reference: what
+///    constraints need once the vehicle leaves the reference (a tilt cone the reference
+///    exceeds), where dynamics linearized at the reference and rows linearized at the plan
+///    disagree and the QP exploits the disagreement. Falls back to `Reference` for a step with
+///    no plan (the first, or after a failed solve).
+enum class LinearizeAbout { Reference, Plan };
 
 template <System S>
 class OnManifoldMpc {
@@ -78,6 +101,12 @@ class OnManifoldMpc {
     /// The discrete model of the prediction: the paper's x ⊕ Δt f (Euler) or the second-order
     /// midpoint rule on the manifold (system.hpp).
     Discretization discretization = Discretization::Euler;
+    LinearizeAbout linearizeAbout = LinearizeAbout::Reference;
+    /// Stage constraints h(x, u) ≤ 0 (constraints.hpp); none by default.
+    std::vector<StageConstraintPtr<S>> constraints{};
+    /// Input-rate limit per input, units per second (+inf: none): |u − u_prev| ≤ uRateMax·T on
+    /// the command (see above).
+    Input uRateMax = Input::Constant(qp::kInf);
     qp::SolverSettings solver{};
     bool warmStart = true;
     void validate() const;  ///< throws ConfigError
@@ -109,21 +138,31 @@ class OnManifoldMpc {
     if (k < 0 || k >= set_.horizon) throw ConfigError("setStageWeights: stage index out of range");
     requirePositiveDefinite(Q, "Q");
     requirePositiveDefinite(R, "R");
-    qp_.Q[k] = 2.0 * Q;  // the QP layer's cost is ½ xᵀQx
-    qp_.R[k] = 2.0 * R;
+    Wq_[k] = Q;
+    Wr_[k] = R;
     updateStructure();
   }
   void setTerminalWeight(const MatXX& P) {
     requirePositiveDefinite(P, "P");
-    qp_.Q[set_.horizon] = 2.0 * P;
+    Wq_[set_.horizon] = P;
     updateStructure();
   }
-  /// Forget the warm start and the previous plan.
+  /// Forget the warm start, the previous plan and the previous command.
   void reset() {
     solver_.coldStart();
     havePlan_ = false;
     haveT0_ = false;
+    haveLastU_ = false;
   }
+  /// The command applied before the next step (what the input-rate limit is measured from);
+  /// the controller records its own commands, so this is only needed to seed the first step.
+  void setPreviousInput(const Input& u) {
+    detail::requireFinite(u, "OnManifoldMpc::setPreviousInput");
+    lastU_ = u.cwiseMax(set_.uMin).cwiseMin(set_.uMax);
+    haveLastU_ = true;
+  }
+  /// Number of QP rows the stage constraints give one stage (their sum).
+  int constraintRows() const { return rowsPerStage_; }
 
   /// One control step with a reference window: N + 1 states and at least N inputs.
   const Result& step(const Point& x, std::span<const Point> xd, std::span<const Input> ud) {
@@ -132,7 +171,7 @@ class OnManifoldMpc {
       throw ConfigError("OnManifoldMpc::step: the reference window needs N + 1 = " +
                         std::to_string(N + 1) + " states and N = " + std::to_string(N) + " inputs");
     }
-    return solveWindow(x, xd.data(), ud.data(), 1.0);
+    return solveWindow(x, xd.data(), ud.data(), 1.0, 0.0);
   }
 
   /// One control step with a reference given as a callable ref(t, Point& xd, Input& ud),
@@ -146,7 +185,7 @@ class OnManifoldMpc {
     const double shift = haveT0_ ? (t0 - lastT0_) / set_.dt : 1.0;
     lastT0_ = t0;
     haveT0_ = std::isfinite(t0);
-    return solveWindow(x, xdBuf_.data(), udBuf_.data(), shift);
+    return solveWindow(x, xdBuf_.data(), udBuf_.data(), shift, t0);
   }
 
   /// The last plan's input at `stages` stages from its start (linear between stages, clamped
@@ -158,6 +197,17 @@ class OnManifoldMpc {
     const int j1 = std::min(j + 1, N - 1);
     const double a = s - j;
     return (1.0 - a) * res_.plan[j] + a * res_.plan[j1];
+  }
+  /// The last plan's predicted state at `stages` stages from its start (geodesic between
+  /// stages, clamped to [0, N]).
+  Point predictedAt(double stages) const {
+    const int N = set_.horizon;
+    const double s = std::isfinite(stages) ? std::clamp(stages, 0.0, double(N)) : 0.0;
+    const int j = std::min(static_cast<int>(s), N);
+    if (j == N || s == j) return res_.predicted[j];
+    const auto& M = sys_.manifold();
+    return M.boxplus(res_.predicted[j],
+                     (s - j) * M.boxminus(res_.predicted[j + 1], res_.predicted[j]));
   }
 
   const Qp& lastQp() const { return qp_; }
@@ -183,14 +233,34 @@ class OnManifoldMpc {
   }
 
   void updateStructure() {
+    loadReferenceCost();
     qp_.detectStructure();
     qp_.structure.hasAffine = set_.defect != DefectHandling::Off;
     qp_.structure.hasCrossTerm = false;
     qp_.structure.hasStateBounds = false;
-    qp_.structure.hasGeneralConstraints = false;
+    qp_.structure.hasGeneralConstraints = rowsPerStage_ > 0;
+    qp_.structure.hasSoftConstraints = anySoft_;
+    refStructure_ = qp_.structure;
   }
+  // The cost of the reference linearization: δxᵀQδx + δuᵀRδu (the QP layer's is ½ xᵀQx).
+  void loadReferenceCost() {
+    const int N = set_.horizon;
+    for (int k = 0; k <= N; ++k) {
+      qp_.Q[k] = 2.0 * Wq_[k];
+      qp_.q[k].setZero();
+      if (k == N) break;
+      qp_.R[k] = 2.0 * Wr_[k];
+      qp_.r[k].setZero();
+    }
+  }
+  void loadPlanCost(const Point* xd, const Input* ud);
+  bool rolloutPlan(const Point& x, double shift);
 
-  const Result& solveWindow(const Point& x, const Point* xd, const Input* ud, double shift);
+  const Result& solveWindow(const Point& x, const Point* xd, const Input* ud, double shift,
+                            double t0);
+  void loadInputBounds(const Input* ul, double shift);
+  void loadConstraintRows(const Point* xd, const Input* ud, double shift, double t0,
+                          bool aboutPlan);
 
   S sys_;
   Settings set_;
@@ -203,13 +273,112 @@ class OnManifoldMpc {
   bool havePlan_ = false;
   bool haveT0_ = false;
   double lastT0_ = 0.0;
+  std::vector<MatXX> Wq_;  // the MPC's weights Q_k (k < N) and P (k = N)
+  std::vector<MatUU> Wr_;
+  std::vector<Point> xbar_;  // the plan rolled out (LinearizeAbout::Plan)
+  std::vector<Input> ubar_;
+  qp::QpStructure refStructure_{};
+  bool reference_ = true;  // this step is linearized along the reference
+  int rowsPerStage_ = 0;
+  bool anySoft_ = false;
+  bool rateLimited_ = false;
+  Input lastU_ = Input::Zero();
+  bool haveLastU_ = false;
 };
 
 template <System S>
-const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Point& x,
-                                                                       const Point* xd,
-                                                                       const Input* ud,
-                                                                       double shift) {
+bool OnManifoldMpc<S>::rolloutPlan(const Point& x, double shift) {
+  const int N = set_.horizon;
+  try {
+    xbar_[0] = x;
+    for (int k = 0; k < N; ++k) {
+      ubar_[k] = planAt(k + shift);
+      xbar_[k + 1] = discreteStep(sys_, xbar_[k], ubar_[k], set_.dt, set_.discretization);
+    }
+  } catch (const Error&) {
+    return false;  // the rollout overflowed: linearize along the reference this step
+  }
+  ubar_[N] = ubar_[N - 1];
+  return true;
+}
+
+template <System S>
+void OnManifoldMpc<S>::loadPlanCost(const Point* xd, const Input* ud) {
+  const int N = set_.horizon;
+  const auto& M = sys_.manifold();
+  MatXX T;
+  for (int k = 0; k <= N; ++k) {
+    const VecX e = M.boxminus(xbar_[k], xd[k]);
+    detail::chartTransport(M, xd[k], e, T);
+    const MatXX WT = Wq_[k] * T;
+    qp_.Q[k].noalias() = 2.0 * T.transpose() * WT;
+    qp_.q[k].noalias() = 2.0 * WT.transpose() * e;
+    if (k == N) break;
+    qp_.R[k] = 2.0 * Wr_[k];
+    qp_.r[k].noalias() = 2.0 * Wr_[k] * (ubar_[k] - ud[k]);
+  }
+}
+
+template <System S>
+void OnManifoldMpc<S>::loadInputBounds(const Input* ud, double shift) {
+  const int N = set_.horizon;
+  // the rate box about the previous command, widening by uRateMax·Δt per stage
+  const bool rate = rateLimited_ && haveLastU_;
+  const double T = std::isfinite(shift) ? std::max(shift, 0.0) * set_.dt : set_.dt;
+  for (int k = 0; k < N; ++k) {
+    Input lo = set_.uMin, hi = set_.uMax;
+    if (rate) {
+      const Input w = set_.uRateMax * (T + k * set_.dt);
+      lo = lo.cwiseMax(lastU_ - w);
+      hi = hi.cwiseMin(lastU_ + w);
+    }
+    qp_.lbu[k] = lo - ud[k];
+    qp_.ubu[k] = hi - ud[k];
+  }
+}
+
+template <System S>
+void OnManifoldMpc<S>::loadConstraintRows(const Point* xd, const Input* ud, double shift, double t0,
+                                          bool aboutPlan) {
+  const int N = set_.horizon;
+  const auto& M = sys_.manifold();
+  typename StageConstraint<S>::RowX Hx;
+  typename StageConstraint<S>::RowU Hu;
+  MatXX J;
+  for (int k = 0; k <= N; ++k) qp_.ng[k] = 0;
+  for (int k = 0; k <= N; ++k) {
+    // the linearization point: the previous plan shifted by the elapsed time, else the reference
+    // about the plan: rows in the plan's own chart (ε, η), exact at x̄_k
+    const Point& xref = aboutPlan ? xbar_[k] : xd[k];
+    const Input& uref = aboutPlan ? ubar_[k] : ud[std::min(k, N - 1)];
+    const Point xbar = aboutPlan ? xbar_[k] : havePlan_ ? predictedAt(k + shift) : xd[k];
+    const Input ubar = aboutPlan ? ubar_[k] : havePlan_ && k < N ? planAt(k + shift) : uref;
+    const VecX dbar = M.boxminus(xbar, xref);
+    const Point x1 = M.boxplus(xref, dbar, &J);
+    const typename StageConstraint<S>::Stage stage{k, t0 + k * set_.dt, &xd[k],
+                                                   &ud[std::min(k, N - 1)]};
+    int row = 0;
+    for (const auto& c : set_.constraints) {
+      const bool inputRows = c->usesInput();
+      const int rows = c->rows();
+      if ((inputRows && k == N) || (!inputRows && k == 0)) continue;
+      for (int j = 0; j < rows; ++j, ++row) {
+        const double h = c->evaluate(j, sys_, x1, ubar, stage, Hx, Hu);
+        const auto C = Hx * J;
+        qp_.C[k].row(row) = C;
+        qp_.D[k].row(row) = Hu;
+        qp_.d[k][row] = -h + C.dot(dbar) + (k < N ? Hu.dot(ubar - uref) : 0.0);
+        qp_.zg[k][row] = c->l1;
+        qp_.Zg[k][row] = c->l2;
+      }
+    }
+    qp_.ng[k] = row;
+  }
+}
+
+template <System S>
+const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
+    const Point& x, const Point* xd, const Input* ud, double shift, double tWindow) {
   const auto t0 = Clock::now();
   const auto& M = sys_.manifold();
   const int N = set_.horizon;
@@ -217,17 +386,29 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Poi
   for (int k = 0; k <= N; ++k) M.validate(xd[k]);
   for (int k = 0; k < N; ++k) detail::requireFinite(ud[k], "OnManifoldMpc::step: reference input");
 
+  const bool aboutPlan =
+      set_.linearizeAbout == LinearizeAbout::Plan && havePlan_ && rolloutPlan(x, shift);
+  // the linearization trajectory (x^l_k, u^l_k): the reference, or the plan rolled out
+  const Point* xl = aboutPlan ? xbar_.data() : xd;
+  const Input* ul = aboutPlan ? ubar_.data() : ud;
   for (int k = 0; k < N; ++k) {
-    linearizeStage(sys_, xd[k], ud[k], xd[k + 1], set_.dt, set_.defect, qp_.A[k], qp_.B[k],
+    linearizeStage(sys_, xl[k], ul[k], xl[k + 1], set_.dt, set_.defect, qp_.A[k], qp_.B[k],
                    qp_.c[k], set_.jacobians, set_.discretization);
   }
   const auto t1 = Clock::now();
 
-  qp_.x0 = M.boxminus(x, xd[0]);
-  for (int k = 0; k < N; ++k) {
-    qp_.lbu[k] = set_.uMin - ud[k];
-    qp_.ubu[k] = set_.uMax - ud[k];
+  if (aboutPlan) {
+    loadPlanCost(xd, ud);
+    qp_.structure = refStructure_;
+    qp_.structure.diagonalQ = false;
+  } else if (!reference_) {
+    loadReferenceCost();
+    qp_.structure = refStructure_;
   }
+  reference_ = !aboutPlan;
+  qp_.x0 = M.boxminus(x, xl[0]);
+  loadInputBounds(ul, shift);
+  if (rowsPerStage_ > 0) loadConstraintRows(xd, ud, shift, tWindow, aboutPlan);
   const auto t2 = Clock::now();
 
   if (set_.warmStart && havePlan_) {
@@ -246,10 +427,10 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Poi
   if (ok) {
     // The solver's final check made sol_ a finite KKT point; the plan and the predictions must be
     // representable too (u^d + δu can overflow, and x^d ⊞ δx throws for a δx too large for ⊞).
-    for (int k = 0; k < N; ++k) res_.plan[k] = ud[k] + sol_.u[k];
+    for (int k = 0; k < N; ++k) res_.plan[k] = ul[k] + sol_.u[k];
     for (int k = 0; k < N && ok; ++k) ok = res_.plan[k].allFinite();
     try {
-      for (int k = 0; k <= N && ok; ++k) res_.predicted[k] = M.boxplus(xd[k], sol_.x[k]);
+      for (int k = 0; k <= N && ok; ++k) res_.predicted[k] = M.boxplus(xl[k], sol_.x[k]);
     } catch (const Error&) {
       ok = false;
     }
@@ -258,21 +439,26 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(const Poi
       res_.message = "the plan or the predicted states are not representable (too far away)";
     }
   }
+  // the command's box: [u_min, u_max], and the rate box of stage 0 (lbu_0, ubu_0 hold both)
+  const Input lo = qp_.lbu[0] + ul[0], hi = qp_.ubu[0] + ul[0];
   if (ok) {
     res_.fallback = false;
-    res_.u = res_.plan[0].cwiseMax(set_.uMin).cwiseMin(set_.uMax);
+    res_.u = res_.plan[0].cwiseMax(lo).cwiseMin(hi);
     havePlan_ = true;
   } else {
     res_.fallback = true;
     const Input safe = havePlan_ ? planAt(shift) : ud[0];
-    res_.u = safe.cwiseMax(set_.uMin).cwiseMin(set_.uMax);
+    res_.u = safe.cwiseMax(lo).cwiseMin(hi);
     for (int k = 0; k <= N; ++k) res_.predicted[k] = xd[k];
     for (int k = 0; k < N; ++k) res_.plan[k] = ud[k];
     havePlan_ = false;
   }
-  // Bounds are validated (u_min < +inf, u_max > -inf), so 0 clipped to them is finite.
+  // Bounds are validated (u_min < +inf, u_max > -inf) and the previous command lies within
+  // them, so lo ≤ hi, lo < +inf, hi > -inf: 0 clipped to [lo, hi] is finite.
   if (!res_.u.allFinite()) [[unlikely]]
-    res_.u = Input::Zero().cwiseMax(set_.uMin).cwiseMin(set_.uMax);
+    res_.u = Input::Zero().cwiseMax(lo).cwiseMin(hi);
+  lastU_ = res_.u;
+  haveLastU_ = true;
   const auto t4 = Clock::now();
   res_.timing = Timing{ns(t0, t1), ns(t1, t2), ns(t2, t3), ns(t0, t4)};
   return res_;
@@ -283,23 +469,28 @@ OnManifoldMpc<S>::OnManifoldMpc(S system, const Settings& settings)
     : sys_(std::move(system)), set_(settings) {
   set_.validate();
   const int N = set_.horizon;
-  qp_.setup(N, 0);
-  sol_.setup(N, 0);
+  for (const auto& c : set_.constraints) {
+    rowsPerStage_ += c->rows();
+    anySoft_ = anySoft_ || c->soft();
+  }
+  rateLimited_ = (set_.uRateMax.array() < qp::kInf).any();
+  qp_.setup(N, rowsPerStage_);
+  sol_.setup(N, rowsPerStage_);
   qp::SolverSettings solverSettings = set_.solver;
   solverSettings.measureTime = false;  // step() times the solve itself
   solver_.setSettings(solverSettings);
-  solver_.setup(N, 0);
+  solver_.setup(N, rowsPerStage_);
   xdBuf_.assign(N + 1, sys_.manifold().identity());
   udBuf_.assign(N + 1, Input::Zero());
   res_.predicted.assign(N + 1, sys_.manifold().identity());
   res_.plan.assign(N, Input::Zero());
   // The weights were validated with the settings; one structure pass (O(N), where N calls of
   // setStageWeights would each rescan all stages).
-  for (int k = 0; k < N; ++k) {
-    qp_.Q[k] = 2.0 * set_.Q;  // the QP layer's cost is ½ xᵀQx
-    qp_.R[k] = 2.0 * set_.R;
-  }
-  qp_.Q[N] = 2.0 * set_.P;
+  Wq_.assign(N + 1, set_.Q);
+  Wq_[N] = set_.P;
+  Wr_.assign(N, set_.R);
+  xbar_.assign(N + 1, sys_.manifold().identity());
+  ubar_.assign(N + 1, Input::Zero());
   updateStructure();
 }
 
@@ -332,6 +523,25 @@ void OnManifoldMpc<S>::Settings::validate() const {
                         " (an upper bound is finite, or +inf for none)");
     if (!(uMin[i] <= uMax[i])) throw ConfigError("MPC settings: u_min > u_max" + which);
   }
+  for (int i = 0; i < m; ++i) {
+    if (!(uRateMax[i] > 0.0))
+      throw ConfigError("MPC settings: uRateMax for input " + std::to_string(i) +
+                        " must be positive (+inf for none), got " + std::to_string(uRateMax[i]));
+  }
+  long rows = 0;
+  for (std::size_t i = 0; i < constraints.size(); ++i) {
+    const auto& c = constraints[i];
+    const std::string which = "MPC settings: constraint " + std::to_string(i);
+    if (!c) throw ConfigError(which + " is null");
+    if (c->rows() < 0) throw ConfigError(which + " (" + c->name() + ") has a negative row count");
+    if (!(std::isfinite(c->l1) && c->l1 >= 0.0 && std::isfinite(c->l2) && c->l2 >= 0.0))
+      throw ConfigError(which + " (" + c->name() +
+                        "): soft weights l1, l2 must be finite and >= 0");
+    rows += c->rows();
+  }
+  if (rows > 10000)
+    throw ConfigError("MPC settings: the constraints give " + std::to_string(rows) +
+                      " rows per stage (at most 10000)");
   if (solver.maxIterations < 1)
     throw ConfigError("MPC settings: solver.maxIterations must be >= 1");
   if (const char* msg = solver.error()) throw ConfigError(std::string("MPC settings: ") + msg);

@@ -78,6 +78,31 @@ Eigen::Matrix<double, M::kDim, M::kDim> boxplusJacobianInverse(const M& m,
   }
 }
 
+/// T = ∂((y ⊞ ε) ⊟ x)/∂ε at y = x ⊞ δ for any manifold, block by block on a product (identity on
+/// R^n blocks); fixed-size, allocation free.
+template <Manifold M>
+void chartTransport(const M& m, const typename M::Point& x, const typename M::Tangent& d,
+                    Eigen::Matrix<double, M::kDim, M::kDim>& T) {
+  if constexpr (IsProduct<M>::value) {
+    T.setZero();
+    forIndex<M::kCount>([&](auto I) {
+      using Mi = typename M::template Component<I>;
+      auto blk = m.template block<I, I, false>(T);
+      if constexpr (IsRn<Mi>::value) {
+        blk.setIdentity();
+      } else {
+        const auto di = m.template segment<I>(d);
+        blk = boxplusJacobianInverse(m.template component<I>(), x.template get<I>(),
+                                     typename Mi::Tangent(di));
+      }
+    });
+  } else if constexpr (IsRn<M>::value) {
+    T.setIdentity();
+  } else {
+    T = boxplusJacobianInverse(m, x, d);
+  }
+}
+
 /// Stage rows of one primitive (rows r.., flow rows fr..): its part y_i of y = x ⊕ v, its defect
 /// c_i = y_i ⊟ x^d_{k+1,i} and its rows of A = T (G_x + dt G_f J_x), B = dt T G_f J_u, with the
 /// chart transport T folded into G_x and G_f before the products (T = I, c_i = 0 without the
