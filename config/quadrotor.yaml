@@ -21,6 +21,19 @@ mpc:
   thrust_min: 0.5          # m/s^2: bounds of the QP on a_T
   thrust_max: 39.0         # m/s^2 (about 4 g)
   rate_max: 12.0           # rad/s per body axis
+  constraints:             # robot constraints of the MPC (docs/constraints.md); none by default
+    linearize: auto        # reference | plan | auto (plan when a state constraint is set)
+    tilt_max: 0.0          # deg: angle between the thrust axis and up (0: none)
+    speed_max: 0.0         # m/s: |v| (0: none)
+    # floor: 0.0           # m: lowest altitude z (absent: none)
+    # geofence_min: [-5.0, -5.0, 0.0]  # m: box geofence, both corners or none
+    # geofence_max: [5.0, 5.0, 4.0]
+    # cylinders: [1.0, 0.0, 0.3]       # vertical keep-out pillars: x, y, radius per pillar (m)
+    # spheres: [0.0, 1.0, 1.0, 0.3]    # keep-out balls: x, y, z, radius per ball (m)
+    margin: 0.0            # m added to every keep-out radius in the MPC (not in the report)
+    soft_weight: 10000.0   # L1 weight of a violation per row and stage (0: hard constraints)
+    thrust_rate_max: 0.0   # m/s^3: |d a_T/dt| of the command (0: none)
+    body_rate_rate_max: 0.0  # rad/s^2: |d omega/dt| of the command per axis (0: none)
 
 sim:
   plant: realistic         # ideal (the MPC's own model) | realistic (below)

@@ -11,6 +11,10 @@ mpc:
   speed_min: -1.0          # m/s, QP bounds on v_x
   speed_max: 5.0
   yaw_rate_max: 1.5        # rad/s
+  lane_half_width: 0.0     # m: |lateral offset from the reference| (0: none; docs/constraints.md)
+  lateral_accel_max: 0.0   # m/s^2: |v_x w_z| (0: none)
+  constraint_soft_weight: 10000.0  # L1 weight of a lane violation per stage (0: hard)
+  linearize: auto          # reference | plan | auto (plan with the lane)
 
 sim:
   plant: realistic         # ideal | realistic

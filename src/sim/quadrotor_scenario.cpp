@@ -108,6 +108,7 @@ void QuadrotorMpcConfig::read(const config::Reader& s) {
   s.get("thrust_min", thrustMin, 0.0, 200.0);
   s.get("thrust_max", thrustMax, 0.1, 200.0);
   s.get("rate_max", rateMax, 0.1, 100.0);
+  if (s.has("constraints")) constraints.read(s.child("constraints"));
   s.finish();
   validate();
 }
@@ -130,6 +131,7 @@ void QuadrotorMpcConfig::write(config::Writer& w) const {
   w.set("thrust_min", thrustMin);
   w.set("thrust_max", thrustMax);
   w.set("rate_max", rateMax);
+  constraints.write(w.child("constraints"));
 }
 
 QuadrotorSimConfig QuadrotorSimConfig::load(const std::string& path) {
@@ -188,6 +190,8 @@ void commonSettings(const QuadrotorMpcConfig& c, MpcSettings& ms) {
   ms.defect = c.defect ? DefectHandling::Exact : DefectHandling::Off;
   ms.discretization =
       c.discretization == "midpoint" ? Discretization::Midpoint : Discretization::Euler;
+  ms.linearizeAbout = c.constraints.linearizeAbout();
+  ms.uRateMax = c.constraints.rateLimit();
 }
 
 }  // namespace
@@ -213,6 +217,7 @@ control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cf
     ms.R = R.asDiagonal();
     ms.uMin = model.inputLowerBound();
     ms.uMax = model.inputUpperBound();
+    ms.constraints = c.constraints.build<Ctrl::Model>();
     return std::make_unique<Ctrl>(lagged, ms, c.period());
   }
   control::OmmpcController::Mpc::Settings ms;
@@ -222,6 +227,7 @@ control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cf
   ms.P = P.asDiagonal();
   ms.uMin = model.inputLowerBound();
   ms.uMax = model.inputUpperBound();
+  ms.constraints = c.constraints.build<models::Quadrotor>();
   return std::make_unique<control::OmmpcController>(model, ms, c.period());
 }
 
@@ -302,6 +308,10 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
   out.u = ud0;
   double lastUs = 0.0;
   detail::ProgressThrottle tick(progress);
+  const QuadrotorConstraintConfig& cons = cfg.mpc.constraints;
+  const Eigen::Vector4d rateLimit = cons.rateLimit();
+  Input lastCommand = Input::Zero();
+  double lastCommandTime = 0.0;
 
   for (int k = 0; k < ticks; ++k) {
     const double t = k * kMetricPeriod;
@@ -331,6 +341,12 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
     s.maxThrustG = std::max(s.maxThrustG, ua[0] / gravity);
     s.maxRateDps = std::max(s.maxRateDps, ts.omega.norm() * 180.0 / M_PI);
     const Eigen::Vector3d w0 = ts.omega, pT = ts.p, vT = ts.v;  // ts changes with the plant
+    const ConstraintMargins cm = constraintMargins(cons, ts.p, ts.v, Rt);
+    s.maxTiltDeg = std::max(s.maxTiltDeg, cm.tiltDeg);
+    s.maxSpeed = std::max(s.maxSpeed, cm.speed);
+    s.minClearance = std::min(s.minClearance, cm.clearance);
+    s.minFloorMargin = std::min(s.minFloorMargin, cm.floorMargin);
+    s.geofenceExcess = std::max(s.geofenceExcess, cm.geofenceExcess);
 
     // ---- the controller's calls within this metric period, then the plant to its end
     const double tEnd = (k + 1) * kMetricPeriod;
@@ -351,6 +367,15 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
             s.firstFailure = msg.str();
           }
         }
+        if (calls > 0 && tc > lastCommandTime) {
+          for (int i = 0; i < 4; ++i)
+            if (std::isfinite(rateLimit[i]))
+              s.rateLimitRatio =
+                  std::max(s.rateLimitRatio, std::abs(out.u[i] - lastCommand[i]) /
+                                                 (rateLimit[i] * (tc - lastCommandTime)));
+        }
+        lastCommand = out.u;
+        lastCommandTime = tc;
         plant.command(out.u);
         if (compensate && !own) predictor.issued(tc, out.u);
         ++calls;
@@ -468,6 +493,12 @@ std::string quadrotorSummaryJson(const QuadrotorSummary& s) {
   o["trajectory_duration_s"] = s.trajectoryDuration;
   o["final_reference_speed_mps"] = s.finalReferenceSpeed;
   o["control_period_s"] = s.controlPeriod;
+  o["max_tilt_deg"] = s.maxTiltDeg;
+  o["max_speed_mps"] = s.maxSpeed;
+  if (std::isfinite(s.minClearance)) o["min_clearance_m"] = s.minClearance;
+  if (std::isfinite(s.minFloorMargin)) o["min_floor_margin_m"] = s.minFloorMargin;
+  o["geofence_excess_m"] = s.geofenceExcess;
+  o["rate_limit_ratio_max"] = s.rateLimitRatio;
   return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 

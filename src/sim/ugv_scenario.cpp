@@ -13,6 +13,7 @@
 #include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/models/ground_vehicle.hpp"
+#include "ommpc/models/ground_vehicle_constraints.hpp"
 #include "ommpc/mpc/controller.hpp"
 #include "ommpc/reference/ground_vehicle_reference.hpp"
 #include "ommpc/surfaces/analytic.hpp"
@@ -26,6 +27,12 @@ void UgvMpcConfig::validate() const {
   if (!(dt > 0.0)) throw ConfigError("mpc.dt must be positive");
   if (!(speedMin < speedMax)) throw ConfigError("mpc.speed_min must be below mpc.speed_max");
   if (!(yawRateMax > 0.0)) throw ConfigError("mpc.yaw_rate_max must be positive");
+  if (!(laneHalfWidth >= 0.0 && lateralAccelMax >= 0.0))
+    throw ConfigError("mpc.lane_half_width and mpc.lateral_accel_max must be >= 0 (0: none)");
+  if (!(softWeight >= 0.0 && std::isfinite(softWeight)))
+    throw ConfigError("mpc.constraint_soft_weight must be finite and >= 0 (0: hard)");
+  if (linearize != "auto" && linearize != "reference" && linearize != "plan")
+    throw ConfigError("mpc.linearize must be auto, reference or plan");
 }
 
 void UgvMpcConfig::read(const config::Reader& s) {
@@ -40,6 +47,10 @@ void UgvMpcConfig::read(const config::Reader& s) {
   s.get("speed_min", speedMin, -50.0, 50.0);
   s.get("speed_max", speedMax, -50.0, 50.0);
   s.get("yaw_rate_max", yawRateMax, 1e-3, 50.0);
+  s.get("lane_half_width", laneHalfWidth, 0.0, 100.0);
+  s.get("lateral_accel_max", lateralAccelMax, 0.0, 100.0);
+  s.get("constraint_soft_weight", softWeight, 0.0, 1e12);
+  s.get("linearize", linearize, {"auto", "reference", "plan"});
   if (!(speedMin < speedMax)) s.fail("speed_min", "must be below speed_max");
 }
 
@@ -54,6 +65,10 @@ void UgvMpcConfig::write(config::Writer& w) const {
   w.set("speed_min", speedMin);
   w.set("speed_max", speedMax);
   w.set("yaw_rate_max", yawRateMax);
+  w.set("lane_half_width", laneHalfWidth);
+  w.set("lateral_accel_max", lateralAccelMax);
+  w.set("constraint_soft_weight", softWeight);
+  w.set("linearize", linearize);
 }
 
 void SurfaceFileConfig::read(const config::Reader& s) {
@@ -182,6 +197,21 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
   ms.uMin = Input(cfg.mpc.speedMin, -cfg.mpc.yawRateMax);
   ms.uMax = Input(cfg.mpc.speedMax, cfg.mpc.yawRateMax);
   ms.defect = cfg.mpc.defect ? DefectHandling::Exact : DefectHandling::Off;
+  {
+    // The lane is soft (a disturbance may push the vehicle out of it); the lateral acceleration
+    // is hard: its linearized rows always admit ω_z = 0, so it never makes a QP infeasible.
+    if (cfg.mpc.laneHalfWidth > 0.0) {
+      auto lane = std::make_shared<models::LaneConstraint>(cfg.mpc.laneHalfWidth);
+      lane->l1 = cfg.mpc.softWeight;
+      ms.constraints.push_back(lane);
+    }
+    if (cfg.mpc.lateralAccelMax > 0.0)
+      ms.constraints.push_back(
+          std::make_shared<models::LateralAccelerationConstraint>(cfg.mpc.lateralAccelMax));
+    const bool plan =
+        cfg.mpc.linearize == "plan" || (cfg.mpc.linearize == "auto" && cfg.mpc.laneHalfWidth > 0.0);
+    ms.linearizeAbout = plan ? LinearizeAbout::Plan : LinearizeAbout::Reference;
+  }
   Mpc mpc(model, ms);
 
   UgvPlant plant(cfg.plantParams, cfg.plant, cfg.seed, model);
@@ -244,6 +274,13 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
     ++samples;
     s.posErrMax = std::max(s.posErrMax, pe);
     s.yawErrMaxDeg = std::max(s.yawErrMaxDeg, ye);
+    {
+      const double psi = xr.get<"R">().radians();
+      const Eigen::Vector2d nrm(-std::sin(psi), std::cos(psi));
+      s.maxLaneOffset = std::max(s.maxLaneOffset, std::abs(nrm.dot((p3 - r3).head<2>())));
+      const Input ua = plant.actualInput();
+      s.maxLateralAccel = std::max(s.maxLateralAccel, std::abs(ua[0] * ua[1]));
+    }
 
     const auto c0 = Clock::now();
     Mpc::Result const* res = nullptr;
@@ -334,6 +371,8 @@ std::string ugvSummaryJson(const UgvSummary& s) {
   if (s.diverged) o["diverge_reason"] = s.divergeReason;
   o["sim_time_s"] = s.simTime;
   o["wall_time_s"] = s.wallTime;
+  o["max_lane_offset_m"] = s.maxLaneOffset;
+  o["max_lateral_accel_mps2"] = s.maxLateralAccel;
   return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 

@@ -284,6 +284,7 @@ class OnManifoldMpc {
   bool rateLimited_ = false;
   Input lastU_ = Input::Zero();
   bool haveLastU_ = false;
+  Input cmdLo_ = Input::Zero(), cmdHi_ = Input::Zero();  // the box of this step's command
 };
 
 template <System S>
@@ -331,6 +332,10 @@ void OnManifoldMpc<S>::loadInputBounds(const Input* ud, double shift) {
       const Input w = set_.uRateMax * (T + k * set_.dt);
       lo = lo.cwiseMax(lastU_ - w);
       hi = hi.cwiseMin(lastU_ + w);
+    }
+    if (k == 0) {  // the command's own box, unrounded (lbu_0 + u_0 need not give it back)
+      cmdLo_ = lo;
+      cmdHi_ = hi;
     }
     qp_.lbu[k] = lo - ud[k];
     qp_.ubu[k] = hi - ud[k];
@@ -439,8 +444,9 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
       res_.message = "the plan or the predicted states are not representable (too far away)";
     }
   }
-  // the command's box: [u_min, u_max], and the rate box of stage 0 (lbu_0, ubu_0 hold both)
-  const Input lo = qp_.lbu[0] + ul[0], hi = qp_.ubu[0] + ul[0];
+  // the command's box: [u_min, u_max] and the rate box about the previous command
+  const Input& lo = cmdLo_;
+  const Input& hi = cmdHi_;
   if (ok) {
     res_.fallback = false;
     res_.u = res_.plan[0].cwiseMax(lo).cwiseMin(hi);

@@ -20,6 +20,7 @@
 #include "ommpc/models/quadrotor.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/reference/trajectory.hpp"
+#include "ommpc/sim/quadrotor_constraints_config.hpp"
 #include "ommpc/sim/quadrotor_plant.hpp"
 
 namespace ommpc::config {
@@ -66,6 +67,8 @@ struct QuadrotorMpcConfig {
   double thrustMin = 0.5;           ///< input bounds, m/s² and rad/s
   double thrustMax = 39.0;
   double rateMax = 12.0;
+  /// Robot constraints and input-rate limits (section `constraints:`; none by default).
+  QuadrotorConstraintConfig constraints{};
   /// The weights actually used for a trajectory name (q_inner: the lag states' weights).
   void resolveWeights(const std::string& trajectory, Eigen::Matrix<double, 9, 1>& Q,
                       Eigen::Vector4d& R, Eigen::Matrix<double, 9, 1>& P,
@@ -123,6 +126,16 @@ struct QuadrotorSummary {
   /// stop dead, which the vehicle cannot (the settle time then measures the crash).
   double finalReferenceSpeed = 0;
   double controlPeriod = 0;  ///< s, the controller's
+  /// Constraint margins of the true state over the metric samples (quadrotor_constraints_config):
+  /// the largest tilt and speed, the smallest clearance to a keep-out (inf without one) and
+  /// above the floor (inf without one), the largest distance outside the geofence.
+  double maxTiltDeg = 0, maxSpeed = 0;
+  double minClearance = std::numeric_limits<double>::infinity();
+  double minFloorMargin = std::numeric_limits<double>::infinity();
+  double geofenceExcess = 0;
+  /// The largest |Δu_i| / (limit_i · elapsed) over consecutive commands and rate-limited
+  /// inputs: ≤ 1 when the input-rate limits held (0 without limits).
+  double rateLimitRatio = 0;
 };
 
 /// The speed above which a trajectory counts as ending in motion, m/s.

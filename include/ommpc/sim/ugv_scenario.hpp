@@ -36,6 +36,13 @@ struct UgvMpcConfig {
   bool latencyCompensation = true;
   double speedMin = -1.0, speedMax = 5.0;  ///< bounds on v_x, m/s
   double yawRateMax = 1.5;                 ///< bound on |ω_z|, rad/s
+  /// Robot constraints (docs/constraints.md): the lane corridor |lateral offset| ≤ w around the
+  /// reference (soft, L1 weight softWeight; 0: hard), and |v_x ω_z| ≤ a_max (hard: its rows
+  /// always admit ω_z = 0); 0: none.
+  double laneHalfWidth = 0.0;    ///< w, m
+  double lateralAccelMax = 0.0;  ///< a_max, m/s²
+  double softWeight = 1e4;
+  std::string linearize = "auto";  ///< reference | plan | auto (plan with the lane)
   void read(const config::Reader& section);
   void write(config::Writer& w) const;
   void validate() const;
@@ -88,6 +95,9 @@ struct UgvSummary {
   bool diverged = false;
   std::string divergeReason;
   double simTime = 0, wallTime = 0;
+  /// The largest |lateral offset| from the reference (along its heading's normal), m, and
+  /// |v_x ω_z| of the plant, m/s², over the samples.
+  double maxLaneOffset = 0, maxLateralAccel = 0;
 };
 
 /// A surface by built-in name (plane, slope, hills, saddle, road) or file (.csv elevation grid,
