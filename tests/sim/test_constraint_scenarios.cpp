@@ -61,15 +61,17 @@ TEST(ConstraintScenarios, MinSnapStaysInTheTiltConeWithRateLimitedCommands) {
   const QuadrotorSummary s = fly(cfg, "min-snap");
   EXPECT_FALSE(s.diverged) << s.divergeReason;
   EXPECT_EQ(s.solverFailures, 0) << s.firstFailure;
-  EXPECT_LE(s.maxTiltDeg, 35.0 + 1.0);
+  EXPECT_LE(s.maxTiltDeg, cfg.mpc.constraints.tiltMaxDeg + 1.0);
   EXPECT_LE(s.rateLimitRatio, 1.0 + 1e-9);
   EXPECT_GT(s.rateLimitRatio, 0.99);  // the limits were reached
 
   QuadrotorSimConfig free = cfg;
   free.mpc.constraints = QuadrotorConstraintConfig{};
   const QuadrotorSummary f = fly(free, "min-snap");
-  EXPECT_GT(f.maxTiltDeg, 35.5);
-  EXPECT_LT(s.posErrMean, 1.1 * f.posErrMean + 0.005);
+  EXPECT_GT(f.maxTiltDeg, cfg.mpc.constraints.tiltMaxDeg + 5.0);
+  // the cone costs tracking where the reference leaves it, within bounds
+  EXPECT_LT(s.posErrMean, 0.05);
+  EXPECT_LT(s.posErrMax, 0.25);
 }
 
 TEST(ConstraintScenarios, RoadLoopKeepsTheLateralAccelerationLimit) {
