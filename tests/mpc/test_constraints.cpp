@@ -392,6 +392,18 @@ TEST(Constraints, InputRateLimitHoldsOnEveryCommand) {
     x = discreteStep(q, x, r.u, period, Discretization::Midpoint);
   }
   EXPECT_GT(maxJump, 0.99);  // the limit was active
+  // the same time twice: no time has passed, the rate-limited inputs may not move at all (and an
+  // input without a limit, +inf, gives no ∞·0)
+  {
+    auto s2 = s;
+    s2.uRateMax[3] = qp::kInf;
+    Mpc twice(q, s2);
+    Quadrotor::Point y = q.manifold().identity();
+    const Quadrotor::Input u1 = twice.step(y, 0.5, loopReference).u;
+    const Quadrotor::Input u2 = twice.step(y, 0.5, loopReference).u;
+    ASSERT_TRUE(u2.allFinite());
+    EXPECT_EQ(u2.head<3>(), u1.head<3>());
+  }
   // the safe command obeys it too: a solver with one iteration fails, the command stays in the box
   auto s1 = s;
   s1.solver.maxIterations = 1;
@@ -453,13 +465,17 @@ TEST(Constraints, ConstrainedStepDoesNotAllocate) {
   s.constraints = {tilt, std::make_shared<models::KeepOutConstraint<Quadrotor>>(
                              Eigen::Vector3d(0, 1, 0), 0.3, true, models::QuadrotorFrame{}, "c")};
   s.uRateMax = Quadrotor::Input::Constant(100.0);
-  Mpc mpc(q, s);
-  Quadrotor::Point x = q.manifold().identity();
-  for (int i = 0; i < 10; ++i) x = discreteStep(q, x, mpc.step(x, 0.01 * i, loopReference).u, 0.01);
-  const long before = g_allocations.load();
-  for (int i = 10; i < 60; ++i)
-    x = discreteStep(q, x, mpc.step(x, 0.01 * i, loopReference).u, 0.01);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  for (const auto about : {LinearizeAbout::Reference, LinearizeAbout::Plan}) {
+    s.linearizeAbout = about;
+    Mpc mpc(q, s);
+    Quadrotor::Point x = q.manifold().identity();
+    for (int i = 0; i < 10; ++i)
+      x = discreteStep(q, x, mpc.step(x, 0.01 * i, loopReference).u, 0.01);
+    const long before = g_allocations.load();
+    for (int i = 10; i < 60; ++i)
+      x = discreteStep(q, x, mpc.step(x, 0.01 * i, loopReference).u, 0.01);
+    EXPECT_EQ(g_allocations.load() - before, 0) << (about == LinearizeAbout::Plan ? "plan" : "ref");
+  }
 }
 
 }  // namespace

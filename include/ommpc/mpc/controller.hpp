@@ -329,9 +329,13 @@ void OnManifoldMpc<S>::loadInputBounds(const Input* ud, double shift) {
   for (int k = 0; k < N; ++k) {
     Input lo = set_.uMin, hi = set_.uMax;
     if (rate) {
-      const Input w = set_.uRateMax * (T + k * set_.dt);
-      lo = lo.cwiseMax(lastU_ - w);
-      hi = hi.cwiseMin(lastU_ + w);
+      const double span = T + k * set_.dt;  // may be 0 (the same time twice): no change allowed
+      for (int i = 0; i < m; ++i) {
+        if (!std::isfinite(set_.uRateMax[i])) continue;  // no limit (and no ∞·0)
+        const double w = set_.uRateMax[i] * span;
+        lo[i] = std::max(lo[i], lastU_[i] - w);
+        hi[i] = std::min(hi[i], lastU_[i] + w);
+      }
     }
     if (k == 0) {  // the command's own box, unrounded (lbu_0 + u_0 need not give it back)
       cmdLo_ = lo;
@@ -347,34 +351,57 @@ void OnManifoldMpc<S>::loadConstraintRows(const Point* xd, const Input* ud, doub
                                           bool aboutPlan) {
   const int N = set_.horizon;
   const auto& M = sys_.manifold();
-  typename StageConstraint<S>::RowX Hx;
+  typename StageConstraint<S>::RowX Hx, C;
   typename StageConstraint<S>::RowU Hu;
   MatXX J;
-  for (int k = 0; k <= N; ++k) qp_.ng[k] = 0;
   for (int k = 0; k <= N; ++k) {
-    // the linearization point: the previous plan shifted by the elapsed time, else the reference
-    // about the plan: rows in the plan's own chart (ε, η), exact at x̄_k
+    // The linearization point: about the plan, x̄_k itself (rows in the plan's chart, exact at
+    // x̄_k); about the reference, the previous plan shifted by the elapsed time, else x^d_k.
     const Point& xref = aboutPlan ? xbar_[k] : xd[k];
     const Input& uref = aboutPlan ? ubar_[k] : ud[std::min(k, N - 1)];
-    const Point xbar = aboutPlan ? xbar_[k] : havePlan_ ? predictedAt(k + shift) : xd[k];
-    const Input ubar = aboutPlan ? ubar_[k] : havePlan_ && k < N ? planAt(k + shift) : uref;
-    const VecX dbar = M.boxminus(xbar, xref);
-    const Point x1 = M.boxplus(xref, dbar, &J);
+    Point x1 = xref;
+    Input ubar = uref;
+    VecX dbar = VecX::Zero();
+    J.setIdentity();
+    if (!aboutPlan && havePlan_) {
+      try {
+        dbar = M.boxminus(predictedAt(k + shift), xref);
+        x1 = M.boxplus(xref, dbar, &J);
+        if (k < N) ubar = planAt(k + shift);
+      } catch (const Error&) {  // a plan the chart cannot reach: linearize at the reference
+        x1 = xref;
+        ubar = uref;
+        dbar.setZero();
+        J.setIdentity();
+      }
+    }
     const typename StageConstraint<S>::Stage stage{k, t0 + k * set_.dt, &xd[k],
                                                    &ud[std::min(k, N - 1)]};
+    // Fixed row slots (what the multipliers' warm start shifts from stage k + 1 to k): the rows
+    // of the input constraints first, then those of the state constraints. Stage 0 has no state
+    // rows (x_0 is measured); stage N has no input, its input slots hold the inactive row 0 ≤ 1.
     int row = 0;
-    for (const auto& c : set_.constraints) {
-      const bool inputRows = c->usesInput();
-      const int rows = c->rows();
-      if ((inputRows && k == N) || (!inputRows && k == 0)) continue;
-      for (int j = 0; j < rows; ++j, ++row) {
-        const double h = c->evaluate(j, sys_, x1, ubar, stage, Hx, Hu);
-        const auto C = Hx * J;
-        qp_.C[k].row(row) = C;
-        qp_.D[k].row(row) = Hu;
-        qp_.d[k][row] = -h + C.dot(dbar) + (k < N ? Hu.dot(ubar - uref) : 0.0);
-        qp_.zg[k][row] = c->l1;
-        qp_.Zg[k][row] = c->l2;
+    for (const bool inputPass : {true, false}) {
+      for (const auto& c : set_.constraints) {
+        if (c->usesInput() != inputPass) continue;
+        const int rows = c->rows();
+        if (!inputPass && k == 0) continue;
+        for (int j = 0; j < rows; ++j, ++row) {
+          if (inputPass && k == N) {
+            qp_.C[k].row(row).setZero();
+            qp_.D[k].row(row).setZero();
+            qp_.d[k][row] = 1.0;
+            qp_.zg[k][row] = qp_.Zg[k][row] = 0.0;
+            continue;
+          }
+          const double h = c->evaluate(j, sys_, x1, ubar, stage, Hx, Hu);
+          C.noalias() = Hx * J;
+          qp_.C[k].row(row) = C;
+          qp_.D[k].row(row) = Hu;
+          qp_.d[k][row] = -h + C.dot(dbar) + (k < N ? Hu.dot(ubar - uref) : 0.0);
+          qp_.zg[k][row] = c->l1;
+          qp_.Zg[k][row] = c->l2;
+        }
       }
     }
     qp_.ng[k] = row;
@@ -417,6 +444,12 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
   const auto t2 = Clock::now();
 
   if (set_.warmStart && havePlan_) {
+    // About the plan the previous correction (ε, η) is already inside x̄, ū: the primal guess
+    // is 0 (the interior point reads it; the active sets read only multipliers).
+    if (aboutPlan) {
+      for (auto& v : sol_.x) v.setZero();
+      for (auto& v : sol_.u) v.setZero();
+    }
     solver_.warmStart(sol_, shift);
   } else {
     solver_.coldStart();
