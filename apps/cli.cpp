@@ -95,6 +95,23 @@ void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt) {
   addSimOutputFlags(c, opt);
 }
 
+void addSimPendulumCommand(CLI::App& sim, SimPendulumOptions& opt) {
+  CLI::App* c = sim.add_subcommand(
+      "pendulum",
+      "point a 3-D pendulum (S2 x R3) through both poles with the on-manifold MPC (100 Hz, N = 30)");
+  c->add_option("--start-angle", opt.startAngle,
+                "initial error from the reference, deg (overrides sim.start_angle_deg)")
+      ->check(finiteRange(0.0, 180.0));
+  c->add_option("-c,--config", opt.config,
+                "YAML configuration (sections sim, model, reference, mpc, plant; see --keys)")
+      ->check(CLI::ExistingFile);
+  addPlantOption(c, opt);
+  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)");
+  c->add_option("-o,--out", opt.out, "write the CSV log, config.yaml and summary.json here");
+  c->add_flag("--keys", opt.keys, "list the configuration keys with defaults and ranges, and exit");
+  addSimOutputFlags(c, opt);
+}
+
 void addCompareCommand(CLI::App& app, CompareOptions& opt) {
   CLI::App* c = app.add_subcommand(
       "compare", "fly every controller on every trajectory and write a report (Markdown + HTML)");
@@ -172,10 +189,11 @@ std::unique_ptr<Cli> makeCli() {
   app.require_subcommand(1);
   addCheckCommand(app, cli->check);
   addBenchCommand(app, cli->bench);
-  cli->sim = app.add_subcommand("sim", "closed-loop simulations (quadrotor, ugv)");
+  cli->sim = app.add_subcommand("sim", "closed-loop simulations (quadrotor, ugv, pendulum)");
   cli->sim->require_subcommand(1);
   addSimQuadrotorCommand(*cli->sim, cli->simQuad);
   addSimUgvCommand(*cli->sim, cli->simUgv);
+  addSimPendulumCommand(*cli->sim, cli->simPendulum);
   addCompareCommand(app, cli->compare);
   addTuneCommand(app, cli->tune);
   addAblationCommand(app, cli->ablation);

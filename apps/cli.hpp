@@ -15,6 +15,7 @@ struct Cli {
   BenchOptions bench;
   SimQuadrotorOptions simQuad;
   SimUgvOptions simUgv;
+  SimPendulumOptions simPendulum;
   CompareOptions compare;
   StudyOptions tune, ablation, study;
   IdentifyOptions identify;

@@ -43,6 +43,14 @@ struct SimUgvOptions {
 void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt);
 int runSimUgv(const SimUgvOptions& opt);
 
+struct SimPendulumOptions {
+  std::string config, plant, out, seed;
+  std::optional<double> startAngle;  ///< deg; absent: the configuration's
+  bool plot = false, json = false, quiet = false, keys = false;
+};
+void addSimPendulumCommand(CLI::App& sim, SimPendulumOptions& opt);
+int runSimPendulum(const SimPendulumOptions& opt);
+
 struct CompareOptions {
   std::vector<std::string> trajectories, controllers;
   std::string config, plant, out;

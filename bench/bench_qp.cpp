@@ -4,6 +4,7 @@
 // as counters.
 #include <benchmark/benchmark.h>
 
+#include "ommpc/models/instances.hpp"  // links the library's 9x4 and 3x2 solvers
 #include "ommpc/qp/solver.hpp"
 #include "qp_family.hpp"
 

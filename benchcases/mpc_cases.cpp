@@ -9,7 +9,7 @@
 
 #include "ommpc/models/ground_vehicle.hpp"
 #include "ommpc/models/quadrotor.hpp"
-#include "ommpc/mpc/controller.hpp"
+#include "ommpc/models/instances.hpp"
 
 namespace ommpc::bench {
 

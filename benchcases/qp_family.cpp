@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "ommpc/manifold/so3.hpp"
+#include "ommpc/models/instances.hpp"  // links the library's 9x4 and 3x2 solvers
 #include "ommpc/qp/solver.hpp"
 
 namespace ommpc::bench {

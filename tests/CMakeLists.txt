@@ -43,3 +43,25 @@ if(NOT OMMPC_SANITIZE)
                    -DCXX=${CMAKE_CXX_COMPILER}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_check.cmake)
 endif()
+
+# Compile-fail tests: each tests/compile_fail/*.cpp holds a mistake a user makes when writing a
+# system or a manifold, and a first line `// EXPECT: <regex>` naming the message the library must
+# give; the test passes only when the compiler's output matches it (good_system.cpp, the
+# positive control, expects no output at all).
+get_target_property(OMMPC_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+file(GLOB OMMPC_COMPILE_FAIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
+foreach(src IN LISTS OMMPC_COMPILE_FAIL_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  file(STRINGS ${src} expect LIMIT_COUNT 1 REGEX "^// EXPECT: ")
+  string(REGEX REPLACE "^// EXPECT: " "" expect "${expect}")
+  add_test(NAME compile_fail.${name}
+           COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -Wall -Wextra -Wpedantic
+                   -I${PROJECT_SOURCE_DIR}/include "-I$<JOIN:${OMMPC_EIGEN_INCLUDE},;-I>" ${src}
+           COMMAND_EXPAND_LISTS)
+  if(expect STREQUAL "^$")
+    # The positive control: compiles, prints nothing.
+    set_tests_properties(compile_fail.${name} PROPERTIES FAIL_REGULAR_EXPRESSION ".")
+  else()
+    set_tests_properties(compile_fail.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expect}")
+  endif()
+endforeach()

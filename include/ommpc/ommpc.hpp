@@ -10,7 +10,7 @@
 #include "ommpc/manifold/manifold.hpp"
 #include "ommpc/models/ground_vehicle.hpp"
 #include "ommpc/models/quadrotor.hpp"
-#include "ommpc/mpc/controller.hpp"
+#include "ommpc/models/instances.hpp"
 #include "ommpc/mpc/linearize.hpp"
 #include "ommpc/qp/qp.hpp"
 #include "ommpc/reference/flatness.hpp"

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "ommpc/control/command_history.hpp"
+#include "ommpc/sim/closed_loop.hpp"
 
 namespace ommpc::sim::detail {
 
@@ -21,29 +21,9 @@ inline double percentile(std::vector<double> v, double p) {
   return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
 }
 
-/// Latency compensation with what the flight computer knows: predict() carries an estimate at
-/// time t over [t, t + L] with the model and the commands that act in that interval (one Euler
-/// step per command; control::CommandHistory says which acts when).
+/// The generic loop's latency predictor (ommpc/sim/closed_loop.hpp).
 template <class Model>
-class LatencyPredictor {
- public:
-  using Point = typename Model::Point;
-  using Input = typename Model::Input;
-  LatencyPredictor(double latency, const Input& initial) : history_(latency, initial) {}
-  bool active() const { return history_.latency() > 0.0; }
-  void issued(double t, const Input& u) { history_.push(t, u); }
-  Point predict(const Model& model, const Point& x, double t) {
-    history_.dropBefore(t);
-    Point xh = x;
-    history_.forEachSegment(t, t + history_.latency(), [&](const Input& u, double h) {
-      xh = model.manifold().oplus(xh, h * model.flow(xh, u));
-    });
-    return xh;
-  }
-
- private:
-  control::CommandHistory<Input> history_;
-};
+using LatencyPredictor = sim::LatencyPredictor<Model>;
 
 /// Calls progress(fraction) at most every 200 ms.
 class ProgressThrottle {

@@ -14,7 +14,7 @@
 #include "ommpc/errors.hpp"
 #include "ommpc/models/ground_vehicle.hpp"
 #include "ommpc/models/ground_vehicle_constraints.hpp"
-#include "ommpc/mpc/controller.hpp"
+#include "ommpc/models/instances.hpp"
 #include "ommpc/reference/ground_vehicle_reference.hpp"
 #include "ommpc/surfaces/analytic.hpp"
 #include "ommpc/surfaces/grid.hpp"

@@ -11,7 +11,7 @@
 #include <limits>
 #include <new>
 #include <ommpc/control/euler_mpc.hpp>
-#include <ommpc/mpc/controller.hpp>
+#include <ommpc/models/instances.hpp>
 #include <ommpc/reference/registry.hpp>
 #include <ommpc/sim/quadrotor_plant.hpp>
 #include <ommpc/system/jacobians.hpp>

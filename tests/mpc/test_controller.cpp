@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <new>
 #include <ommpc/models/quadrotor.hpp>
-#include <ommpc/mpc/controller.hpp>
+#include <ommpc/models/instances.hpp>
 #include <ommpc/qp/kkt.hpp>
 #include <random>
 

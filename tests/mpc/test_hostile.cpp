@@ -4,7 +4,7 @@
 
 #include <limits>
 #include <ommpc/models/quadrotor.hpp>
-#include <ommpc/mpc/controller.hpp>
+#include <ommpc/models/instances.hpp>
 #include <string>
 
 namespace ommpc {

@@ -18,7 +18,7 @@
 #include <ommpc/manifold/surface.hpp>
 #include <ommpc/models/ground_vehicle.hpp>
 #include <ommpc/models/quadrotor.hpp>
-#include <ommpc/mpc/controller.hpp>
+#include <ommpc/models/instances.hpp>
 #include <random>
 #include <string>
 #include <vector>

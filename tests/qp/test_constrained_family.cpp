@@ -8,6 +8,7 @@
 
 #include "dense_kkt.hpp"
 #include "dense_reference.hpp"
+#include "ommpc/models/instances.hpp"  // links the library's 9x4 and 3x2 solvers
 #include "ommpc/qp/qp.hpp"
 #include "qp_family.hpp"
 

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "dense_kkt.hpp"
+#include "ommpc/models/instances.hpp"  // links the library's 9x4 and 3x2 solvers
 #include "ommpc/qp/qp.hpp"
 #include "random_qp.hpp"
 

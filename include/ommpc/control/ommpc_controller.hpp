@@ -14,7 +14,7 @@
 #include "ommpc/control/command_history.hpp"
 #include "ommpc/control/quadrotor_controller.hpp"
 #include "ommpc/models/quadrotor_rate_loop.hpp"
-#include "ommpc/mpc/controller.hpp"
+#include "ommpc/models/instances.hpp"
 
 namespace ommpc::control {
 

@@ -267,6 +267,20 @@ class Product {
     });
     return y;
   }
+  /// x ⊞ δ and x ⊕ v for a generic scalar (HasGenericBoxplus): a std::tuple of the components'
+  /// generic forms, e.g. `const auto [p, v, R] = M.boxplusT(x, dx);` in a flowLocal.
+  template <class T>
+  auto boxplusT(const Point& x, const Eigen::Matrix<T, kDim, 1>& d) const {
+    return genericParts<false, T>(x, d, [](const auto& m, const auto& xi, const auto& di) {
+      return m.template boxplusT<T>(xi, di);
+    });
+  }
+  template <class T>
+  auto oplusT(const Point& x, const Eigen::Matrix<T, kFlowDim, 1>& v) const {
+    return genericParts<true, T>(x, v, [](const auto& m, const auto& xi, const auto& vi) {
+      return m.template oplusT<T>(xi, vi);
+    });
+  }
   JacobianX Gx(const Point& x, const Flow& v) const {
     JacobianX G = JacobianX::Zero(dim(), dim());
     detail::forIndex<kCount>([&](auto I) {
@@ -299,6 +313,20 @@ class Product {
   }
 
  private:
+  template <bool Flow, std::size_t I, class T, class V>
+  auto part(const V& d) const {
+    if constexpr (Flow) {
+      return Eigen::Matrix<T, Component<I>::kFlowDim, 1>(flowSegment<I>(d));
+    } else {
+      return Eigen::Matrix<T, Component<I>::kDim, 1>(segment<I>(d));
+    }
+  }
+  template <bool Flow, class T, class V, class F>
+  auto genericParts(const Point& x, const V& d, F&& f) const {
+    return [&]<std::size_t... I>(std::index_sequence<I...>) {
+      return std::make_tuple(f(std::get<I>(parts_), x.template get<I>(), part<Flow, I, T>(d))...);
+    }(std::make_index_sequence<kCount>{});
+  }
   void computeOffsets() {
     off_[0] = foff_[0] = aoff_[0] = 0;
     detail::forIndex<kCount>([&](auto I) {

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <limits>
 #include <random>
+#include <string_view>
 
 #include "ommpc/errors.hpp"
 
@@ -25,6 +26,9 @@ class Rn {
   using Ambient = Eigen::Matrix<double, N, 1>;
   using Jacobian = Eigen::Matrix<double, N, N>;
   static constexpr double kChartRadius = std::numeric_limits<double>::infinity();
+  /// What a system's flow f means on this primitive (docs/mpc.md).
+  static constexpr std::string_view kTypeName = "R^n";
+  static constexpr std::string_view kFlowMeaning = "the time derivative x' of the vector";
 
   Rn() requires(N != Eigen::Dynamic) = default;
   explicit Rn(int n) requires(N == Eigen::Dynamic) : n_(n) {
@@ -52,6 +56,15 @@ class Rn {
     return y;
   }
   Tangent boxminus(const Point& y, const Point& x) const { return y - x; }
+  /// x ⊞ δ and x ⊕ v for a generic scalar (concepts.hpp, HasGenericBoxplus).
+  template <class T>
+  Eigen::Matrix<T, N, 1> boxplusT(const Point& x, const Eigen::Matrix<T, N, 1>& d) const {
+    return x.template cast<T>() + d;
+  }
+  template <class T>
+  Eigen::Matrix<T, N, 1> oplusT(const Point& x, const Eigen::Matrix<T, N, 1>& v) const {
+    return x.template cast<T>() + v;
+  }
   /// x + v; throws NonFiniteError when v is not finite or the sum overflows.
   Point oplus(const Point& x, const Flow& v) const {
     Point y = x + v;

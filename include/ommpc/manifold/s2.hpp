@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 #include <numbers>
 #include <random>
+#include <string_view>
 
 #include "ommpc/manifold/so3.hpp"
 
@@ -59,6 +60,9 @@ struct S2 {
   using Ambient = Eigen::Matrix<double, 3, 1>;
   using Basis = Eigen::Matrix<double, 3, 2>;
   static constexpr double kChartRadius = std::numbers::pi;
+  static constexpr std::string_view kTypeName = "S2";
+  static constexpr std::string_view kFlowMeaning =
+      "a rotation-vector rate w (q' = w x q; x + v = Exp(v) q), not q' itself";
 
   int dim() const { return kDim; }
   int flowDim() const { return kFlowDim; }
@@ -83,6 +87,16 @@ struct S2 {
   Tangent boxminus(const Point& y, const Point& x) const;
   /// x ⊕ v = Exp(v) x.
   Point oplus(const Point& x, const Flow& v) const;
+  /// x ⊞ δ = Exp(B(x)δ) x and x ⊕ v = Exp(v) x for a generic scalar, as unit vectors.
+  template <class T>
+  Eigen::Matrix<T, 3, 1> boxplusT(const Point& x, const Eigen::Matrix<T, 2, 1>& d) const {
+    const Eigen::Matrix<T, 3, 1> w = tangentBasis(x.vector()).cast<T>() * d;
+    return so3::expMatrixT<T>(w) * x.vector().cast<T>();
+  }
+  template <class T>
+  Eigen::Matrix<T, 3, 1> oplusT(const Point& x, const Eigen::Matrix<T, 3, 1>& v) const {
+    return so3::expMatrixT<T>(v) * x.vector().cast<T>();
+  }
   Eigen::Matrix2d Gx(const Point& x, const Flow& v) const;
   Eigen::Matrix<double, 2, 3> Gf(const Point& x, const Flow& v) const;
   Ambient ambient(const Point& x) const { return x.vector(); }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string_view>
 
 #include "ommpc/errors.hpp"
 
@@ -50,6 +51,8 @@ struct SO2 {
   using Ambient = Eigen::Matrix<double, 2, 1>;
   using Jacobian = Eigen::Matrix<double, 1, 1>;
   static constexpr double kChartRadius = std::numbers::pi;
+  static constexpr std::string_view kTypeName = "SO(2)";
+  static constexpr std::string_view kFlowMeaning = "the angular rate (rad/s) of the angle";
 
   int dim() const { return 1; }
   int flowDim() const { return 1; }
@@ -72,6 +75,15 @@ struct SO2 {
   Point oplus(const Point& x, const Flow& v) const {
     detail::requireFinite(v, "SO2::oplus: v");
     return Angle::fromRadiansUnchecked(x.radians() + v[0]);
+  }
+  /// x ⊞ δ and x ⊕ v for a generic scalar: the angle, not wrapped (HasGenericBoxplus).
+  template <class T>
+  T boxplusT(const Point& x, const Eigen::Matrix<T, 1, 1>& d) const {
+    return T(x.radians()) + d[0];
+  }
+  template <class T>
+  T oplusT(const Point& x, const Eigen::Matrix<T, 1, 1>& v) const {
+    return T(x.radians()) + v[0];
   }
   Jacobian Gx(const Point&, const Flow&) const { return Jacobian::Ones(); }
   Jacobian Gf(const Point&, const Flow&) const { return Jacobian::Ones(); }

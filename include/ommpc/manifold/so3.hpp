@@ -11,9 +11,12 @@
 /// same rotation; no sign is imposed on w, and Log picks the representative with w >= 0 itself.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <numbers>
 #include <random>
+#include <string_view>
 
 #include "ommpc/errors.hpp"
+#include "ommpc/manifold/so3_generic.hpp"
 
 namespace ommpc {
 namespace so3 {
@@ -114,7 +117,10 @@ struct SO3 {
   using Ambient = Eigen::Matrix<double, 9, 1>;
 
   /// Injectivity radius of the chart: ⊟ is the inverse of ⊞ for |δ| < π.
-  static constexpr double kChartRadius = 3.14159265358979323846;
+  static constexpr double kChartRadius = std::numbers::pi;
+  static constexpr std::string_view kTypeName = "SO(3)";
+  static constexpr std::string_view kFlowMeaning =
+      "the body angular rate w (R' = R hat(w); x + v = R Exp(v))";
 
   int dim() const { return kDim; }
   int flowDim() const { return kFlowDim; }
@@ -142,6 +148,15 @@ struct SO3 {
     return Rotation::fromUnitQuaternionUnchecked(x.quaternion() * so3::expQuaternion(v));
   }
   /// G_x = Exp(−v) (eq. 23a); independent of x.
+  /// x ⊞ δ = R Exp(δ) and x ⊕ v = R Exp(v) for a generic scalar, as rotation matrices.
+  template <class T>
+  Eigen::Matrix<T, 3, 3> boxplusT(const Point& x, const Eigen::Matrix<T, 3, 1>& d) const {
+    return x.matrix().cast<T>() * so3::expMatrixT<T>(d);
+  }
+  template <class T>
+  Eigen::Matrix<T, 3, 3> oplusT(const Point& x, const Eigen::Matrix<T, 3, 1>& v) const {
+    return boxplusT<T>(x, v);
+  }
   Eigen::Matrix3d Gx(const Point& /*x*/, const Flow& v) const { return so3::expMatrix(-v); }
   /// G_f = J_r(v) = A(v)ᵀ (eq. 23b); independent of x.
   Eigen::Matrix3d Gf(const Point& /*x*/, const Flow& v) const { return so3::rightJacobian(v); }

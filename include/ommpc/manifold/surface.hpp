@@ -11,6 +11,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <string_view>
 #include <random>
 #include <string>
 
@@ -104,6 +105,9 @@ class Surface {
   using Ambient = Eigen::Matrix<double, 3, 1>;
   /// The chart covers the whole domain of F.
   static constexpr double kChartRadius = std::numeric_limits<double>::infinity();
+  static constexpr std::string_view kTypeName = "surface";
+  static constexpr std::string_view kFlowMeaning =
+      "the rate (x', y') of the horizontal coordinates (z follows the surface)";
 
   /// The flat plane z = 0 over all of R² (so that products containing a surface are default
   /// constructible); give a real surface for real work.
@@ -133,6 +137,16 @@ class Surface {
     return lift(x.xy() + delta, "Surface::boxplus: x ⊞ δ");
   }
   Tangent boxminus(const Point& y, const Point& x) const { return y.xy() - x.xy(); }
+  /// x ⊞ δ and x ⊕ v for a generic scalar: the horizontal coordinates (x, y) (the height needs
+  /// F, which is double only: use local() for F and its derivatives at x).
+  template <class T>
+  Eigen::Matrix<T, 2, 1> boxplusT(const Point& x, const Eigen::Matrix<T, 2, 1>& d) const {
+    return x.xy().cast<T>() + d;
+  }
+  template <class T>
+  Eigen::Matrix<T, 2, 1> oplusT(const Point& x, const Eigen::Matrix<T, 2, 1>& v) const {
+    return x.xy().cast<T>() + v;
+  }
   Point oplus(const Point& x, const Flow& v) const {
     detail::requireFinite(v, "Surface::oplus: v");
     return lift(x.xy() + v, "Surface::oplus: x ⊕ v");

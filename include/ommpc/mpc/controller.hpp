@@ -76,6 +76,7 @@ class OnManifoldMpc {
   static constexpr int m = S::kInputDim;
   static_assert(n != Eigen::Dynamic && m != Eigen::Dynamic,
                 "OnManifoldMpc needs compile-time state and input dimensions");
+  static_assert(checkSystemHooks<S>());
   using MatXX = Eigen::Matrix<double, n, n>;
   using MatUU = Eigen::Matrix<double, m, m>;
   using VecX = Eigen::Matrix<double, n, 1>;
@@ -131,6 +132,11 @@ class OnManifoldMpc {
 
   const S& system() const { return sys_; }
   const Settings& settings() const { return set_; }
+  /// The Jacobian method in use: Settings::jacobians, or what Best picked for S (analytic,
+  /// autodiff or numeric; see system/jacobians.hpp).
+  JacobianMethod jacobianMethod() const {
+    return set_.jacobians == JacobianMethod::Best ? bestJacobianMethod<S>() : set_.jacobians;
+  }
   int horizon() const { return set_.horizon; }
 
   /// Time-varying weights: stage k (0 ≤ k < N).
@@ -547,6 +553,12 @@ void OnManifoldMpc<S>::Settings::validate() const {
   }
   if (!(std::isfinite(dt) && dt > 0.0))
     throw ConfigError("MPC settings: dt must be positive and finite");
+  if (!supportsJacobianMethod<S>(jacobians))
+    throw ConfigError(std::string("MPC settings: jacobians = ") + toString(jacobians) +
+                      ", but the system has no " +
+                      (jacobians == JacobianMethod::AutoDiff
+                           ? "flowLocal (the autodiff hook)"
+                           : "flowJacobians or flowAndJacobians (the analytic hooks)"));
   requirePositiveDefinite(Q, "Q");
   requirePositiveDefinite(R, "R");
   requirePositiveDefinite(P, "P");
@@ -586,17 +598,4 @@ void OnManifoldMpc<S>::Settings::validate() const {
   if (const char* msg = solver.error()) throw ConfigError(std::string("MPC settings: ") + msg);
 }
 
-}  // namespace ommpc
-
-// The library's own models are instantiated once, in src/mpc/*_mpc.cpp; every other translation
-// unit (the simulators, the command line, tests, user code) links those instead of compiling the
-// controller, its solvers and its three Jacobian paths again.
-#include "ommpc/models/ground_vehicle.hpp"
-#include "ommpc/models/quadrotor.hpp"
-#include "ommpc/models/quadrotor_rate_loop.hpp"
-
-namespace ommpc {
-extern template class OnManifoldMpc<models::Quadrotor>;
-extern template class OnManifoldMpc<models::QuadrotorRateLoop>;
-extern template class OnManifoldMpc<models::GroundVehicle>;
 }  // namespace ommpc

@@ -55,7 +55,7 @@ typename M::Point oplusWithJacobians(const M& m, const typename M::Point& x,
                                      const typename M::Flow& v,
                                      Eigen::Matrix<double, M::kDim, M::kDim>& Gx,
                                      Eigen::Matrix<double, M::kDim, M::kFlowDim>& Gf) {
-  if constexpr (requires { m.oplusWithJacobians(x, v, Gx, Gf); }) {
+  if constexpr (HasFusedOplusJacobians<M>) {
     return m.oplusWithJacobians(x, v, Gx, Gf);
   } else {
     Gx = m.Gx(x, v);
@@ -69,7 +69,7 @@ template <Manifold M>
 Eigen::Matrix<double, M::kDim, M::kDim> boxplusJacobianInverse(const M& m,
                                                                const typename M::Point& x,
                                                                const typename M::Tangent& d) {
-  if constexpr (requires { m.boxplusJacobianInverse(x, d); }) {
+  if constexpr (HasBoxplusJacobianInverse<M>) {
     return m.boxplusJacobianInverse(x, d);
   } else {
     Eigen::Matrix<double, M::kDim, M::kDim> J(m.dim(), m.dim());
@@ -177,7 +177,7 @@ template <System S>
 void flowWithJacobians(const S& sys, const typename S::State::Point& x, const typename S::Input& u,
                        typename S::State::Flow& f, FlowJacobianX<S>& Jx, FlowJacobianU<S>& Ju,
                        JacobianMethod method) {
-  if constexpr (requires { sys.flowAndJacobians(x, u, f, Jx, Ju); }) {
+  if constexpr (HasFusedFlowJacobians<S>) {
     if (method == JacobianMethod::Best || method == JacobianMethod::Analytic) {
       sys.flowAndJacobians(x, u, f, Jx, Ju);
       return;

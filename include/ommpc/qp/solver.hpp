@@ -141,18 +141,3 @@ class Solver {
 };
 
 }  // namespace ommpc::qp
-
-namespace ommpc::qp {
-extern template class InteriorPointSolver<9, 4>;
-extern template class ActiveSetSolver<9, 4>;
-extern template class AugmentedLagrangianSolver<9, 4>;
-extern template class Solver<9, 4>;
-extern template class InteriorPointSolver<13, 4>;
-extern template class ActiveSetSolver<13, 4>;
-extern template class AugmentedLagrangianSolver<13, 4>;
-extern template class Solver<13, 4>;
-extern template class InteriorPointSolver<3, 2>;
-extern template class ActiveSetSolver<3, 2>;
-extern template class AugmentedLagrangianSolver<3, 2>;
-extern template class Solver<3, 2>;
-}  // namespace ommpc::qp

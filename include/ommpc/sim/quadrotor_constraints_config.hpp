@@ -11,7 +11,7 @@
 #include "ommpc/models/quadrotor.hpp"
 #include "ommpc/models/quadrotor_constraints.hpp"
 #include "ommpc/models/quadrotor_rate_loop.hpp"
-#include "ommpc/mpc/controller.hpp"
+#include "ommpc/models/instances.hpp"
 
 namespace ommpc::config {
 class Reader;

@@ -9,13 +9,50 @@
 /// | Numeric  | `flow(x, u)` only            | central differences, step h = 1e-6·max(1,|·|), |
 /// |          |                              | error ~1e-9 relative for smooth f           |
 /// | Best     | —                            | the first of the three the system supports  |
+#include <string>
 #include <unsupported/Eigen/AutoDiff>
+
+#include "ommpc/errors.hpp"
 
 #include "ommpc/system/system.hpp"
 
 namespace ommpc {
 
 enum class JacobianMethod { Best, Analytic, AutoDiff, Numeric };
+
+inline const char* toString(JacobianMethod m) {
+  switch (m) {
+    case JacobianMethod::Best: return "best";
+    case JacobianMethod::Analytic: return "analytic";
+    case JacobianMethod::AutoDiff: return "autodiff";
+    case JacobianMethod::Numeric: return "numeric";
+  }
+  return "?";
+}
+
+/// The method JacobianMethod::Best picks for S: analytic (flowJacobians or flowAndJacobians),
+/// else automatic differentiation (flowLocal), else central differences.
+template <System S>
+constexpr JacobianMethod bestJacobianMethod() {
+  if constexpr (HasAnalyticJacobians<S> || HasFusedFlowJacobians<S>) {
+    return JacobianMethod::Analytic;
+  } else if constexpr (HasLocalFlow<S>) {
+    return JacobianMethod::AutoDiff;
+  } else {
+    return JacobianMethod::Numeric;
+  }
+}
+
+/// Whether S can use `method` (Best and Numeric always; Analytic with a closed-form hook,
+/// AutoDiff with flowLocal).
+template <System S>
+constexpr bool supportsJacobianMethod(JacobianMethod method) {
+  switch (method) {
+    case JacobianMethod::Analytic: return HasAnalyticJacobians<S> || HasFusedFlowJacobians<S>;
+    case JacobianMethod::AutoDiff: return HasLocalFlow<S>;
+    default: return true;
+  }
+}
 
 namespace detail {
 
@@ -25,7 +62,7 @@ void autodiffJacobians(const S& s, const typename S::State::Point& x, const type
   constexpr int n = S::State::kDim, m = S::kInputDim, l = S::State::kFlowDim;
   static_assert(n != Eigen::Dynamic && m != Eigen::Dynamic, "autodiff needs fixed dimensions");
   using Deriv = Eigen::Matrix<double, n + m, 1>;
-  using AD = Eigen::AutoDiffScalar<Deriv>;
+  using AD = AutoDiffScalar<S>;
   Eigen::Matrix<AD, n, 1> dx;
   Eigen::Matrix<AD, m, 1> ua;
   for (int i = 0; i < n; ++i) dx[i] = AD(0.0, Deriv::Unit(i));
@@ -66,10 +103,15 @@ template <System S>
 void flowJacobians(const S& s, const typename S::State::Point& x, const typename S::Input& u,
                    FlowJacobianX<S>& Jx, FlowJacobianU<S>& Ju,
                    JacobianMethod method = JacobianMethod::Best) {
+  static_assert(checkSystemHooks<S>());
   switch (method) {
     case JacobianMethod::Analytic:
       if constexpr (HasAnalyticJacobians<S>) {
         s.flowJacobians(x, u, Jx, Ju);
+        return;
+      } else if constexpr (HasFusedFlowJacobians<S>) {
+        typename S::State::Flow f;
+        s.flowAndJacobians(x, u, f, Jx, Ju);
         return;
       }
       break;
@@ -85,6 +127,9 @@ void flowJacobians(const S& s, const typename S::State::Point& x, const typename
     case JacobianMethod::Best:
       if constexpr (HasAnalyticJacobians<S>) {
         s.flowJacobians(x, u, Jx, Ju);
+      } else if constexpr (HasFusedFlowJacobians<S>) {
+        typename S::State::Flow f;
+        s.flowAndJacobians(x, u, f, Jx, Ju);
       } else if constexpr (HasLocalFlow<S>) {
         detail::autodiffJacobians(s, x, u, Jx, Ju);
       } else {
@@ -92,7 +137,10 @@ void flowJacobians(const S& s, const typename S::State::Point& x, const typename
       }
       return;
   }
-  throw ConfigError("flowJacobians: the system does not provide what this Jacobian method needs");
+  throw ConfigError(std::string("flowJacobians: the system does not provide what the ") +
+                    toString(method) +
+                    " Jacobian method needs (analytic: flowJacobians or flowAndJacobians; "
+                    "autodiff: flowLocal)");
 }
 
 }  // namespace ommpc

@@ -1,0 +1,106 @@
+"""Figures of an `ommpc sim pendulum` log.
+
+usage: python3 plot_pendulum.py LOG.csv   (config.yaml beside it gives the input bound)
+writes LOG_tracking.png: the direction q on the sphere with the reference (both poles marked),
+the geodesic direction error on a log scale, the rate error, and the inputs with their bound.
+"""
+import csv
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+plt.rcParams.update({"font.size": 12, "axes.titlesize": 13, "legend.fontsize": 11})
+
+
+def save(fig, path):
+    """Writes the figure through a temporary file: a PNG is complete or absent."""
+    fig.savefig(path + ".tmp", dpi=90, format="png")
+    os.replace(path + ".tmp", path)
+
+
+def load(path):
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        rows = [[float(x) for x in r] for r in reader if r]
+    data = np.array(rows) if rows else np.zeros((0, len(header)))
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def input_bound(log_path):
+    cfg = os.path.join(os.path.dirname(log_path), "config.yaml")
+    try:
+        with open(cfg) as f:
+            m = re.search(r"^\s*accel_max:\s*([0-9.eE+-]+)", f.read(), re.M)
+            return float(m.group(1)) if m else None
+    except OSError:
+        return None
+
+
+def main():
+    path = sys.argv[1]
+    stem = os.path.splitext(path)[0]
+    d = load(path)
+    t = d["t"]
+    fig = plt.figure(figsize=(16, 9), constrained_layout=True)
+    gs = fig.add_gridspec(3, 2, width_ratios=[1.05, 1.0])
+
+    ax = fig.add_subplot(gs[:, 0], projection="3d")
+    u, v = np.mgrid[0:2 * np.pi:40j, 0:np.pi:20j]
+    ax.plot_wireframe(np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v), color="0.85",
+                      linewidth=0.5)
+    ax.plot(d["ref_q0"], d["ref_q1"], d["ref_q2"], color="tab:orange", linewidth=3.0,
+            alpha=0.6, label="reference $q^d$")
+    ax.plot(d["q0"], d["q1"], d["q2"], color="tab:blue", linewidth=1.4, label="pendulum $q$")
+    ax.scatter([0, 0], [0, 0], [1, -1], color="k", s=30)
+    ax.text(0, 0, 1.12, "north pole", ha="center")
+    ax.text(0, 0, -1.2, "south pole", ha="center")
+    if len(t):
+        ax.scatter([d["q0"][0]], [d["q1"][0]], [d["q2"][0]], color="tab:blue", s=40)
+        ax.text(d["q0"][0], d["q1"][0], d["q2"][0] + 0.1, "start", color="tab:blue")
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlim(-1, 1)
+    ax.set_ylim(-1, 1)
+    ax.set_zlim(-1, 1)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.set_zlabel("z")
+    ax.set_title("direction on $S^2$")
+    ax.legend(loc="upper left")
+
+    ax = fig.add_subplot(gs[0, 1])
+    ax.semilogy(t, np.maximum(d["angle_err_deg"], 1e-9), color="tab:blue")
+    ax.axhline(1.0, color="0.4", linestyle=":", linewidth=1)
+    ax.text(t[-1] if len(t) else 0, 1.2, "1°", ha="right", color="0.3")
+    ax.set_ylabel("direction error (deg)")
+    ax.set_title("geodesic error of $q$")
+    ax.grid(True, which="both", alpha=0.3)
+
+    ax = fig.add_subplot(gs[1, 1], sharex=ax)
+    ax.semilogy(t, np.maximum(d["rate_err"], 1e-12), color="tab:green")
+    ax.set_ylabel(r"$|\omega - \omega^d|$ (rad/s)")
+    ax.grid(True, which="both", alpha=0.3)
+
+    ax = fig.add_subplot(gs[2, 1], sharex=ax)
+    for j, c in enumerate(["tab:red", "tab:green", "tab:blue"]):
+        ax.plot(t, d["u%d" % j], color=c, linewidth=1.2, label="$u_%d$" % j)
+        ax.plot(t, d["ref_u%d" % j], color=c, linewidth=1.0, linestyle="--", alpha=0.7)
+    bound = input_bound(path)
+    if bound is not None:
+        for s in (-1, 1):
+            ax.axhline(s * bound, color="0.3", linestyle=":", linewidth=1)
+    ax.set_ylabel(r"input $\dot\omega$ (rad/s$^2$)")
+    ax.set_xlabel("t (s)")
+    ax.legend(loc="upper right", ncol=3, title="dashed: reference", framealpha=0.9)
+    ax.grid(True, alpha=0.3)
+    save(fig, stem + "_tracking.png")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,83 @@
+// `ommpc sim pendulum`: the on-manifold MPC pointing a 3-D pendulum through both poles, through
+// the generic closed loop (sim/closed_loop.hpp).
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "commands.hpp"
+#include "ommpc/sim/pendulum.hpp"
+#include "output.hpp"
+#include "plot_scripts.hpp"
+
+namespace ommpc::app {
+
+int runSimPendulum(const SimPendulumOptions& opt) {
+  sim::PendulumConfig cfg =
+      opt.config.empty() ? sim::PendulumConfig{} : sim::PendulumConfig::load(opt.config);
+  if (opt.keys) {
+    std::cout << sim::pendulumSchema().describe(cfg);
+    return kExitOk;
+  }
+  if (!opt.plant.empty()) cfg.plant = opt.plant;
+  if (!opt.seed.empty()) cfg.seed = parseSeed(opt.seed, "--seed");
+  if (opt.startAngle) cfg.startAngleDeg = *opt.startAngle;
+  cfg.validate();
+
+  OutputDir out;
+  if (!opt.out.empty() || opt.plot)
+    out = OutputDir(opt.out.empty() ? "ommpc-out" : opt.out, {"summary.json", "config.yaml"});
+  const bool tty = !opt.quiet && isatty(STDERR_FILENO);
+  const auto progress = [&](double f) {
+    if (tty && f < 1.0) std::fprintf(stderr, "\rpendulum: %3.0f %%", 100.0 * f);
+  };
+  const sim::PendulumRun run = sim::runPendulumSimulation(cfg, progress);
+  if (tty) std::fprintf(stderr, "\r%40s\r", "");
+  std::string json = sim::loopSummaryJson(run.loop);
+  std::string logFile;
+  if (out.enabled()) {
+    std::ostringstream os;
+    sim::writeLoopCsv(os, run.loop);
+    logFile = out.write("pendulum.csv", os.str());
+    json = jsonWith(json, "log", "pendulum.csv");
+  }
+  json = jsonPretty(json);
+  if (opt.json) {
+    std::cout << json;
+  } else {
+    const auto col = [&](const char* name) {
+      const auto v = run.loop.series(name);
+      double s = 0.0;
+      for (double x : v) s += x;
+      return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+    };
+    std::printf("%-9s %6s %9s %11s %11s %9s %9s %5s\n", "plant", "start", "to_1deg",
+                "settled", "settled_max", "err_mean", "step_med", "fail");
+    std::printf("%-9s %6s %9s %11s %11s %9s %9s %5s\n", "", "deg", "s", "mean deg", "deg", "deg",
+                "us", "");
+    const auto us = run.loop.series("step_us");
+    std::vector<double> sorted = us;
+    std::sort(sorted.begin(), sorted.end());
+    const double med = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
+    std::printf("%-9s %6.1f %9.3f %11.2e %11.2e %9.3f %9.1f %5d%s\n", cfg.plant.c_str(),
+                cfg.startAngleDeg, run.timeTo1Deg, run.errAfterSettleMeanDeg, run.errAfterSettleMaxDeg,
+                col("angle_err_deg"), med, run.loop.solverFailures,
+                run.loop.diverged ? "  STOPPED" : (run.timeTo1Deg < 0 ? "  never within 1 deg" : ""));
+    if (run.loop.diverged) std::printf("stopped: %s\n", run.loop.divergeReason.c_str());
+  }
+  if (out.enabled()) {
+    std::ostringstream c;
+    cfg.write(c);
+    out.write("config.yaml", c.str());
+    out.write("summary.json", json);  // last: its presence says the run is complete
+  }
+  if (opt.plot) {
+    runPlotScript(out, "plot_pendulum.py", kPlotPendulumPy, {logFile}, logFile);
+    if (!opt.json) std::printf("figures written to %s\n", out.dir().c_str());
+  }
+  return run.loop.diverged ? kExitDiverged : kExitOk;
+}
+
+}  // namespace ommpc::app

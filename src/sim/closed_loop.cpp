@@ -1,0 +1,80 @@
+#include "ommpc/sim/closed_loop.hpp"
+
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "closed_loop_util.hpp"
+#include "ommpc/sim/quadrotor_plant.hpp"  // kMaxRunSteps
+
+namespace ommpc::sim {
+
+namespace detail {
+int loopSteps(const LoopOptions& opt) {
+  if (!(std::isfinite(opt.period) && opt.period > 0.0))
+    throw ConfigError("runClosedLoop: the control period must be positive and finite");
+  if (!(std::isfinite(opt.duration) && opt.duration > 0.0))
+    throw ConfigError("runClosedLoop: the duration must be positive and finite");
+  const double n = std::ceil(opt.duration / opt.period - 1e-9);
+  if (n > kMaxRunSteps)
+    throw ConfigError("runClosedLoop: the run would take " + std::to_string(n) +
+                      " control steps, more than the limit of 1000000 (sim::kMaxRunSteps)");
+  return static_cast<int>(n);
+}
+}  // namespace detail
+
+int LoopResult::column(const std::string& name) const {
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    if (columns[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+std::vector<double> LoopResult::series(const std::string& name) const {
+  const int c = column(name);
+  if (c < 0) throw ConfigError("LoopResult: no column '" + name + "'");
+  std::vector<double> v(rows());
+  for (std::size_t r = 0; r < v.size(); ++r) v[r] = at(r, c);
+  return v;
+}
+
+void writeLoopCsv(std::ostream& os, const LoopResult& r) {
+  for (std::size_t i = 0; i < r.columns.size(); ++i) os << (i ? "," : "") << r.columns[i];
+  os << '\n' << std::setprecision(10);
+  const std::size_t w = r.columns.size();
+  for (std::size_t k = 0; k < r.rows(); ++k) {
+    for (std::size_t i = 0; i < w; ++i) os << (i ? "," : "") << r.values[k * w + i];
+    os << '\n';
+  }
+}
+
+std::string loopSummaryJson(const LoopResult& r) {
+  nlohmann::ordered_json o;
+  o["robot"] = r.robot;
+  o["reference"] = r.reference;
+  o["controller"] = r.controller;
+  o["plant"] = r.plant;
+  for (const std::string& c : r.metricColumns) {
+    const std::vector<double> v = r.series(c);
+    double sum = 0.0, mx = v.empty() ? 0.0 : v[0];
+    for (double x : v) {
+      sum += x;
+      mx = std::max(mx, x);
+    }
+    o[c + "_mean"] = v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+    o[c + "_max"] = mx;
+  }
+  const std::vector<double> us = r.rows() ? r.series("step_us") : std::vector<double>{};
+  o["step_us_median"] = detail::percentile(us, 0.5);
+  o["step_us_p99"] = detail::percentile(us, 0.99);
+  o["step_us_max"] = detail::percentile(us, 1.0);
+  o["solver_failures"] = r.solverFailures;
+  o["diverged"] = r.diverged;
+  if (r.diverged) o["diverge_reason"] = r.divergeReason;
+  o["steps"] = r.rows();
+  o["sim_time_s"] = r.simTime;
+  o["wall_time_s"] = r.wallTime;
+  for (const auto& [k, v] : r.extra) o[k] = v;
+  return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
+}  // namespace ommpc::sim
