@@ -16,6 +16,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
+include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -36,29 +37,67 @@ if(OMMPC_SANITIZE)
   target_link_options(ommpc_build_flags INTERFACE -fsanitize=${OMMPC_SANITIZERS})
 endif()
 
-set(OMMPC_LAYERS all CACHE STRING
-    "Library layers: all, or core (without control/ and sim/, which need all of core)")
+# Three libraries, each layer depending only on those below it (docs/design.md):
+#   ommpc::core  Eigen only: manifolds, systems, models, references, surfaces, qp, mpc
+#   ommpc::io    configuration files (yaml-cpp, private) and file helpers
+#   ommpc::sim   plants, closed loops, baselines, comparison (nlohmann-json, private)
+#   ommpc::ommpc all of them
+# OMMPC_LAYERS=core builds ommpc::core alone (and its tests).
+set(OMMPC_LAYERS all CACHE STRING "Library layers: all, or core (ommpc::core alone)")
 set_property(CACHE OMMPC_LAYERS PROPERTY STRINGS all core)
-file(GLOB_RECURSE OMMPC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-if(OMMPC_LAYERS STREQUAL "core")
-  list(FILTER OMMPC_SOURCES EXCLUDE REGEX "/src/(control|sim)/")
-  if(OMMPC_BUILD_APPS OR OMMPC_BUILD_BENCH)
-    message(FATAL_ERROR "OMMPC_LAYERS=core: the command line and the benchmarks need all layers")
-  endif()
-elseif(NOT OMMPC_LAYERS STREQUAL "all")
+if(NOT OMMPC_LAYERS MATCHES "^(all|core)$")
   message(FATAL_ERROR "OMMPC_LAYERS must be all or core, got '${OMMPC_LAYERS}'")
 endif()
-add_library(ommpc ${OMMPC_SOURCES})
-add_library(ommpc::ommpc ALIAS ommpc)
-target_include_directories(ommpc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(ommpc PUBLIC cxx_std_20)
-# yaml-cpp and nlohmann-json (header-only, used by src/config, src/sim) stay private: no public
-# header includes them.
-target_link_libraries(ommpc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp
-                      $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-                      $<BUILD_INTERFACE:ommpc_build_flags>)
-set_target_properties(ommpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(OMMPC_LAYERS STREQUAL "core" AND (OMMPC_BUILD_APPS OR OMMPC_BUILD_BENCH))
+  message(FATAL_ERROR "OMMPC_LAYERS=core: the command line and the benchmarks need all layers")
+endif()
+function(ommpc_layer_sources out)
+  set(files "")
+  foreach(dir IN LISTS ARGN)
+    file(GLOB_RECURSE f CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${dir}/*.cpp)
+    list(APPEND files ${f})
+  endforeach()
+  set(${out} ${files} PARENT_SCOPE)
+endfunction()
+function(ommpc_layer name)
+  add_library(ommpc_${name} ${ARGN})
+  add_library(ommpc::${name} ALIAS ommpc_${name})
+  set_target_properties(ommpc_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(ommpc_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(ommpc_${name} PUBLIC cxx_std_20)
+  target_link_libraries(ommpc_${name} PRIVATE $<BUILD_INTERFACE:ommpc_build_flags>)
+endfunction()
+
+ommpc_layer_sources(OMMPC_CORE_SOURCES manifold models qp reference surfaces mpc util)
+ommpc_layer(core ${OMMPC_CORE_SOURCES})
+# Eigen's static alignment is part of the ABI (the layout of every fixed-size member): 16 bytes
+# by default, 32 or 64 with -march=native on an AVX / AVX-512 machine. Fixing it for the library
+# and every consumer makes a consumer compiled with other flags agree with the installed library
+# (tested: tests/consumer with -march=native under AddressSanitizer). Eigen then uses unaligned
+# loads for the wider packets.
+target_compile_definitions(ommpc_core PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+target_link_libraries(ommpc_core PUBLIC Eigen3::Eigen)
+set(OMMPC_EXPORTED_TARGETS ommpc_core)
+if(OMMPC_LAYERS STREQUAL "all")
+  ommpc_layer_sources(OMMPC_IO_SOURCES config io)
+  ommpc_layer(io ${OMMPC_IO_SOURCES})
+  target_link_libraries(ommpc_io PUBLIC ommpc_core PRIVATE yaml-cpp)
+  ommpc_layer_sources(OMMPC_SIM_SOURCES control sim)
+  ommpc_layer(sim ${OMMPC_SIM_SOURCES})
+  # nlohmann-json is header-only and used in src/sim only: no public header includes it.
+  target_link_libraries(ommpc_sim PUBLIC ommpc_core ommpc_io
+                        PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  add_library(ommpc INTERFACE)
+  add_library(ommpc::ommpc ALIAS ommpc)
+  set_target_properties(ommpc PROPERTIES EXPORT_NAME ommpc)
+  target_link_libraries(ommpc INTERFACE ommpc_core ommpc_io ommpc_sim)
+  list(APPEND OMMPC_EXPORTED_TARGETS ommpc_io ommpc_sim ommpc)
+else()
+  add_library(ommpc INTERFACE)
+  add_library(ommpc::ommpc ALIAS ommpc)
+  target_link_libraries(ommpc INTERFACE ommpc_core)
+endif()
 
 include(cmake/install.cmake)
 

@@ -54,6 +54,21 @@ if(OMMPC_BUILD_TESTS)
   add_test(NAME cli.sim_ugv_plot COMMAND ommpc_cli sim ugv -s road -p s-curve --plant ideal -q --plot
                                          --out ${CMAKE_BINARY_DIR}/cli_ugv_plot)
   set_tests_properties(cli.sim_ugv_plot PROPERTIES PASS_REGULAR_EXPRESSION "figures written to")
+  # The pendulum through the generic loop: within 1 deg, no failure, both poles (the values'
+  # bounds are asserted in tests/sim/test_pendulum.cpp; here the command's keys and exit code).
+  add_test(NAME cli.sim_pendulum_json COMMAND ommpc_cli sim pendulum --start-angle 179 --json -q)
+  set_tests_properties(cli.sim_pendulum_json PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"robot\": \"pendulum\".*\"solver_failures\": 0,.*\"diverged\": false.*\"time_to_1deg_s\": 0\\.[0-9]+")
+  add_test(NAME cli.sim_pendulum_plot COMMAND ommpc_cli sim pendulum --plant realistic -q --plot
+                                             --out ${CMAKE_BINARY_DIR}/cli_pendulum_plot)
+  set_tests_properties(cli.sim_pendulum_plot PROPERTIES PASS_REGULAR_EXPRESSION "figures written to")
+  add_test(NAME cli.sim_pendulum_keys COMMAND ommpc_cli sim pendulum --keys)
+  set_tests_properties(cli.sim_pendulum_keys PROPERTIES PASS_REGULAR_EXPRESSION
+    "mpc\\.horizon +30 +\\[1, 2000\\].*mpc\\.accel_max +40\\.0 +\\[0\\.001, 1\\.0e\\+06\\]")
+  add_test(NAME cli.sim_pendulum_bad_config COMMAND ommpc_cli sim pendulum
+                                                    -c ${PROJECT_SOURCE_DIR}/tests/cli/pendulum_bad.yaml)
+  set_tests_properties(cli.sim_pendulum_bad_config PROPERTIES PASS_REGULAR_EXPRESSION
+    "pendulum_bad\\.yaml:3: mpc\\.horizon = 0 is out of range")
 endif()
 
 if(OMMPC_BUILD_TESTS)

@@ -60,7 +60,7 @@ def main():
     ax.plot(d["q0"], d["q1"], d["q2"], color="tab:blue", linewidth=1.4, label="pendulum $q$")
     ax.scatter([0, 0], [0, 0], [1, -1], color="k", s=30)
     ax.text(0, 0, 1.12, "north pole", ha="center")
-    ax.text(0, 0, -1.2, "south pole", ha="center")
+    ax.text(0, 0, -1.32, "south pole", ha="center")
     if len(t):
         ax.scatter([d["q0"][0]], [d["q1"][0]], [d["q2"][0]], color="tab:blue", s=40)
         ax.text(d["q0"][0], d["q1"][0], d["q2"][0] + 0.1, "start", color="tab:blue")

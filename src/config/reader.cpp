@@ -16,7 +16,7 @@
 #include <unordered_map>
 #include <utility>
 
-#include "input.hpp"
+#include "../util/input.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::config {

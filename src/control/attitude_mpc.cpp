@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <span>
 #include <string>
@@ -22,7 +23,7 @@ namespace ommpc::control {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 void require(bool ok, const char* owner, const std::string& what) {
   if (!ok) throw ConfigError(std::string(owner) + ": " + what);

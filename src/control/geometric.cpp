@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "ommpc/errors.hpp"
@@ -83,7 +84,7 @@ GeometricController::GeometricController(const Params& params) : params_(params)
   params_.validate();
   feedbackAlpha_ =
       params_.feedbackCutoff > 0.0
-          ? 1.0 - std::exp(-2.0 * 3.14159265358979323846 * params_.feedbackCutoff * params_.period)
+          ? 1.0 - std::exp(-2.0 * std::numbers::pi * params_.feedbackCutoff * params_.period)
           : 1.0;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <numeric>
 #include <string>
@@ -12,7 +13,7 @@
 namespace ommpc::reference {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 constexpr int kPeakSamples = 200;    // per segment
 constexpr int kHeadingSubKnots = 8;  // per segment, HeadingMode::Velocity
 

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "../config/input.hpp"
+#include "../util/input.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/path2d.hpp"
 #include "ommpc/reference/trajectory_file.hpp"

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -15,7 +16,7 @@
 #include <system_error>
 #include <utility>
 
-#include "../config/input.hpp"
+#include "../util/input.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/min_snap.hpp"
 #include "ommpc/reference/spline.hpp"
@@ -23,7 +24,7 @@
 namespace ommpc::reference {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 std::string num(double x) {
   char buf[32];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <memory>
 
 #include "ommpc/config/reader.hpp"
@@ -11,7 +12,7 @@ namespace ommpc::sim {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 // A flat list of groups of `width` numbers (x, y, r, x, y, r, ...), each radius positive.
 template <int W>
@@ -67,6 +68,11 @@ void QuadrotorConstraintConfig::validate() const {
   if (!(speedMax >= 0.0)) throw ConfigError(at + "speed_max must be >= 0 (0: none)");
   if (hasGeofence && !(geofenceMin.array() < geofenceMax.array()).all())
     throw ConfigError(at + "geofence_min must lie below geofence_max on every axis");
+  if (hasFloor && hasGeofence && !(floor < geofenceMax.z()))
+    throw ConfigError(at + "floor = " + config::Writer::formatDouble(floor) +
+                      " must lie below geofence_max z = " +
+                      config::Writer::formatDouble(geofenceMax.z()) +
+                      " (no altitude would satisfy both)");
   for (const auto& c : cylinders)
     if (!(c[2] > 0.0)) throw ConfigError(at + "cylinders: every radius must be positive");
   for (const auto& c : spheres)

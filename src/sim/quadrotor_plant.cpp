@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -14,7 +15,7 @@ namespace ommpc::sim {
 namespace {
 
 constexpr double kTimeEps = 1e-9;  // s: times closer than this are the same instant
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 // Sign patterns of the X mixer (see wrench()): τ_x = a hx·T, τ_y = a hy·T, τ_z = κ hz·T.
 const Eigen::Vector4d kHx(-1.0, 1.0, 1.0, -1.0);

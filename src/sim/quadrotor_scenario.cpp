@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -323,7 +324,7 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
     const double pe = (ts.p - xr.get<"p">()).norm();
     const Eigen::Matrix3d Rt = ts.R.matrix();
     const Eigen::Matrix3d Rr = xr.get<"R">().matrix();
-    const double ae = so3::logMatrix(Rr.transpose() * Rt).norm() * 180.0 / M_PI;
+    const double ae = so3::logMatrix(Rr.transpose() * Rt).norm() * 180.0 / std::numbers::pi;
     if (!std::isfinite(pe) || pe > cfg.divergeDistance) {
       s.diverged = true;
       std::ostringstream msg;
@@ -339,7 +340,7 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
     s.attErrMaxDeg = std::max(s.attErrMaxDeg, ae);
     const Input ua = plant.actualInput();
     s.maxThrustG = std::max(s.maxThrustG, ua[0] / gravity);
-    s.maxRateDps = std::max(s.maxRateDps, ts.omega.norm() * 180.0 / M_PI);
+    s.maxRateDps = std::max(s.maxRateDps, ts.omega.norm() * 180.0 / std::numbers::pi);
     const Eigen::Vector3d w0 = ts.omega, pT = ts.p, vT = ts.v;  // ts changes with the plant
     const ConstraintMargins cm = constraintMargins(cons, ts.p, ts.v, Rt);
     s.maxTiltDeg = std::max(s.maxTiltDeg, cm.tiltDeg);
@@ -426,8 +427,8 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
     s.posErrRms = std::sqrt(sumErr2 / samples);
     s.attErrMeanDeg = sumAtt / samples;
   }
-  s.rollTurnDeg = std::abs(rollInt) * 180.0 / M_PI;
-  s.pitchTurnDeg = std::abs(pitchInt) * 180.0 / M_PI;
+  s.rollTurnDeg = std::abs(rollInt) * 180.0 / std::numbers::pi;
+  s.pitchTurnDeg = std::abs(pitchInt) * 180.0 / std::numbers::pi;
   s.stepUsMedian = detail::percentile(stepUs, 0.5);
   s.stepUsP99 = detail::percentile(stepUs, 0.99);
   s.stepUsMax = stepUs.empty() ? 0.0 : *std::max_element(stepUs.begin(), stepUs.end());

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <span>
 #include <sstream>
 
 #include "closed_loop_util.hpp"
@@ -16,6 +18,7 @@
 #include "ommpc/models/ground_vehicle_constraints.hpp"
 #include "ommpc/models/instances.hpp"
 #include "ommpc/reference/ground_vehicle_reference.hpp"
+#include "ommpc/sim/closed_loop.hpp"
 #include "ommpc/surfaces/analytic.hpp"
 #include "ommpc/surfaces/grid.hpp"
 #include "ommpc/surfaces/point_cloud.hpp"
@@ -163,6 +166,87 @@ std::shared_ptr<const reference::Path2d> makeUgvPath(const std::string& name) {
   return reference::makePath(name);
 }
 
+namespace {
+
+using GvPoint = models::GroundVehicle::Point;
+using GvInput = models::GroundVehicle::Input;
+
+/// The constant-speed reference as a Reference of the generic loop.
+class UgvReference final : public Reference<models::GroundVehicle> {
+ public:
+  UgvReference(const reference::GroundVehicleReference& ref, std::string name)
+      : ref_(ref), name_(std::move(name)) {}
+  void sample(double t, Point& x, Input& u) const override { ref_.sample(t, x, u); }
+  double duration() const override { return ref_.duration(); }
+  std::string name() const override { return name_; }
+
+ private:
+  const reference::GroundVehicleReference& ref_;
+  std::string name_;
+};
+
+/// The ground vehicle's scores: 3-D position error, yaw error, speed error, |lateral offset|
+/// along the reference heading's normal, |v_x ω_z|, and the actual speed.
+struct UgvMetrics {
+  double divergeDistance;
+  std::vector<std::string> columns() const {
+    return {"pos_err", "yaw_err_deg", "speed_err", "lane_offset", "lateral_accel", "speed"};
+  }
+  void sample(double, const GvPoint& x, const GvPoint& xr, const GvInput& ua, const GvInput& ur,
+              std::span<double> out) const {
+    out[0] = (x.get<"p">().position() - xr.get<"p">().position()).norm();
+    out[1] = std::abs(wrapAngle(x.get<"R">().radians() - xr.get<"R">().radians())) * 180.0 /
+             std::numbers::pi;
+    out[2] = std::abs(ua[0] - ur[0]);
+    out[3] = std::abs(models::LaneConstraint::offset(x, xr));
+    out[4] = std::abs(ua[0] * ua[1]);
+    out[5] = ua[0];
+  }
+  std::string diverged(std::span<const double> row) const {
+    if (std::isfinite(row[0]) && row[0] <= divergeDistance) return {};
+    std::ostringstream msg;
+    msg << "position error " << row[0] << " m exceeds sim.diverge_distance";
+    return msg.str();
+  }
+};
+static_assert(Metrics<UgvMetrics, models::GroundVehicle>);
+static_assert(Plant<UgvPlant, models::GroundVehicle>);
+
+/// The generic log as the rows of writeUgvCsvLog (its columns and the figure are unchanged).
+void appendUgvLog(const LoopResult& r, std::vector<UgvLogRow>& log) {
+  const auto col = [&](const char* name) {
+    const int c = r.column(name);
+    if (c < 0) throw Error(std::string("ugv log: no column ") + name);
+    return c;
+  };
+  const int t = col("t"), p0 = col("p0"), rp0 = col("ref_p0"), R0 = col("R0"), R1 = col("R1"),
+            rR0 = col("ref_R0"), rR1 = col("ref_R1"), sp = col("speed"), u0 = col("u0"),
+            ru0 = col("ref_u0"), pe = col("pos_err"), ye = col("yaw_err_deg"),
+            se = col("speed_err"), us = col("step_us"), it = col("iterations"),
+            st = col("status");
+  log.reserve(log.size() + r.rows());
+  for (std::size_t k = 0; k < r.rows(); ++k) {
+    UgvLogRow row;
+    row.t = r.at(k, t);
+    row.p = Eigen::Vector3d(r.at(k, p0), r.at(k, p0 + 1), r.at(k, p0 + 2));
+    row.pRef = Eigen::Vector3d(r.at(k, rp0), r.at(k, rp0 + 1), r.at(k, rp0 + 2));
+    row.yaw = std::atan2(r.at(k, R1), r.at(k, R0));
+    row.yawRef = std::atan2(r.at(k, rR1), r.at(k, rR0));
+    row.speed = r.at(k, sp);
+    row.u = Eigen::Vector2d(r.at(k, u0), r.at(k, u0 + 1));
+    row.uRef = Eigen::Vector2d(r.at(k, ru0), r.at(k, ru0 + 1));
+    row.posErr = r.at(k, pe);
+    row.yawErrDeg = r.at(k, ye);
+    row.speedErr = r.at(k, se);
+    row.stepUs = r.at(k, us);
+    row.iterations = static_cast<int>(r.at(k, it));
+    row.status = static_cast<int>(r.at(k, st));
+    log.push_back(row);
+  }
+}
+
+}  // namespace
+
 UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
                             const std::shared_ptr<const SurfaceFunction>& surfaceFn,
                             const std::shared_ptr<const reference::Path2d>& path,
@@ -185,10 +269,9 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
   ro.loops = cfg.loops;
   const reference::GroundVehicleReference ref(path, model, cfg.speed, ro);
 
-  using Mpc = OnManifoldMpc<models::GroundVehicle>;
   using Point = models::GroundVehicle::Point;
   using Input = models::GroundVehicle::Input;
-  Mpc::Settings ms;
+  OnManifoldMpc<models::GroundVehicle>::Settings ms;
   ms.horizon = cfg.mpc.horizon;
   ms.dt = cfg.mpc.dt;
   ms.Q = cfg.mpc.q.asDiagonal();
@@ -212,7 +295,7 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
         cfg.mpc.linearize == "plan" || (cfg.mpc.linearize == "auto" && cfg.mpc.laneHalfWidth > 0.0);
     ms.linearizeAbout = plan ? LinearizeAbout::Plan : LinearizeAbout::Reference;
   }
-  Mpc mpc(model, ms);
+  sim::MpcController<models::GroundVehicle> ctrl(model, ms);
 
   UgvPlant plant(cfg.plantParams, cfg.plant, cfg.seed, model);
   Point xd0 = model.manifold().identity();
@@ -233,110 +316,51 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
                       " control steps, more than the limit of " +
                       config::Writer::formatDouble(kMaxRunSteps) +
                       " (sim::kMaxRunSteps): shorten the path, raise sim.speed or lower sim.loops");
-  const int steps = static_cast<int>(stepsNeeded);
-  const double latency = cfg.plant == PlantMode::Realistic ? cfg.plantParams.latency : 0.0;
-  const bool compensate = cfg.mpc.latencyCompensation && latency > 0.0;
-  detail::LatencyPredictor<models::GroundVehicle> predictor(latency, ud0);
-  detail::ProgressThrottle tick(progress);
+
+  // The generic closed loop (closed_loop.hpp) with this robot's reference and metrics.
+  const UgvReference gref(ref, path->name());
+  LoopOptions lo;
+  lo.period = dt;
+  lo.duration = static_cast<double>(stepsNeeded) * dt;
+  lo.latencyCompensation = cfg.mpc.latencyCompensation;
+  lo.progress = progress;
+  const LoopResult r =
+      runClosedLoop(model, plant, ctrl, gref, UgvMetrics{cfg.divergeDistance}, lo);
 
   UgvSummary s;
   s.surface = surfaceFn->name();
   s.path = path->name();
   s.plant = toString(cfg.plant);
-  std::vector<double> stepUs;
-  stepUs.reserve(static_cast<std::size_t>(steps));
-  if (log) log->reserve(log->size() + static_cast<std::size_t>(steps));
+  s.solverFailures = r.solverFailures;
+  s.diverged = r.diverged;
+  s.divergeReason = r.divergeReason;
+  s.simTime = r.simTime;
+  const std::size_t rows = r.rows();
+  const int cPos = r.column("pos_err"), cYaw = r.column("yaw_err_deg"),
+            cSpeed = r.column("speed_err"), cLane = r.column("lane_offset"),
+            cLat = r.column("lateral_accel"), cUs = r.column("step_us");
+  std::vector<double> stepUs(rows);
   double sumErr = 0, sumYaw = 0, sumSpeed = 0;
-  int samples = 0;
-  Point xr = xd0;
-  Input ur = ud0;
-  for (int k = 0; k < steps; ++k) {
-    const double t = k * dt;
-    const Point xt = plant.trueState();
-    ref.sample(t, xr, ur);
-    const Eigen::Vector3d p3 = xt.get<"p">().position();
-    const Eigen::Vector3d r3 = xr.get<"p">().position();
-    const double pe = (p3 - r3).norm();
-    const double ye =
-        std::abs(wrapAngle(xt.get<"R">().radians() - xr.get<"R">().radians())) * 180.0 / M_PI;
-    const double speed = plant.actualInput()[0];
-    const double se = std::abs(speed - ur[0]);
-    if (!std::isfinite(pe) || pe > cfg.divergeDistance) {
-      s.diverged = true;
-      std::ostringstream msg;
-      msg << "position error " << pe << " m at t = " << t << " s exceeds sim.diverge_distance";
-      s.divergeReason = msg.str();
-      break;
-    }
-    sumErr += pe;
-    sumYaw += ye;
-    sumSpeed += se;
-    ++samples;
-    s.posErrMax = std::max(s.posErrMax, pe);
-    s.yawErrMaxDeg = std::max(s.yawErrMaxDeg, ye);
-    {
-      const double psi = xr.get<"R">().radians();
-      const Eigen::Vector2d nrm(-std::sin(psi), std::cos(psi));
-      s.maxLaneOffset = std::max(s.maxLaneOffset, std::abs(nrm.dot((p3 - r3).head<2>())));
-      const Input ua = plant.actualInput();
-      s.maxLateralAccel = std::max(s.maxLateralAccel, std::abs(ua[0] * ua[1]));
-    }
-
-    const auto c0 = Clock::now();
-    Mpc::Result const* res = nullptr;
-    try {
-      Point xh = plant.estimate();
-      if (compensate) xh = predictor.predict(model, xh, t);
-      res = &mpc.step(xh, t + (compensate ? latency : 0.0), ref);
-    } catch (const DomainError& e) {
-      s.diverged = true;
-      s.divergeReason = std::string("left the surface's domain: ") + e.what();
-      break;
-    }
-    const double us = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
-    stepUs.push_back(us);
-    if (res->status != qp::Status::Solved) ++s.solverFailures;
-    plant.command(res->u);
-    if (compensate) predictor.issued(t, res->u);
-
-    if (log) {
-      UgvLogRow row;
-      row.t = t;
-      row.p = p3;
-      row.pRef = r3;
-      row.yaw = xt.get<"R">().radians();
-      row.yawRef = xr.get<"R">().radians();
-      row.speed = speed;
-      row.u = res->u;
-      row.uRef = ur;
-      row.posErr = pe;
-      row.yawErrDeg = ye;
-      row.speedErr = se;
-      row.stepUs = us;
-      row.iterations = res->iterations;
-      row.status = static_cast<int>(res->status);
-      log->push_back(row);
-    }
-    try {
-      plant.advance(dt);
-    } catch (const Error& e) {
-      s.diverged = true;
-      s.divergeReason = e.what();
-      break;
-    }
-    s.simTime = (k + 1) * dt;
-    tick(static_cast<double>(k) / steps);
+  for (std::size_t k = 0; k < rows; ++k) {
+    sumErr += r.at(k, cPos);
+    sumYaw += r.at(k, cYaw);
+    sumSpeed += r.at(k, cSpeed);
+    s.posErrMax = std::max(s.posErrMax, r.at(k, cPos));
+    s.yawErrMaxDeg = std::max(s.yawErrMaxDeg, r.at(k, cYaw));
+    s.maxLaneOffset = std::max(s.maxLaneOffset, r.at(k, cLane));
+    s.maxLateralAccel = std::max(s.maxLateralAccel, r.at(k, cLat));
+    stepUs[k] = r.at(k, cUs);
   }
-  if (samples > 0) {
-    s.posErrMean = sumErr / samples;
-    s.yawErrMeanDeg = sumYaw / samples;
-    s.speedErrMean = sumSpeed / samples;
+  if (rows > 0) {
+    s.posErrMean = sumErr / static_cast<double>(rows);
+    s.yawErrMeanDeg = sumYaw / static_cast<double>(rows);
+    s.speedErrMean = sumSpeed / static_cast<double>(rows);
   }
   s.stepUsMedian = detail::percentile(stepUs, 0.5);
   s.stepUsP99 = detail::percentile(stepUs, 0.99);
   s.stepUsMax = stepUs.empty() ? 0.0 : *std::max_element(stepUs.begin(), stepUs.end());
+  if (log) appendUgvLog(r, *log);
   s.wallTime = std::chrono::duration<double>(Clock::now() - wall0).count();
-  tick.done();
   return s;
 }
 

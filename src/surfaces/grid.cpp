@@ -10,7 +10,7 @@
 #include <new>
 #include <sstream>
 
-#include "../config/input.hpp"
+#include "../util/input.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::surfaces {

@@ -14,7 +14,7 @@
 #include <sstream>
 #include <vector>
 
-#include "../config/input.hpp"
+#include "../util/input.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::surfaces {

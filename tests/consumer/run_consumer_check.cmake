@@ -14,3 +14,18 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${WORK_DIR}/consumer -DC
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)
 run(${WORK_DIR}/consumer/consumer)
 message(STATUS "consumer built against the installed package and ran")
+
+# ommpc::core alone where yaml-cpp cannot be found, -march=native, AddressSanitizer.
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer_core -B ${WORK_DIR}/consumer_core
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix}
+    -DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=TRUE)
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer_core)
+run(${WORK_DIR}/consumer_core/consumer_core)
+message(STATUS "ommpc::core consumer (no yaml-cpp, -march=native, ASan) built and ran")
+
+# The worked example of docs/adding-a-robot.md, as a user builds it.
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/pendulum -B ${WORK_DIR}/pendulum
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${prefix})
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/pendulum)
+run(${WORK_DIR}/pendulum/pendulum)
+message(STATUS "examples/pendulum built against the installed package and tracked")

@@ -73,7 +73,8 @@ TEST(Identify, BadLogsNameTheProblem) {
   EXPECT_NE(msg(bad).find("is not finite"), std::string::npos) << msg(bad);
   // a 10 MB field is quoted, not echoed whole
   std::string huge = "t,u.a_T,u.wx,u.wy,u.wz,omega.x,omega.y,omega.z,thrust_actual\n0,1,0,0,";
-  huge += std::string(10'000'000, '7') + "x,0,0,0,1\n";
+  huge.append(10'000'000, '7');
+  huge += "x,0,0,0,1\n";
   EXPECT_LT(msg(huge).size(), 400u);
   std::string flat = "t,u.a_T,u.wx,u.wy,u.wz,omega.x,omega.y,omega.z,thrust_actual\n";
   for (int k = 0; k < 50; ++k) flat += std::to_string(k * 0.01) + ",9.81,0,0,0,0,0,0,9.81\n";

@@ -4,6 +4,7 @@
 // realistic plant, the reference's own consistency, and the configuration schema.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <sstream>
 
 #include "ommpc/config/reader.hpp"
@@ -159,4 +160,17 @@ TEST(ClosedLoop, OptionsAreChecked) {
                ConfigError);
 }
 
+}  // namespace
+
+namespace {
+TEST(PendulumConfig, TheDefaultFileHoldsTheCompiledDefaults) {
+  const auto path = std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() /
+                    "config" / "pendulum.yaml";
+  std::ostringstream a, b;
+  PendulumConfig::load(path.string()).write(a);
+  PendulumConfig().write(b);
+  EXPECT_EQ(a.str(), b.str());
+  EXPECT_NE(sim::pendulumSchema().describe(PendulumConfig()).find("mpc.accel_max"),
+            std::string::npos);
+}
 }  // namespace

@@ -69,8 +69,10 @@ struct Field {
   /// "[lo, hi]", "one of a, b" or "".
   std::string rangeText() const {
     std::ostringstream os;
-    if (std::holds_alternative<double C::*>(member) || std::holds_alternative<int C::*>(member)) {
+    if (std::holds_alternative<double C::*>(member)) {
       os << '[' << Writer::formatDouble(lo) << ", " << Writer::formatDouble(hi) << ']';
+    } else if (std::holds_alternative<int C::*>(member)) {
+      os << '[' << static_cast<long long>(lo) << ", " << static_cast<long long>(hi) << ']';
     } else if (!choices.empty()) {
       for (std::size_t i = 0; i < choices.size(); ++i) os << (i ? " | " : "") << choices[i];
     }
@@ -139,7 +141,7 @@ class Schema {
     std::ostringstream os;
     for (const Field<C>& f : fields_) {
       std::string p = f.path(), v = f.valueText(c), r = f.rangeText();
-      os << p << std::string(p.size() < 26 ? 26 - p.size() : 1, ' ') << v
+      os << p << std::string(p.size() < 28 ? 28 - p.size() : 1, ' ') << v
          << std::string(v.size() < 10 ? 10 - v.size() : 1, ' ') << r
          << std::string(r.size() < 20 ? 20 - r.size() : 1, ' ') << f.help << '\n';
     }

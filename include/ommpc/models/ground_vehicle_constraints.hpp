@@ -24,11 +24,19 @@ class LaneConstraint final : public StageConstraint<GroundVehicle> {
   explicit LaneConstraint(double halfWidth) : w_(halfWidth) {}
   int rows() const override { return 2; }
   std::string name() const override { return "lane"; }
+  /// The normal of the reference heading, and the signed lateral offset of x from x^d along it
+  /// (what the simulator reports as the lane offset).
+  static Eigen::Vector2d normal(const Point& xd) {
+    const double psi = xd.get<"R">().radians();
+    return Eigen::Vector2d(-std::sin(psi), std::cos(psi));
+  }
+  static double offset(const Point& x, const Point& xd) {
+    return normal(xd).dot(x.get<"p">().xy() - xd.get<"p">().xy());
+  }
   double evaluate(int j, const GroundVehicle& sys, const Point& x, const Input&, const Stage& stage,
                   RowX& Hx, RowU& Hu) const override {
-    const double psi = stage.xd->get<"R">().radians();
-    const Eigen::Vector2d nrm(-std::sin(psi), std::cos(psi));
-    const double e = nrm.dot(x.get<"p">().xy() - stage.xd->get<"p">().xy());
+    const Eigen::Vector2d nrm = normal(*stage.xd);
+    const double e = offset(x, *stage.xd);
     const double sign = j == 0 ? 1.0 : -1.0;
     Hx.setZero();
     Hu.setZero();

@@ -13,6 +13,8 @@
 /// non-empty Metrics::diverged ends the run), the controller gets the plant's estimate —
 /// carried over the plant's latency L with the model and the commands in flight when latency
 /// compensation is on — and the time t + L at which its command acts, and the plant advances T.
+/// A DomainError from the controller's step or an ommpc::Error from the plant's advance ends
+/// the run cleanly as diverged, with the error's message as the reason.
 #include <Eigen/Core>
 #include <chrono>
 #include <cmath>
@@ -59,6 +61,7 @@ struct ControlOutput {
   typename S::Input u;
   bool solved = true;
   int iterations = 0;
+  int status = 0;  ///< the controller's status code (OnManifoldMpc: qp::Status, 0 = Solved)
 };
 
 /// A controller of system S; the loop calls step once per control period.
@@ -84,7 +87,7 @@ class MpcController final : public Controller<S> {
   ControlOutput<S> step(const Point& x, double t, const Reference<S>& ref) override {
     const auto& r =
         mpc_.step(x, t, [&ref](double tk, Point& xk, Input& uk) { ref.sample(tk, xk, uk); });
-    return {r.u, r.status == qp::Status::Solved, r.iterations};
+    return {r.u, r.status == qp::Status::Solved, r.iterations, static_cast<int>(r.status)};
   }
   OnManifoldMpc<S>& mpc() { return mpc_; }
 
@@ -136,7 +139,8 @@ struct LoopOptions {
 };
 
 /// A run: the log as named columns (t, the metrics, the state's and the reference's ambient
-/// coordinates, the command and the reference input, step_us, solved) and its totals.
+/// coordinates, the command and the reference input, step_us, iterations, status) and its
+/// totals.
 struct LoopResult {
   std::string robot, reference, controller, plant;
   std::vector<std::string> columns;
@@ -209,7 +213,8 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
   for (int j = 0; j < S::kInputDim; ++j) res.columns.push_back("u" + std::to_string(j));
   for (int j = 0; j < S::kInputDim; ++j) res.columns.push_back("ref_u" + std::to_string(j));
   res.columns.push_back("step_us");
-  res.columns.push_back("solved");
+  res.columns.push_back("iterations");
+  res.columns.push_back("status");
   const std::size_t width = res.columns.size(), nm = res.metricColumns.size();
   res.values.reserve(width * static_cast<std::size_t>(steps));
   std::vector<double> row(width);
@@ -231,9 +236,16 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
       break;
     }
     const auto c0 = Clock::now();
-    Point xh = plant.estimate();
-    if (compensate) xh = predictor.predict(model, xh, t);
-    const ControlOutput<S> out = ctrl.step(xh, t + (compensate ? latency : 0.0), ref);
+    ControlOutput<S> out;
+    try {
+      Point xh = plant.estimate();
+      if (compensate) xh = predictor.predict(model, xh, t);
+      out = ctrl.step(xh, t + (compensate ? latency : 0.0), ref);
+    } catch (const DomainError& e) {  // e.g. a vehicle at the edge of its surface
+      res.diverged = true;
+      res.divergeReason = std::string("left the domain: ") + e.what();
+      break;
+    }
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
     if (!out.solved) ++res.solverFailures;
     plant.command(out.u);
@@ -246,10 +258,17 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
     for (int j = 0; j < S::kInputDim; ++j) row[c++] = out.u[j];
     for (int j = 0; j < S::kInputDim; ++j) row[c++] = ur[j];
     row[c++] = us;
-    row[c++] = out.solved ? 1.0 : 0.0;
+    row[c++] = out.iterations;
+    row[c++] = out.status;
     res.values.insert(res.values.end(), row.begin(), row.end());
 
-    plant.advance(opt.period);
+    try {
+      plant.advance(opt.period);
+    } catch (const Error& e) {  // the plant cannot go on (left its domain, non-finite state)
+      res.diverged = true;
+      res.divergeReason = e.what();
+      break;
+    }
     res.simTime = (k + 1) * opt.period;
     if (opt.progress && Clock::now() - lastTick > std::chrono::milliseconds(200)) {
       opt.progress(static_cast<double>(k + 1) / steps);

@@ -180,6 +180,8 @@ class UgvPlant {
 
   const UgvPlantParams& params() const { return params_; }
   PlantMode mode() const { return mode_; }
+  /// The command latency in effect (0 in Ideal mode).
+  double latency() const { return mode_ == PlantMode::Realistic ? params_.latency : 0.0; }
   std::uint64_t seed() const { return seed_; }
   const Model& model() const { return model_; }
   /// The constant localization biases drawn for this seed, (b_x, b_y, b_ψ) (zero in Ideal mode).

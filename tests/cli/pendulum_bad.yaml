@@ -1,0 +1,3 @@
+# a horizon out of range (cli.sim_pendulum_bad_config)
+mpc:
+  horizon: 0
