@@ -6,6 +6,7 @@
 #include <string>
 
 #include "ommpc/reference/registry.hpp"
+#include "ommpc/sim/compare.hpp"
 #include "ommpc/sim/ugv_scenario.hpp"
 #include "ommpc/version.hpp"
 
@@ -96,9 +97,9 @@ void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt) {
 }
 
 void addSimPendulumCommand(CLI::App& sim, SimPendulumOptions& opt) {
-  CLI::App* c = sim.add_subcommand(
-      "pendulum",
-      "point a 3-D pendulum (S2 x R3) through both poles with the on-manifold MPC (100 Hz, N = 30)");
+  CLI::App* c = sim.add_subcommand("pendulum",
+                                   "point a 3-D pendulum (S2 x R3) through both poles with the "
+                                   "on-manifold MPC (100 Hz, N = 30)");
   c->add_option("--start-angle", opt.startAngle,
                 "initial error from the reference, deg (overrides sim.start_angle_deg)")
       ->check(finiteRange(0.0, 180.0));
@@ -119,7 +120,7 @@ void addCompareCommand(CLI::App& app, CompareOptions& opt) {
                 "library names or CSV trajectory files (default: the whole library)")
       ->delimiter(',');
   c->add_option("--controllers", opt.controllers,
-                "ommpc, euler-mpc, attitude-mpc, geometric (default: all)")
+                reference::joinNames(sim::comparisonControllers()) + " (default: all)")
       ->delimiter(',');
   c->add_option("-c,--config", opt.config, "YAML configuration (as for sim quadrotor)")
       ->check(CLI::ExistingFile);
@@ -166,7 +167,7 @@ void addSeedsCommand(CLI::App& app, StudyOptions& opt) {
       "study", "every controller's mean errors over trajectories and seeds (Markdown table)");
   addStudyOptions(c, opt, "seeds to average over (default 1,2,3,4,5)");
   c->add_option("--controllers", opt.controllers,
-                "ommpc, euler-mpc, attitude-mpc, geometric (default: all)")
+                reference::joinNames(sim::comparisonControllers()) + " (default: all)")
       ->delimiter(',');
   c->add_flag("--json", opt.json, "print a JSON array instead of the table");
   c->add_option("-o,--out", opt.out, "write the Markdown table here");

@@ -26,14 +26,8 @@ int runCompare(const CompareOptions& opt) {
   if (!opt.seed.empty()) cfg.seed = parseSeed(opt.seed, "--seed");
   std::vector<std::string> trajs = opt.trajectories;
   if (trajs.empty()) trajs = reference::trajectoryNames();
-  std::vector<std::string> ctrls = opt.controllers;
-  if (ctrls.empty()) ctrls = sim::comparisonControllers();
-  for (const auto& c : ctrls) {  // fail early on a typo
-    const auto known = sim::comparisonControllers();
-    if (std::find(known.begin(), known.end(), c) == known.end())
-      throw ConfigError("unknown controller '" + c + "' (known: " + reference::joinNames(known) +
-                        ")");
-  }
+  // every name checked before anything flies (a typo fails early)
+  const std::vector<std::string> ctrls = sim::resolveComparisonControllers(opt.controllers);
   const reference::TrajectoryOptions topt = sim::trajectoryOptions(cfg);
   const models::Quadrotor model = sim::vehicleModel(cfg);
   // every trajectory is resolved before anything flies or is written

@@ -1,6 +1,7 @@
 #pragma once
 // What the verbs of the command line share about their results: the exit codes, the output
 // directory (files complete or absent), the JSON they print, and the figure scripts.
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,18 @@ class OutputDir {
   std::string dir_;
   io::UniqueStems stems_;
 };
+
+/// The record of a finished run in `out` (nothing when it is disabled): config.yaml (the resolved
+/// configuration, `cfg.write(std::ostream&)`), then summary.json last — its presence says the
+/// run is complete.
+template <class Config>
+void writeRunRecord(const OutputDir& out, const Config& cfg, const std::string& summaryJson) {
+  if (!out.enabled()) return;
+  std::ostringstream c;
+  cfg.write(c);
+  out.write("config.yaml", c.str());
+  out.write("summary.json", summaryJson);
+}
 
 /// A JSON array of JSON object texts, each given one extra field `key` = `value` when `key` is
 /// not empty; pretty-printed.

@@ -53,26 +53,22 @@ int runSimPendulum(const SimPendulumOptions& opt) {
       for (double x : v) s += x;
       return v.empty() ? 0.0 : s / static_cast<double>(v.size());
     };
-    std::printf("%-9s %6s %9s %11s %11s %9s %9s %5s\n", "plant", "start", "to_1deg",
-                "settled", "settled_max", "err_mean", "step_med", "fail");
+    std::printf("%-9s %6s %9s %11s %11s %9s %9s %5s\n", "plant", "start", "to_1deg", "settled",
+                "settled_max", "err_mean", "step_med", "fail");
     std::printf("%-9s %6s %9s %11s %11s %9s %9s %5s\n", "", "deg", "s", "mean deg", "deg", "deg",
                 "us", "");
     const auto us = run.loop.series("step_us");
     std::vector<double> sorted = us;
     std::sort(sorted.begin(), sorted.end());
     const double med = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
-    std::printf("%-9s %6.1f %9.3f %11.2e %11.2e %9.3f %9.1f %5d%s\n", cfg.plant.c_str(),
-                cfg.startAngleDeg, run.timeTo1Deg, run.errAfterSettleMeanDeg, run.errAfterSettleMaxDeg,
-                col("angle_err_deg"), med, run.loop.solverFailures,
-                run.loop.diverged ? "  STOPPED" : (run.timeTo1Deg < 0 ? "  never within 1 deg" : ""));
+    std::printf(
+        "%-9s %6.1f %9.3f %11.2e %11.2e %9.3f %9.1f %5d%s\n", cfg.plant.c_str(), cfg.startAngleDeg,
+        run.timeTo1Deg, run.errAfterSettleMeanDeg, run.errAfterSettleMaxDeg, col("angle_err_deg"),
+        med, run.loop.solverFailures,
+        run.loop.diverged ? "  STOPPED" : (run.timeTo1Deg < 0 ? "  never within 1 deg" : ""));
     if (run.loop.diverged) std::printf("stopped: %s\n", run.loop.divergeReason.c_str());
   }
-  if (out.enabled()) {
-    std::ostringstream c;
-    cfg.write(c);
-    out.write("config.yaml", c.str());
-    out.write("summary.json", json);  // last: its presence says the run is complete
-  }
+  writeRunRecord(out, cfg, json);
   if (opt.plot) {
     runPlotScript(out, "plot_pendulum.py", kPlotPendulumPy, {logFile}, logFile);
     if (!opt.json) std::printf("figures written to %s\n", out.dir().c_str());

@@ -111,12 +111,7 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
   else
     printTable(rows);
 
-  if (out.enabled()) {
-    std::ostringstream c;
-    cfg.write(c);
-    out.write("config.yaml", c.str());
-    out.write("summary.json", json);  // last: its presence says the run is complete
-  }
+  writeRunRecord(out, cfg, json);
   if (opt.plot) {
     for (const std::string& f : logFiles)
       runPlotScript(out, "plot_quadrotor.py", kPlotQuadrotorPy, {f}, f);

@@ -89,12 +89,7 @@ int runSimUgv(const SimUgvOptions& opt) {
                 s.stepUsMax, s.solverFailures, s.diverged ? "  STOPPED" : "");
     if (s.diverged) std::printf("stopped: %s\n", s.divergeReason.c_str());
   }
-  if (out.enabled()) {
-    std::ostringstream c;
-    cfg.write(c);
-    out.write("config.yaml", c.str());
-    out.write("summary.json", json);  // last: its presence says the run is complete
-  }
+  writeRunRecord(out, cfg, json);
   if (opt.plot) {
     runPlotScript(out, "plot_ugv.py", kPlotUgvPy, {logFile}, logFile);
     if (!opt.json) std::printf("figures written to %s\n", out.dir().c_str());

@@ -120,14 +120,8 @@ int runSeeds(const StudyOptions& opt) {
   const sim::QuadrotorSimConfig cfg = studyConfig(opt);
   const std::vector<std::uint64_t> seeds = seedsOr(opt, {1, 2, 3, 4, 5});
   const std::vector<std::string> trajs = trajectoriesOf(opt);
-  const std::vector<std::string> ctrls =
-      opt.controllers.empty() ? sim::comparisonControllers() : opt.controllers;
-  const std::vector<std::string> known = sim::comparisonControllers();
-  for (const auto& c : ctrls)  // fail before flying anything on a typo
-    if (std::find(known.begin(), known.end(), c) == known.end())
-      throw ConfigError("unknown controller '" + c +
-                        "' (known: ommpc, euler-mpc, attitude-mpc, "
-                        "geometric)");
+  // every name checked before anything flies (a typo fails early)
+  const std::vector<std::string> ctrls = sim::resolveComparisonControllers(opt.controllers);
   std::vector<std::vector<sim::StudyCell>> results;
   for (const auto& c : ctrls) {
     if (!opt.quiet) std::cerr << "study: " << c << "\n";

@@ -8,8 +8,8 @@
 #include <variant>
 
 #include "ommpc/models/ground_vehicle.hpp"
-#include "ommpc/models/quadrotor.hpp"
 #include "ommpc/models/instances.hpp"
+#include "ommpc/models/quadrotor.hpp"
 
 namespace ommpc::bench {
 

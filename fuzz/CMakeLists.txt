@@ -26,8 +26,12 @@ else()
   # minutes, so those targets need not wait for the whole library (which the YAML targets need,
   # through the sim configuration loaders).
   file(GLOB OMMPC_FUZZ_PARSER_SOURCES ${PROJECT_SOURCE_DIR}/src/config/*.cpp
-       ${PROJECT_SOURCE_DIR}/src/reference/*.cpp ${PROJECT_SOURCE_DIR}/src/surfaces/*.cpp
-       ${PROJECT_SOURCE_DIR}/src/models/*.cpp ${PROJECT_SOURCE_DIR}/src/manifold/*.cpp)
+       ${PROJECT_SOURCE_DIR}/src/util/*.cpp ${PROJECT_SOURCE_DIR}/src/reference/*.cpp
+       ${PROJECT_SOURCE_DIR}/src/surfaces/*.cpp ${PROJECT_SOURCE_DIR}/src/models/*.cpp
+       ${PROJECT_SOURCE_DIR}/src/manifold/*.cpp)
+  # The controllers compiled once for the models (models/instances_*.cpp) run in no loader.
+  file(GLOB OMMPC_FUZZ_INSTANCES ${PROJECT_SOURCE_DIR}/src/models/instances_*.cpp)
+  list(REMOVE_ITEM OMMPC_FUZZ_PARSER_SOURCES ${OMMPC_FUZZ_INSTANCES})
   add_library(ommpc_fuzz_parsers STATIC ${OMMPC_FUZZ_PARSER_SOURCES})
   target_include_directories(ommpc_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR}/include)
   target_link_libraries(ommpc_fuzz_parsers PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
@@ -39,8 +43,8 @@ else()
   target_link_libraries(ommpc_fuzz_sim_readers PUBLIC ommpc_fuzz_parsers)
   target_compile_options(ommpc_fuzz_sim_readers PRIVATE -fsanitize=fuzzer-no-link
                                                         ${OMMPC_FUZZ_SANITIZE})
-  file(GLOB OMMPC_FUZZ_REST ${PROJECT_SOURCE_DIR}/src/control/*.cpp ${PROJECT_SOURCE_DIR}/src/mpc/*.cpp
-       ${PROJECT_SOURCE_DIR}/src/qp/*.cpp ${PROJECT_SOURCE_DIR}/src/sim/*.cpp)
+  file(GLOB OMMPC_FUZZ_REST ${PROJECT_SOURCE_DIR}/src/control/*.cpp ${PROJECT_SOURCE_DIR}/src/qp/*.cpp
+       ${PROJECT_SOURCE_DIR}/src/sim/*.cpp ${PROJECT_SOURCE_DIR}/src/io/*.cpp ${OMMPC_FUZZ_INSTANCES})
   list(REMOVE_ITEM OMMPC_FUZZ_REST ${OMMPC_FUZZ_SIM_READERS})
   add_library(ommpc_fuzz_rest STATIC ${OMMPC_FUZZ_REST})
   target_link_libraries(ommpc_fuzz_rest PUBLIC ommpc_fuzz_parsers)

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <cstdio>
 #include <memory>
+#include <numbers>
 
 #include "ommpc/errors.hpp"
 

@@ -5,13 +5,13 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <numbers>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <new>
+#include <numbers>
 #include <string>
 #include <system_error>
 #include <utility>

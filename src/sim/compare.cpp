@@ -13,42 +13,83 @@
 
 namespace ommpc::sim {
 
+namespace {
+
+// The paper's OMMPC set-up (its weights, N, Δt, bounds), which the Euler-angle MPC was built to
+// mirror: the default ommpc's longer horizon and tuned weights belong to its rate-loop model; on
+// this kinematic model they destabilize the loop (as they do OMMPC's own kinematic variant,
+// docs/tracking.md).
+control::QuadrotorControllerPtr makeEulerMpcLikePaper(const QuadrotorSimConfig& cfg,
+                                                      const std::string& trajectory) {
+  control::EulerMpcParams p;
+  Eigen::Matrix<double, 9, 1> Q, P;
+  Eigen::Vector4d R;
+  QuadrotorMpcConfig paper = cfg.mpc;
+  if (paper.weights == "default") paper.weights = "paper";
+  if (cfg.mpc.resolvedModel(cfg.plant) == "rate-loop") paper.horizon = 8;
+  paper.resolveWeights(trajectory, Q, R, P);
+  p.q = Q;
+  p.r = R;
+  p.p = P;
+  p.horizon = paper.horizon;
+  p.dt = cfg.mpc.dt;
+  p.thrustMin = cfg.mpc.thrustMin;
+  p.thrustMax = cfg.mpc.thrustMax;
+  p.rateMax = cfg.mpc.rateMax;
+  p.defect = cfg.mpc.defect;
+  return control::makeEulerMpc(p);
+}
+
+}  // namespace
+
+const std::vector<ComparisonController>& comparisonRegistry() {
+  static const std::vector<ComparisonController> registry{
+      {"ommpc", "the on-manifold MPC of this library (configured by the mpc: section)",
+       [](const QuadrotorSimConfig& cfg, const models::Quadrotor& model,
+          const std::string& trajectory) { return makeOmmpcController(cfg, model, trajectory); }},
+      {"euler-mpc", "MPC on ZYX Euler angles (the paper's set-up)",
+       [](const QuadrotorSimConfig& cfg, const models::Quadrotor&, const std::string& trajectory) {
+         return makeEulerMpcLikePaper(cfg, trajectory);
+       }},
+      {"attitude-mpc", "linear MPC on an attitude-command model",
+       [](const QuadrotorSimConfig&, const models::Quadrotor&, const std::string&) {
+         return control::makeAttitudeMpc();
+       }},
+      {"geometric", "Lee's geometric SE(3) controller at 400 Hz",
+       [](const QuadrotorSimConfig&, const models::Quadrotor&, const std::string&) {
+         return control::makeGeometricController();
+       }},
+  };
+  return registry;
+}
+
 std::vector<std::string> comparisonControllers() {
-  return {"ommpc", "euler-mpc", "attitude-mpc", "geometric"};
+  std::vector<std::string> names;
+  for (const auto& e : comparisonRegistry()) names.push_back(e.name);
+  return names;
+}
+
+namespace {
+const ComparisonController& findController(const std::string& name) {
+  for (const auto& e : comparisonRegistry())
+    if (e.name == name) return e;
+  std::string known;
+  for (const auto& e : comparisonRegistry()) known += (known.empty() ? "" : ", ") + e.name;
+  throw ConfigError("unknown controller '" + name + "' (known: " + known + ")");
+}
+}  // namespace
+
+std::vector<std::string> resolveComparisonControllers(const std::vector<std::string>& names) {
+  if (names.empty()) return comparisonControllers();
+  for (const auto& n : names) (void)findController(n);
+  return names;
 }
 
 control::QuadrotorControllerPtr makeComparisonController(const std::string& name,
                                                          const QuadrotorSimConfig& cfg,
                                                          const models::Quadrotor& model,
                                                          const std::string& trajectory) {
-  if (name == "ommpc") return makeOmmpcController(cfg, model, trajectory);
-  if (name == "euler-mpc") {
-    // The paper's OMMPC set-up (its weights, N, Δt, bounds), which this Euler-angle MPC was
-    // built to mirror: the default ommpc's longer horizon and tuned weights belong to its
-    // rate-loop model; on this kinematic model they destabilize the loop (as they do OMMPC's
-    // own kinematic variant, docs/tracking.md).
-    control::EulerMpcParams p;
-    Eigen::Matrix<double, 9, 1> Q, P;
-    Eigen::Vector4d R;
-    QuadrotorMpcConfig paper = cfg.mpc;
-    if (paper.weights == "default") paper.weights = "paper";
-    if (cfg.mpc.resolvedModel(cfg.plant) == "rate-loop") paper.horizon = 8;
-    paper.resolveWeights(trajectory, Q, R, P);
-    p.q = Q;
-    p.r = R;
-    p.p = P;
-    p.horizon = paper.horizon;
-    p.dt = cfg.mpc.dt;
-    p.thrustMin = cfg.mpc.thrustMin;
-    p.thrustMax = cfg.mpc.thrustMax;
-    p.rateMax = cfg.mpc.rateMax;
-    p.defect = cfg.mpc.defect;
-    return control::makeEulerMpc(p);
-  }
-  if (name == "attitude-mpc") return control::makeAttitudeMpc();
-  if (name == "geometric") return control::makeGeometricController();
-  throw ConfigError("unknown controller '" + name +
-                    "' (known: ommpc, euler-mpc, attitude-mpc, geometric)");
+  return findController(name).make(cfg, model, trajectory);
 }
 
 std::string comparisonJson(const ComparisonRow& r) {

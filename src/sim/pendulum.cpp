@@ -23,8 +23,7 @@ const config::Schema<PendulumConfig>& pendulumSchema() {
       {"sim", "start_angle_deg", &P::startAngleDeg, 0.0, 180.0,
        "initial error from the reference, deg"},
       {"sim", "period", &P::period, 1e-4, 1.0, "control period, s"},
-      {"sim", "settle_time", &P::settleTime, 0.0, 3600.0,
-       "tracking is scored after this time, s"},
+      {"sim", "settle_time", &P::settleTime, 0.0, 3600.0, "tracking is scored after this time, s"},
       {"model", "gravity_over_length", &P::gravityOverLength, 0.0, 1e4,
        "g / l, 1/s^2 (0: a pointing device)"},
       {"reference", "meridian_rate", &P::meridianRate, 0.0, 50.0,
@@ -77,8 +76,9 @@ void PendulumConfig::write(std::ostream& os) const {
 void PendulumConfig::validate() const {
   pendulumSchema().validate(*this, "pendulum config");
   if (meridianRate <= wobble * wobbleRate)
-    throw ConfigError("pendulum config: reference.meridian_rate must exceed wobble * wobble_rate "
-                      "(the sweep must not reverse)");
+    throw ConfigError(
+        "pendulum config: reference.meridian_rate must exceed wobble * wobble_rate "
+        "(the sweep must not reverse)");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -238,9 +238,8 @@ PendulumRun runPendulumSimulation(const PendulumConfig& cfg,
   models::Pendulum::Input u0;
   ref.sample(0.0, xr0, u0);
   // The start: q^d(0) turned by start_angle_deg about e₁ (q^d(0) = e₃), at rest.
-  const Eigen::Vector3d q0 =
-      Eigen::AngleAxisd(cfg.startAngleDeg * kDeg, Eigen::Vector3d::UnitX()) *
-      xr0.get<"q">().vector();
+  const Eigen::Vector3d q0 = Eigen::AngleAxisd(cfg.startAngleDeg * kDeg, Eigen::Vector3d::UnitX()) *
+                             xr0.get<"q">().vector();
   x0.get<"q">() = UnitVector3::fromDirection(q0);
   x0.get<"w">().setZero();
   plant.reset(x0, models::Pendulum::Input::Zero());

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <memory>
+#include <numbers>
 
 #include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
@@ -69,10 +69,10 @@ void QuadrotorConstraintConfig::validate() const {
   if (hasGeofence && !(geofenceMin.array() < geofenceMax.array()).all())
     throw ConfigError(at + "geofence_min must lie below geofence_max on every axis");
   if (hasFloor && hasGeofence && !(floor < geofenceMax.z()))
-    throw ConfigError(at + "floor = " + config::Writer::formatDouble(floor) +
-                      " must lie below geofence_max z = " +
-                      config::Writer::formatDouble(geofenceMax.z()) +
-                      " (no altitude would satisfy both)");
+    throw ConfigError(
+        at + "floor = " + config::Writer::formatDouble(floor) +
+        " must lie below geofence_max z = " + config::Writer::formatDouble(geofenceMax.z()) +
+        " (no altitude would satisfy both)");
   for (const auto& c : cylinders)
     if (!(c[2] > 0.0)) throw ConfigError(at + "cylinders: every radius must be positive");
   for (const auto& c : spheres)

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <ostream>
 #include <sstream>
 

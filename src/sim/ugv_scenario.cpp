@@ -5,8 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <ostream>
 #include <span>
 #include <sstream>
@@ -222,8 +222,7 @@ void appendUgvLog(const LoopResult& r, std::vector<UgvLogRow>& log) {
   const int t = col("t"), p0 = col("p0"), rp0 = col("ref_p0"), R0 = col("R0"), R1 = col("R1"),
             rR0 = col("ref_R0"), rR1 = col("ref_R1"), sp = col("speed"), u0 = col("u0"),
             ru0 = col("ref_u0"), pe = col("pos_err"), ye = col("yaw_err_deg"),
-            se = col("speed_err"), us = col("step_us"), it = col("iterations"),
-            st = col("status");
+            se = col("speed_err"), us = col("step_us"), it = col("iterations"), st = col("status");
   log.reserve(log.size() + r.rows());
   for (std::size_t k = 0; k < r.rows(); ++k) {
     UgvLogRow row;
@@ -324,8 +323,7 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
   lo.duration = static_cast<double>(stepsNeeded) * dt;
   lo.latencyCompensation = cfg.mpc.latencyCompensation;
   lo.progress = progress;
-  const LoopResult r =
-      runClosedLoop(model, plant, ctrl, gref, UgvMetrics{cfg.divergeDistance}, lo);
+  const LoopResult r = runClosedLoop(model, plant, ctrl, gref, UgvMetrics{cfg.divergeDistance}, lo);
 
   UgvSummary s;
   s.surface = surfaceFn->name();

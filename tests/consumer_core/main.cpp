@@ -31,11 +31,11 @@ int main() {
     OnManifoldMpc<models::Pendulum> mpc(pend, s);
     const auto x0 = pend.makeState(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero());
     const auto xd = pend.makeState(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero());
-    const auto& r = mpc.step(x0, 0.0, [&](double, models::Pendulum::Point& x,
-                                           models::Pendulum::Input& u) {
-      x = xd;
-      u = pend.inputFor(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero());
-    });
+    const auto& r =
+        mpc.step(x0, 0.0, [&](double, models::Pendulum::Point& x, models::Pendulum::Input& u) {
+          x = xd;
+          u = pend.inputFor(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero());
+        });
     std::printf("pendulum: %s, u = (%.3f, %.3f, %.3f), %d predicted states\n",
                 qp::toString(r.status), r.u[0], r.u[1], r.u[2], int(r.predicted.size()));
     failures += !(r.status == qp::Status::Solved && r.u.allFinite() && r.predicted.size() == 21);

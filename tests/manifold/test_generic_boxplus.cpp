@@ -50,8 +50,7 @@ void checkPrimitive(const M& m, int seed) {
     // d/dδ of the generic ⊞ at δ = 0 by automatic differentiation vs central differences.
     using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, M::kDim, 1>>;
     Eigen::Matrix<AD, M::kDim, 1> da;
-    for (int i = 0; i < M::kDim; ++i)
-      da[i] = AD(0.0, Eigen::Matrix<double, M::kDim, 1>::Unit(i));
+    for (int i = 0; i < M::kDim; ++i) da[i] = AD(0.0, Eigen::Matrix<double, M::kDim, 1>::Unit(i));
     const auto ya = m.template boxplusT<AD>(x, da);
     for (int i = 0; i < M::kDim; ++i) {
       typename M::Tangent e = M::Tangent::Zero();
@@ -60,7 +59,8 @@ void checkPrimitive(const M& m, int seed) {
           (m.ambient(m.boxplus(x, e)) - m.ambient(m.boxplus(x, (-e).eval()))) / 2e-6;
       Eigen::VectorXd ad(yb.size());
       if constexpr (std::is_same_v<std::remove_cvref_t<decltype(ya)>, AD>) {
-        ad << -std::sin(ya.value()) * ya.derivatives()[i], std::cos(ya.value()) * ya.derivatives()[i];
+        ad << -std::sin(ya.value()) * ya.derivatives()[i],
+            std::cos(ya.value()) * ya.derivatives()[i];
       } else {
         for (Eigen::Index r = 0; r < ad.size(); ++r) ad[r] = ya.data()[r].derivatives()[i];
       }

@@ -9,10 +9,10 @@
 #include <cmath>
 #include <memory>
 #include <ommpc/models/ground_vehicle_constraints.hpp>
+#include <ommpc/models/instances.hpp>
 #include <ommpc/models/quadrotor.hpp>
 #include <ommpc/models/quadrotor_constraints.hpp>
 #include <ommpc/models/quadrotor_rate_loop.hpp>
-#include <ommpc/models/instances.hpp>
 #include <ommpc/surfaces/analytic.hpp>
 #include <random>
 

@@ -6,8 +6,8 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
-#include <ommpc/models/quadrotor.hpp>
 #include <ommpc/models/instances.hpp>
+#include <ommpc/models/quadrotor.hpp>
 #include <ommpc/qp/kkt.hpp>
 #include <random>
 

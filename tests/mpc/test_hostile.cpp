@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <limits>
-#include <ommpc/models/quadrotor.hpp>
 #include <ommpc/models/instances.hpp>
+#include <ommpc/models/quadrotor.hpp>
 #include <string>
 
 namespace ommpc {

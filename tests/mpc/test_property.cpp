@@ -17,8 +17,8 @@
 #include <map>
 #include <ommpc/manifold/surface.hpp>
 #include <ommpc/models/ground_vehicle.hpp>
-#include <ommpc/models/quadrotor.hpp>
 #include <ommpc/models/instances.hpp>
+#include <ommpc/models/quadrotor.hpp>
 #include <random>
 #include <string>
 #include <vector>

@@ -10,8 +10,8 @@
 #include <string>
 
 #include "ommpc/errors.hpp"
-#include "ommpc/qp/kkt.hpp"
 #include "ommpc/models/instances.hpp"  // links the library's 9x4 and 3x2 solvers
+#include "ommpc/qp/kkt.hpp"
 #include "ommpc/qp/qp.hpp"
 #include "random_qp.hpp"
 

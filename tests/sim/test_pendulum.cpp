@@ -54,7 +54,8 @@ TEST(Pendulum, MidpointModelTracksCloserThanEuler) {
   ASSERT_GE(mid.timeTo1Deg, 0.0);
   ASSERT_GE(eul.timeTo1Deg, 0.0);
   EXPECT_LT(mid.errAfterSettleMeanDeg, 0.5 * eul.errAfterSettleMeanDeg)
-      << "midpoint " << mid.errAfterSettleMeanDeg << " deg, euler " << eul.errAfterSettleMeanDeg << " deg";
+      << "midpoint " << mid.errAfterSettleMeanDeg << " deg, euler " << eul.errAfterSettleMeanDeg
+      << " deg";
 }
 
 TEST(Pendulum, RealisticPlantStaysClose) {

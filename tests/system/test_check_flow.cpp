@@ -37,8 +37,8 @@ struct QdotAsFlow {
 TEST(CheckFlow, PendulumFlowMatchesItsPhysics) {
   for (double gamma : {0.0, 9.81}) {
     const Pendulum p(gamma);
-    const FlowCheckReport r = checkFlow(
-        p, [&](const auto& x, const auto& u) { return pendulumRate(p, x, u); });
+    const FlowCheckReport r =
+        checkFlow(p, [&](const auto& x, const auto& u) { return pendulumRate(p, x, u); });
     EXPECT_TRUE(r.ok) << r.message;
     EXPECT_LT(r.maxError, 1e-6);
   }
@@ -47,8 +47,8 @@ TEST(CheckFlow, PendulumFlowMatchesItsPhysics) {
 TEST(CheckFlow, CatchesQdotWrittenAsTheS2Flow) {
   const Pendulum p(0.0);
   const QdotAsFlow wrong;
-  const FlowCheckReport r = checkFlow(
-      wrong, [&](const auto& x, const auto& u) { return pendulumRate(p, x, u); });
+  const FlowCheckReport r =
+      checkFlow(wrong, [&](const auto& x, const auto& u) { return pendulumRate(p, x, u); });
   ASSERT_FALSE(r.ok);
   EXPECT_NE(r.message.find("component 'q' (S2)"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("rotation-vector rate"), std::string::npos) << r.message;
@@ -64,8 +64,8 @@ TEST(CheckFlow, QuadrotorOnSO3AndAWrongRotationRate) {
     return [&quad, world](const models::Quadrotor::Point& x, const models::Quadrotor::Input& u) {
       const Eigen::Matrix3d R = x.get<"R">().matrix();
       const Eigen::Vector3d w = u.tail<3>();
-      const Eigen::Matrix3d Rd = world ? Eigen::Matrix3d(so3::hat(w) * R)
-                                       : Eigen::Matrix3d(R * so3::hat(w));
+      const Eigen::Matrix3d Rd =
+          world ? Eigen::Matrix3d(so3::hat(w) * R) : Eigen::Matrix3d(R * so3::hat(w));
       Eigen::Matrix<double, 15, 1> d;
       d.head<3>() = x.get<"v">();
       d.segment<3>(3) = quad.flow(x, u).segment<3>(3);
@@ -83,8 +83,9 @@ TEST(CheckFlow, QuadrotorOnSO3AndAWrongRotationRate) {
 
 TEST(CheckFlow, WrongSizeOfXdotIsAnError) {
   const Pendulum p;
-  EXPECT_THROW(checkFlow(p, [](const auto&, const auto&) { return Eigen::Vector3d::Zero().eval(); }),
-               ConfigError);
+  EXPECT_THROW(
+      checkFlow(p, [](const auto&, const auto&) { return Eigen::Vector3d::Zero().eval(); }),
+      ConfigError);
 }
 
 // A system with f only: Best is numeric, asking for autodiff or analytic is a ConfigError at

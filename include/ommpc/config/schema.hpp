@@ -27,11 +27,12 @@ namespace ommpc::config {
 
 template <class C>
 struct Field {
-  using Member = std::variant<double C::*, int C::*, bool C::*, std::string C::*, std::uint64_t C::*>;
+  using Member =
+      std::variant<double C::*, int C::*, bool C::*, std::string C::*, std::uint64_t C::*>;
   std::string section;  ///< "" for the top level
   std::string key;
   Member member;
-  double lo = 0.0, hi = 0.0;             ///< closed range of numbers
+  double lo = 0.0, hi = 0.0;              ///< closed range of numbers
   std::vector<std::string> choices = {};  ///< allowed strings (empty: any)
   std::string help;
 
@@ -45,7 +46,10 @@ struct Field {
       : section(std::move(s)), key(std::move(k)), member(m), help(std::move(text)) {}
   Field(std::string s, std::string k, std::string C::*m, std::vector<std::string> allowed,
         std::string text)
-      : section(std::move(s)), key(std::move(k)), member(m), choices(std::move(allowed)),
+      : section(std::move(s)),
+        key(std::move(k)),
+        member(m),
+        choices(std::move(allowed)),
         help(std::move(text)) {}
 
   std::string path() const { return section.empty() ? key : section + "." + key; }

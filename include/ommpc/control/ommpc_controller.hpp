@@ -13,8 +13,8 @@
 /// warm start is shifted by the elapsed fraction of a stage (OnManifoldMpc::step).
 #include "ommpc/control/command_history.hpp"
 #include "ommpc/control/quadrotor_controller.hpp"
-#include "ommpc/models/quadrotor_rate_loop.hpp"
 #include "ommpc/models/instances.hpp"
+#include "ommpc/models/quadrotor_rate_loop.hpp"
 
 namespace ommpc::control {
 

@@ -47,17 +47,17 @@ concept Manifold = requires(const M& m, const typename M::Point& x, const typena
 
 /// y = x ⊕ v with G_x and G_f in one call (shares Exp(v) and the like); else oplus, Gx, Gf.
 template <class M>
-concept HasFusedOplusJacobians =
-    Manifold<M> && requires(const M& m, const typename M::Point& x, const typename M::Flow& v,
-                            Eigen::Matrix<double, M::kDim, M::kDim>& Gx,
-                            Eigen::Matrix<double, M::kDim, M::kFlowDim>& Gf) {
+concept HasFusedOplusJacobians = Manifold<M> &&
+    requires(const M& m, const typename M::Point& x, const typename M::Flow& v,
+             Eigen::Matrix<double, M::kDim, M::kDim>& Gx,
+             Eigen::Matrix<double, M::kDim, M::kFlowDim>& Gf) {
   { m.oplusWithJacobians(x, v, Gx, Gf) } -> std::same_as<typename M::Point>;
 };
 
 /// ∂((y ⊞ ε) ⊟ x)/∂ε at y = x ⊞ δ in closed form; else the inverse of boxplus's Jacobian.
 template <class M>
-concept HasBoxplusJacobianInverse =
-    Manifold<M> && requires(const M& m, const typename M::Point& x, const typename M::Tangent& d) {
+concept HasBoxplusJacobianInverse = Manifold<M> &&
+    requires(const M& m, const typename M::Point& x, const typename M::Tangent& d) {
   {
     m.boxplusJacobianInverse(x, d)
     } -> std::convertible_to<Eigen::Matrix<double, M::kDim, M::kDim>>;
@@ -68,9 +68,9 @@ concept HasBoxplusJacobianInverse =
 /// generic form: R^n a vector, SO(2) the angle, SO(3) the rotation matrix, S² the unit vector,
 /// a surface its (x, y), a product a std::tuple of its components' forms.
 template <class M>
-concept HasGenericBoxplus = Manifold<M> && requires(const M& m, const typename M::Point& x,
-                                                    const Eigen::Matrix<double, M::kDim, 1>& d,
-                                                    const Eigen::Matrix<double, M::kFlowDim, 1>& v) {
+concept HasGenericBoxplus = Manifold<M> &&
+    requires(const M& m, const typename M::Point& x, const Eigen::Matrix<double, M::kDim, 1>& d,
+             const Eigen::Matrix<double, M::kFlowDim, 1>& v) {
   m.template boxplusT<double>(x, d);
   m.template oplusT<double>(x, v);
 };

@@ -325,7 +325,8 @@ class Product {
   auto genericParts(const Point& x, const V& d, F&& f) const {
     return [&]<std::size_t... I>(std::index_sequence<I...>) {
       return std::make_tuple(f(std::get<I>(parts_), x.template get<I>(), part<Flow, I, T>(d))...);
-    }(std::make_index_sequence<kCount>{});
+    }
+    (std::make_index_sequence<kCount>{});
   }
   void computeOffsets() {
     off_[0] = foff_[0] = aoff_[0] = 0;

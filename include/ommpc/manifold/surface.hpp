@@ -11,9 +11,9 @@
 #include <functional>
 #include <limits>
 #include <memory>
-#include <string_view>
 #include <random>
 #include <string>
+#include <string_view>
 
 #include "ommpc/errors.hpp"
 

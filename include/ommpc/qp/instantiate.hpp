@@ -10,13 +10,13 @@
 /// mpc/instantiate.hpp needs neither: it compiles the solvers its controller uses.)
 #include "ommpc/qp/solver.hpp"
 
-#define OMMPC_DECLARE_QP(NX, NU)                                         \
+#define OMMPC_DECLARE_QP(NX, NU)                                        \
   extern template class ::ommpc::qp::InteriorPointSolver<NX, NU>;       \
   extern template class ::ommpc::qp::ActiveSetSolver<NX, NU>;           \
   extern template class ::ommpc::qp::AugmentedLagrangianSolver<NX, NU>; \
   extern template class ::ommpc::qp::Solver<NX, NU>
 
-#define OMMPC_INSTANTIATE_QP(NX, NU)                              \
+#define OMMPC_INSTANTIATE_QP(NX, NU)                             \
   template class ::ommpc::qp::InteriorPointSolver<NX, NU>;       \
   template class ::ommpc::qp::ActiveSetSolver<NX, NU>;           \
   template class ::ommpc::qp::AugmentedLagrangianSolver<NX, NU>; \

@@ -35,9 +35,9 @@ namespace ommpc::sim {
 template <class P, class S>
 concept Plant = System<S> && requires(P& p, const P& cp, const typename S::State::Point& x,
                                       const typename S::Input& u, double dt) {
-  p.reset(x, u);    ///< start at x with u applied
-  p.command(u);     ///< the controller's command, issued now (acts after the latency)
-  p.advance(dt);    ///< integrate the truth over dt
+  p.reset(x, u);  ///< start at x with u applied
+  p.command(u);   ///< the controller's command, issued now (acts after the latency)
+  p.advance(dt);  ///< integrate the truth over dt
   { cp.trueState() } -> std::convertible_to<typename S::State::Point>;
   { p.estimate() } -> std::convertible_to<typename S::State::Point>;  ///< what is measured
   { cp.actualInput() } -> std::convertible_to<typename S::Input>;     ///< what acts now
@@ -122,10 +122,9 @@ class LatencyPredictor {
 /// The scores of one robot kind: named numbers per sample (errors in the robot's own terms) and
 /// the condition that ends a run. `out` has columns().size() entries.
 template <class Mx, class S>
-concept Metrics =
-    System<S> && requires(const Mx& m, double t, const typename S::State::Point& x,
-                          const typename S::Input& u, std::span<double> out,
-                          std::span<const double> row) {
+concept Metrics = System<S> &&
+    requires(const Mx& m, double t, const typename S::State::Point& x, const typename S::Input& u,
+             std::span<double> out, std::span<const double> row) {
   { m.columns() } -> std::convertible_to<std::vector<std::string>>;
   m.sample(t, x, x, u, u, out);  ///< (t, true state, reference, applied input, reference input)
   { m.diverged(row) } -> std::convertible_to<std::string>;  ///< empty while fine

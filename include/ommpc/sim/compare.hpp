@@ -2,6 +2,7 @@
 /// \file
 /// The comparison study of `ommpc compare`: every controller on every trajectory, on the same
 /// plant with the same seed, and the report (Markdown and self-contained HTML).
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -10,8 +11,21 @@
 
 namespace ommpc::sim {
 
-/// "ommpc", "euler-mpc", "attitude-mpc", "geometric".
+/// One controller of the comparison: adding a controller is one entry of the registry.
+struct ComparisonController {
+  std::string name;
+  std::string description;
+  std::function<control::QuadrotorControllerPtr(const QuadrotorSimConfig&, const models::Quadrotor&,
+                                                const std::string& trajectory)>
+      make;
+};
+/// The registry, in report order: ommpc, euler-mpc, attitude-mpc, geometric.
+const std::vector<ComparisonController>& comparisonRegistry();
+/// The registry's names.
 std::vector<std::string> comparisonControllers();
+/// The names, each checked against the registry before anything flies (an empty list: all of
+/// them). ConfigError naming the unknown one and the known ones.
+std::vector<std::string> resolveComparisonControllers(const std::vector<std::string>& names);
 /// A controller by name, configured for `trajectory` (ConfigError for unknown names).
 control::QuadrotorControllerPtr makeComparisonController(const std::string& name,
                                                          const QuadrotorSimConfig& cfg,

@@ -10,11 +10,11 @@
 /// control period); `realistic` adds an actuator lag, a latency, a random disturbance torque
 /// and sensor noise.
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <iosfwd>
 #include <random>
 #include <string>
-#include <deque>
 
 #include "ommpc/config/schema.hpp"
 #include "ommpc/models/pendulum.hpp"
@@ -47,11 +47,11 @@ struct PendulumConfig {
   bool latencyCompensation = true;
   // plant
   int substeps = 10;
-  double actuatorLag = 0.02;    ///< s (realistic)
-  double latency = 0.005;       ///< s (realistic)
-  double disturbance = 0.5;     ///< std of the disturbance acceleration, rad/s² (realistic)
-  double sensorAngleDeg = 0.05; ///< std of the direction noise, deg (realistic)
-  double sensorRate = 0.01;     ///< std of the rate noise, rad/s (realistic)
+  double actuatorLag = 0.02;     ///< s (realistic)
+  double latency = 0.005;        ///< s (realistic)
+  double disturbance = 0.5;      ///< std of the disturbance acceleration, rad/s² (realistic)
+  double sensorAngleDeg = 0.05;  ///< std of the direction noise, deg (realistic)
+  double sensorRate = 0.01;      ///< std of the rate noise, rad/s (realistic)
 
   static PendulumConfig load(const std::string& path);
   void read(const config::Reader& root);  ///< and root.finish()
@@ -114,7 +114,7 @@ static_assert(Metrics<PendulumMetrics, models::Pendulum>);
 
 struct PendulumRun {
   LoopResult loop;
-  double timeTo1Deg = -1.0;  ///< first t after which the error stays ≤ 1° (−1: never)
+  double timeTo1Deg = -1.0;          ///< first t after which the error stays ≤ 1° (−1: never)
   double errAfter1DegMeanDeg = 0.0;  ///< mean error from timeTo1Deg on (the decay included)
   /// Mean and max error from sim.settle_time on (the tracking once the start is forgotten).
   double errAfterSettleMeanDeg = 0.0, errAfterSettleMaxDeg = 0.0;

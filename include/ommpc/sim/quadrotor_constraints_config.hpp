@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "ommpc/models/instances.hpp"
 #include "ommpc/models/quadrotor.hpp"
 #include "ommpc/models/quadrotor_constraints.hpp"
 #include "ommpc/models/quadrotor_rate_loop.hpp"
-#include "ommpc/models/instances.hpp"
 
 namespace ommpc::config {
 class Reader;

@@ -34,9 +34,9 @@ namespace ommpc {
 
 template <System S>
 struct FlowCheckOptions {
-  int samples = 32;          ///< random (x, u) pairs
+  int samples = 32;  ///< random (x, u) pairs
   std::uint64_t seed = 1;
-  double tolerance = 1e-5;   ///< on |difference| / max(1, |ẋ|), per component
+  double tolerance = 1e-5;  ///< on |difference| / max(1, |ẋ|), per component
   /// Where to sample (default: State::random, inputs standard normal).
   std::function<typename S::State::Point(std::mt19937_64&)> state;
   std::function<typename S::Input(std::mt19937_64&)> input;
@@ -113,8 +113,7 @@ FlowCheckReport checkFlow(const S& sys, Xdot&& xdot, const FlowCheckOptions<S>& 
                         std::to_string(man.ambient(x).size()));
     Eigen::VectorXd moved;
     const auto check = [&](const auto& mi, const auto& xi, const auto& fi, const auto& gi,
-                           std::string_view name, std::string_view type,
-                           std::string_view meaning) {
+                           std::string_view name, std::string_view type, std::string_view meaning) {
       const double e = detail::flowMismatch(mi, xi, fi, gi, moved);
       rep.maxError = std::max(rep.maxError, e);
       if (rep.ok && !(e <= opt.tolerance)) {

@@ -22,10 +22,14 @@ enum class JacobianMethod { Best, Analytic, AutoDiff, Numeric };
 
 inline const char* toString(JacobianMethod m) {
   switch (m) {
-    case JacobianMethod::Best: return "best";
-    case JacobianMethod::Analytic: return "analytic";
-    case JacobianMethod::AutoDiff: return "autodiff";
-    case JacobianMethod::Numeric: return "numeric";
+    case JacobianMethod::Best:
+      return "best";
+    case JacobianMethod::Analytic:
+      return "analytic";
+    case JacobianMethod::AutoDiff:
+      return "autodiff";
+    case JacobianMethod::Numeric:
+      return "numeric";
   }
   return "?";
 }
@@ -48,9 +52,12 @@ constexpr JacobianMethod bestJacobianMethod() {
 template <System S>
 constexpr bool supportsJacobianMethod(JacobianMethod method) {
   switch (method) {
-    case JacobianMethod::Analytic: return HasAnalyticJacobians<S> || HasFusedFlowJacobians<S>;
-    case JacobianMethod::AutoDiff: return HasLocalFlow<S>;
-    default: return true;
+    case JacobianMethod::Analytic:
+      return HasAnalyticJacobians<S> || HasFusedFlowJacobians<S>;
+    case JacobianMethod::AutoDiff:
+      return HasLocalFlow<S>;
+    default:
+      return true;
   }
 }
 

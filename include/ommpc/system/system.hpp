@@ -40,7 +40,9 @@ constexpr int rowsOf() {
     return -2;  // not an Eigen vector
   }
 }
-constexpr bool sameDim(int a, int b) { return a == b || a == Eigen::Dynamic || b == Eigen::Dynamic; }
+constexpr bool sameDim(int a, int b) {
+  return a == b || a == Eigen::Dynamic || b == Eigen::Dynamic;
+}
 template <class S>
 using FlowResult = std::remove_cvref_t<decltype(std::declval<const S&>().flow(
     std::declval<const typename S::State::Point&>(), std::declval<const typename S::Input&>()))>;
@@ -49,14 +51,14 @@ using FlowResult = std::remove_cvref_t<decltype(std::declval<const S&>().flow(
 /// f(x, u) has the flow dimension l of the state manifold (an Eigen vector with l rows: a flow
 /// of the wrong size would otherwise convert, and fail at run time or deep inside Eigen).
 template <class S>
-concept SystemFlowHasStateFlowDim =
-    SystemInterface<S> && detail::sameDim(detail::rowsOf<detail::FlowResult<S>>(),
-                                          S::State::kFlowDim);
+concept SystemFlowHasStateFlowDim = SystemInterface<S> &&
+    detail::sameDim(detail::rowsOf<detail::FlowResult<S>>(), S::State::kFlowDim);
 /// The input is an Eigen vector of kInputDim rows.
 template <class S>
-concept SystemInputHasInputDim =
-    SystemInterface<S> && detail::sameDim(detail::rowsOf<typename S::Input>(), S::kInputDim) &&
-    detail::rowsOf<typename S::Input>() != -2;
+concept SystemInputHasInputDim = SystemInterface<S> &&
+    detail::sameDim(detail::rowsOf<typename S::Input>(),
+                    S::kInputDim) && detail::rowsOf<typename S::Input>()
+!= -2;
 
 /// A system (paper Sec. III-A): see the file comment. A type that misses one of the parts names
 /// the failed part in the compiler's message (SystemInterface, SystemFlowHasStateFlowDim, ...).
@@ -112,8 +114,7 @@ struct Exactly {
 }  // namespace detail
 
 template <class S>
-concept HasLocalFlow =
-    System<S> &&
+concept HasLocalFlow = System<S> &&
     requires(const S& s, const typename S::State::Point& x,
              const Eigen::Matrix<double, S::State::kDim, 1>& dx, const typename S::Input& u,
              detail::Exactly<Eigen::Matrix<AutoDiffScalar<S>, S::State::kDim, 1>> dxa,
@@ -126,11 +127,17 @@ concept HasLocalFlow =
 
 namespace detail {
 template <class S>
-concept DeclaresFlowJacobians = requires { &S::flowJacobians; };
+concept DeclaresFlowJacobians = requires {
+  &S::flowJacobians;
+};
 template <class S>
-concept DeclaresFlowAndJacobians = requires { &S::flowAndJacobians; };
+concept DeclaresFlowAndJacobians = requires {
+  &S::flowAndJacobians;
+};
 template <class S>
-concept DeclaresFlowLocal = requires { &S::template flowLocal<double>; };
+concept DeclaresFlowLocal = requires {
+  &S::template flowLocal<double>;
+};
 }  // namespace detail
 
 /// Compile-time check of the optional hooks a system declares: each must have the signature the

@@ -101,9 +101,11 @@ TYPED_TEST_P(SystemSuite, JacobiansAgree) {
     const double tol = 1e-6;
     if constexpr (supportsJacobianMethod<Sys>(JacobianMethod::Analytic)) {
       flowJacobians(s, x, u, Jx, Ju, JacobianMethod::Analytic);
-      EXPECT_LT(T::rel(Jx, Jxn), tol) << "analytic J_x, sample " << k << "\n" << Jx << "\n\n"
+      EXPECT_LT(T::rel(Jx, Jxn), tol) << "analytic J_x, sample " << k << "\n"
+                                      << Jx << "\n\n"
                                       << Jxn;
-      EXPECT_LT(T::rel(Ju, Jun), tol) << "analytic J_u, sample " << k << "\n" << Ju << "\n\n"
+      EXPECT_LT(T::rel(Ju, Jun), tol) << "analytic J_u, sample " << k << "\n"
+                                      << Ju << "\n\n"
                                       << Jun;
     }
     if constexpr (supportsJacobianMethod<Sys>(JacobianMethod::AutoDiff)) {
@@ -202,8 +204,7 @@ TYPED_TEST_P(SystemSuite, MidpointIsSecondOrder) {
     if (err[1][0] > 1e-11) {
       ++tested;
       EXPECT_GT(err[1][0] / err[1][1], 6.0)
-          << "midpoint: error " << err[1][0] << " at dt, " << err[1][1] << " at dt/2, sample "
-          << k;
+          << "midpoint: error " << err[1][0] << " at dt, " << err[1][1] << " at dt/2, sample " << k;
     }
     if (err[0][0] > 1e-11) {
       EXPECT_GT(err[0][0] / err[0][1], 3.0)
