@@ -37,7 +37,7 @@ if(OMMPC_SANITIZE)
   target_link_options(ommpc_build_flags INTERFACE -fsanitize=${OMMPC_SANITIZERS})
 endif()
 
-# Three libraries, each layer depending only on those below it (docs/design.md):
+# Three libraries, each layer depending only on those below it (README, "Layout"):
 #   ommpc::core  Eigen only: manifolds, systems, models, references, surfaces, qp, mpc
 #   ommpc::io    configuration files (yaml-cpp, private) and file helpers
 #   ommpc::sim   plants, closed loops, baselines, comparison (nlohmann-json, private)

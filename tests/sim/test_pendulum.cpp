@@ -17,18 +17,21 @@ using namespace ommpc;
 using sim::PendulumConfig;
 
 TEST(Pendulum, From90DegreesWithin1DegreeIn1p5SecondsThroughBothPoles) {
-  PendulumConfig cfg;
-  cfg.startAngleDeg = 90.0;
-  const sim::PendulumRun r = sim::runPendulumSimulation(cfg);
-  EXPECT_FALSE(r.loop.diverged) << r.loop.divergeReason;
-  EXPECT_EQ(r.loop.solverFailures, 0);
-  ASSERT_GE(r.timeTo1Deg, 0.0);
-  EXPECT_LE(r.timeTo1Deg, 1.5);
-  EXPECT_LE(r.errAfterSettleMeanDeg, 1e-3);
-  EXPECT_GE(r.polePasses, 3);  // the north pole at the start, then the south and north again
-  // The reference did cross the equator (the tangent-basis switch) and reach the south pole.
-  const auto z = r.loop.series("ref_q2");
-  EXPECT_LT(*std::min_element(z.begin(), z.end()), -0.9999);
+  for (double gamma : {0.0, 9.81}) {
+    PendulumConfig cfg;
+    cfg.startAngleDeg = 90.0;
+    cfg.gravityOverLength = gamma;
+    const sim::PendulumRun r = sim::runPendulumSimulation(cfg);
+    EXPECT_FALSE(r.loop.diverged) << r.loop.divergeReason;
+    EXPECT_EQ(r.loop.solverFailures, 0) << "gamma " << gamma;
+    ASSERT_GE(r.timeTo1Deg, 0.0) << "gamma " << gamma;
+    EXPECT_LE(r.timeTo1Deg, 1.5) << "gamma " << gamma;
+    EXPECT_LE(r.errAfterSettleMeanDeg, 1e-3) << "gamma " << gamma;
+    EXPECT_GE(r.polePasses, 3);  // the north pole at the start, then the south and north again
+    // The reference did cross the equator (the tangent-basis switch) and reach the south pole.
+    const auto z = r.loop.series("ref_q2");
+    EXPECT_LT(*std::min_element(z.begin(), z.end()), -0.9999);
+  }
 }
 
 TEST(Pendulum, From179DegreesAndWithGravity) {
@@ -40,7 +43,7 @@ TEST(Pendulum, From179DegreesAndWithGravity) {
     EXPECT_FALSE(r.loop.diverged) << r.loop.divergeReason;
     EXPECT_EQ(r.loop.solverFailures, 0) << "gamma " << gamma;
     ASSERT_GE(r.timeTo1Deg, 0.0) << "gamma " << gamma;
-    EXPECT_LE(r.timeTo1Deg, 2.5) << "gamma " << gamma;
+    EXPECT_LE(r.timeTo1Deg, 1.5) << "gamma " << gamma;
     EXPECT_LE(r.errAfterSettleMeanDeg, 1e-3) << "gamma " << gamma;
   }
 }

@@ -13,7 +13,7 @@
 /// Jacobians (q ⊞ δ = Exp(B(q) δ) q, so ∂q/∂δ = −⌊q⌋ B(q)):
 ///   J_x = [[0, I₃], [−γ ⌊e₃⌋ ⌊q⌋ B(q), 0]],   J_u = [[0], [I₃]],
 /// checked against automatic differentiation of flowLocal and central differences
-/// (tests/models/test_system_suite.cpp).
+/// (tests/system/test_system_suite.cpp).
 #include <Eigen/Core>
 
 #include "ommpc/manifold/product.hpp"

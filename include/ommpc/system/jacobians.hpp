@@ -105,7 +105,8 @@ void numericJacobians(const S& s, const typename S::State::Point& x, const typen
 
 }  // namespace detail
 
-/// Computes J_x and J_u by `method`; a method the system cannot support is a compile error.
+/// Computes J_x and J_u by `method`; a method the system cannot support (supportsJacobianMethod)
+/// is a ConfigError, and a hook declared with the wrong signature a compile error.
 template <System S>
 void flowJacobians(const S& s, const typename S::State::Point& x, const typename S::Input& u,
                    FlowJacobianX<S>& Jx, FlowJacobianU<S>& Ju,

@@ -11,6 +11,7 @@
 /// the system has neither, by central differences (see flowJacobians below).
 #include <Eigen/Core>
 #include <concepts>
+#include <cstddef>
 #include <type_traits>
 #include <unsupported/Eigen/AutoDiff>
 #include <utility>
@@ -140,11 +141,47 @@ concept DeclaresFlowLocal = requires {
 };
 }  // namespace detail
 
-/// Compile-time check of the optional hooks a system declares: each must have the signature the
-/// library calls. Used by flowJacobians() and OnManifoldMpc; call it in your own code with
+namespace detail {
+template <class M>
+concept DeclaresOplusWithJacobians = requires {
+  &M::oplusWithJacobians;
+};
+template <class M>
+concept DeclaresBoxplusJacobianInverse = requires {
+  &M::boxplusJacobianInverse;
+};
+
+/// The manifold hooks of M and, for a product, of each component (the linearization calls them
+/// component by component).
+template <class M>
+consteval bool checkManifoldHooks() {
+  static_assert(!DeclaresOplusWithJacobians<M> || HasFusedOplusJacobians<M>,
+                "ommpc: a manifold's oplusWithJacobians has the wrong signature; expected "
+                "`Point oplusWithJacobians(const Point& x, const Flow& v, "
+                "Eigen::Matrix<double, n, n>& Gx, Eigen::Matrix<double, n, l>& Gf) const` "
+                "(see docs/adding-a-manifold.md)");
+  static_assert(!DeclaresBoxplusJacobianInverse<M> || HasBoxplusJacobianInverse<M>,
+                "ommpc: a manifold's boxplusJacobianInverse has the wrong signature; expected "
+                "`Eigen::Matrix<double, n, n> boxplusJacobianInverse(const Point& x, "
+                "const Tangent& delta) const` (see docs/adding-a-manifold.md)");
+  if constexpr (requires { M::kCount; }) {
+    return []<std::size_t... I>(std::index_sequence<I...>) {
+      return (checkManifoldHooks<typename M::template Component<I>>() && ...);
+    }
+    (std::make_index_sequence<M::kCount>{});
+  } else {
+    return true;
+  }
+}
+}  // namespace detail
+
+/// Compile-time check of the optional hooks a system and its state manifold declare: each must
+/// have the signature the library calls (a hook that does not match would otherwise be ignored).
+/// Used by flowJacobians() and OnManifoldMpc; call it in your own code with
 /// `static_assert(ommpc::checkSystemHooks<MySystem>());`.
 template <System S>
 consteval bool checkSystemHooks() {
+  static_assert(detail::checkManifoldHooks<typename S::State>());
   static_assert(!detail::DeclaresFlowJacobians<S> || HasAnalyticJacobians<S>,
                 "ommpc: the system's flowJacobians has the wrong signature; expected "
                 "`void flowJacobians(const Point& x, const Input& u, "

@@ -1,7 +1,7 @@
 #pragma once
 /// \file system_suite.hpp
 /// `SystemSuite<Case>`: the GoogleTest suite every system of the library passes, for yours too
-/// (docs/adding-a-robot.md, "Test it"). A Case names the system and where to sample it:
+/// (docs/adding-a-robot.md, "Check it"). A Case names the system and where to sample it:
 ///
 ///   struct MyCase {
 ///     using System = MySystem;
