@@ -25,25 +25,4 @@ inline double percentile(std::vector<double> v, double p) {
 template <class Model>
 using LatencyPredictor = sim::LatencyPredictor<Model>;
 
-/// Calls progress(fraction) at most every 200 ms.
-class ProgressThrottle {
- public:
-  explicit ProgressThrottle(const std::function<void(double)>& f) : f_(f) {}
-  void operator()(double fraction) {
-    if (!f_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_ > std::chrono::milliseconds(200)) {
-      f_(fraction);
-      last_ = now;
-    }
-  }
-  void done() {
-    if (f_) f_(1.0);
-  }
-
- private:
-  const std::function<void(double)>& f_;
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
-
 }  // namespace ommpc::sim::detail

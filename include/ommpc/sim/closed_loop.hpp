@@ -44,7 +44,8 @@ concept Plant = System<S> && requires(P& p, const P& cp, const typename S::State
   { cp.latency() } -> std::convertible_to<double>;                    ///< s, ≥ 0
 };
 
-/// A reference trajectory of system S: x^d(t), u^d(t) on [0, duration()] (held after).
+/// A reference trajectory of system S: x^d(t), u^d(t), defined for every t ≥ 0 (the MPC's
+/// window looks past duration(), the length of the run it was made for).
 template <System S>
 class Reference {
  public:
@@ -181,6 +182,27 @@ std::vector<std::string> ambientColumns(const M& man, const std::string& prefix)
 }
 
 namespace detail {
+/// Calls progress(fraction) at most every 200 ms.
+class ProgressThrottle {
+ public:
+  explicit ProgressThrottle(const std::function<void(double)>& f) : f_(f) {}
+  void operator()(double fraction) {
+    if (!f_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ > std::chrono::milliseconds(200)) {
+      f_(fraction);
+      last_ = now;
+    }
+  }
+  void done() {
+    if (f_) f_(1.0);
+  }
+
+ private:
+  const std::function<void(double)>& f_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
 /// Checks the options and returns the number of control steps (ConfigError on bad values).
 int loopSteps(const LoopOptions& opt);
 }  // namespace detail
@@ -220,7 +242,7 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
 
   Point xr = M.identity();
   Input ur = Input::Zero();
-  auto lastTick = Clock::now();
+  detail::ProgressThrottle tick(opt.progress);
   for (int k = 0; k < steps; ++k) {
     const double t = k * opt.period;
     const Point xt = plant.trueState();
@@ -269,12 +291,9 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
       break;
     }
     res.simTime = (k + 1) * opt.period;
-    if (opt.progress && Clock::now() - lastTick > std::chrono::milliseconds(200)) {
-      opt.progress(static_cast<double>(k + 1) / steps);
-      lastTick = Clock::now();
-    }
+    tick(static_cast<double>(k + 1) / steps);
   }
-  if (opt.progress) opt.progress(1.0);
+  tick.done();
   res.wallTime = std::chrono::duration<double>(Clock::now() - wall0).count();
   return res;
 }
