@@ -69,6 +69,21 @@ if(OMMPC_BUILD_TESTS)
                                                     -c ${PROJECT_SOURCE_DIR}/tests/cli/pendulum_bad.yaml)
   set_tests_properties(cli.sim_pendulum_bad_config PROPERTIES PASS_REGULAR_EXPRESSION
     "pendulum_bad\\.yaml:3: mpc\\.horizon = 0 is out of range")
+  # The slung load: both controllers, their keys and exit code (the bounds on the values are
+  # asserted in tests/sim/test_slung_load.cpp).
+  add_test(NAME cli.sim_slung_load_json COMMAND ommpc_cli sim slung-load -t transfer --json -q)
+  set_tests_properties(cli.sim_slung_load_json PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"robot\": \"slung-load\".*\"controller\": \"ommpc\".*\"residual_swing_deg\".*\"controller\": \"ommpc-unaware\"")
+  add_test(NAME cli.sim_slung_load_plot COMMAND ommpc_cli sim slung-load --plant realistic -q --plot
+                                               --out ${CMAKE_BINARY_DIR}/cli_slung_load_plot)
+  set_tests_properties(cli.sim_slung_load_plot PROPERTIES PASS_REGULAR_EXPRESSION "figures written to")
+  add_test(NAME cli.sim_slung_load_bad_config COMMAND ommpc_cli sim slung-load
+                                                      -c ${PROJECT_SOURCE_DIR}/tests/cli/slung_load_bad.yaml)
+  set_tests_properties(cli.sim_slung_load_bad_config PROPERTIES PASS_REGULAR_EXPRESSION
+    "slung_load_bad\\.yaml:4: unknown key 'cable_lenght'")
+  add_test(NAME cli.sim_slung_load_bad_controller COMMAND ommpc_cli sim slung-load --controllers pid)
+  set_tests_properties(cli.sim_slung_load_bad_controller PROPERTIES PASS_REGULAR_EXPRESSION
+    "pid not in \\{ommpc,ommpc-unaware\\}")
 endif()
 
 if(OMMPC_BUILD_TESTS)

@@ -7,6 +7,7 @@
 
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/compare.hpp"
+#include "ommpc/sim/slung_load.hpp"
 #include "ommpc/sim/ugv_scenario.hpp"
 #include "ommpc/version.hpp"
 
@@ -113,6 +114,30 @@ void addSimPendulumCommand(CLI::App& sim, SimPendulumOptions& opt) {
   addSimOutputFlags(c, opt);
 }
 
+void addSimSlungLoadCommand(CLI::App& sim, SimSlungLoadOptions& opt) {
+  CLI::App* c = sim.add_subcommand(
+      "slung-load",
+      "carry a cable-suspended load (R3 x R3 x SO3 x S2 x R3) with the load-aware on-manifold "
+      "MPC and the plain quadrotor MPC that ignores the load (100 Hz)");
+  c->add_option("-t,--trajectory", opt.trajectory,
+                "figure-eight or transfer (overrides sim.trajectory)")
+      ->check(CLI::IsMember({"figure-eight", "transfer"}));
+  c->add_option("--controllers", opt.controllers,
+                reference::joinNames(sim::slungLoadControllers()) + " (default: both)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(sim::slungLoadControllers()));
+  c->add_option("-c,--config", opt.config,
+                "YAML configuration (sections sim, model, reference, mpc, unaware, plant; see "
+                "--keys)")
+      ->check(CLI::ExistingFile);
+  addPlantOption(c, opt);
+  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)");
+  c->add_option("-o,--out", opt.out,
+                "write slung-load-<controller>.csv, config.yaml and summary.json here");
+  c->add_flag("--keys", opt.keys, "list the configuration keys with defaults and ranges, and exit");
+  addSimOutputFlags(c, opt);
+}
+
 void addCompareCommand(CLI::App& app, CompareOptions& opt) {
   CLI::App* c = app.add_subcommand(
       "compare", "fly every controller on every trajectory and write a report (Markdown + HTML)");
@@ -190,11 +215,13 @@ std::unique_ptr<Cli> makeCli() {
   app.require_subcommand(1);
   addCheckCommand(app, cli->check);
   addBenchCommand(app, cli->bench);
-  cli->sim = app.add_subcommand("sim", "closed-loop simulations (quadrotor, ugv, pendulum)");
+  cli->sim =
+      app.add_subcommand("sim", "closed-loop simulations (quadrotor, ugv, pendulum, slung-load)");
   cli->sim->require_subcommand(1);
   addSimQuadrotorCommand(*cli->sim, cli->simQuad);
   addSimUgvCommand(*cli->sim, cli->simUgv);
   addSimPendulumCommand(*cli->sim, cli->simPendulum);
+  addSimSlungLoadCommand(*cli->sim, cli->simSlungLoad);
   addCompareCommand(app, cli->compare);
   addTuneCommand(app, cli->tune);
   addAblationCommand(app, cli->ablation);

@@ -16,6 +16,7 @@ struct Cli {
   SimQuadrotorOptions simQuad;
   SimUgvOptions simUgv;
   SimPendulumOptions simPendulum;
+  SimSlungLoadOptions simSlungLoad;
   CompareOptions compare;
   StudyOptions tune, ablation, study;
   IdentifyOptions identify;

@@ -51,6 +51,14 @@ struct SimPendulumOptions {
 void addSimPendulumCommand(CLI::App& sim, SimPendulumOptions& opt);
 int runSimPendulum(const SimPendulumOptions& opt);
 
+struct SimSlungLoadOptions {
+  std::string trajectory, config, plant, out, seed;
+  std::vector<std::string> controllers;  ///< empty: both
+  bool plot = false, json = false, quiet = false, keys = false;
+};
+void addSimSlungLoadCommand(CLI::App& sim, SimSlungLoadOptions& opt);
+int runSimSlungLoad(const SimSlungLoadOptions& opt);
+
 struct CompareOptions {
   std::vector<std::string> trajectories, controllers;
   std::string config, plant, out;

@@ -17,6 +17,7 @@ int dispatch(const Cli& c) {
   if (c.sim->got_subcommand("quadrotor")) return runSimQuadrotor(c.simQuad);
   if (c.sim->got_subcommand("ugv")) return runSimUgv(c.simUgv);
   if (c.sim->got_subcommand("pendulum")) return runSimPendulum(c.simPendulum);
+  if (c.sim->got_subcommand("slung-load")) return runSimSlungLoad(c.simSlungLoad);
   if (c.app.got_subcommand("compare")) return runCompare(c.compare);
   if (c.app.got_subcommand("tune")) return runTune(c.tune);
   if (c.app.got_subcommand("ablation")) return runAblation(c.ablation);

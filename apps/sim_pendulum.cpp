@@ -47,24 +47,15 @@ int runSimPendulum(const SimPendulumOptions& opt) {
   if (opt.json) {
     std::cout << json;
   } else {
-    const auto col = [&](const char* name) {
-      const auto v = run.loop.series(name);
-      double s = 0.0;
-      for (double x : v) s += x;
-      return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-    };
     std::printf("%-9s %6s %9s %11s %11s %9s %9s %5s\n", "plant", "start", "to_1deg", "settled",
                 "settled_max", "err_mean", "step_med", "fail");
     std::printf("%-9s %6s %9s %11s %11s %9s %9s %5s\n", "", "deg", "s", "mean deg", "deg", "deg",
                 "us", "");
-    const auto us = run.loop.series("step_us");
-    std::vector<double> sorted = us;
-    std::sort(sorted.begin(), sorted.end());
-    const double med = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
+    const double med = run.loop.stats("step_us").median;
     std::printf(
         "%-9s %6.1f %9.3f %11.2e %11.2e %9.3f %9.1f %5d%s\n", cfg.plant.c_str(), cfg.startAngleDeg,
-        run.timeTo1Deg, run.errAfterSettleMeanDeg, run.errAfterSettleMaxDeg, col("angle_err_deg"),
-        med, run.loop.solverFailures,
+        run.timeTo1Deg, run.errAfterSettleMeanDeg, run.errAfterSettleMaxDeg,
+        run.loop.stats("angle_err_deg").mean, med, run.loop.solverFailures,
         run.loop.diverged ? "  STOPPED" : (run.timeTo1Deg < 0 ? "  never within 1 deg" : ""));
     if (run.loop.diverged) std::printf("stopped: %s\n", run.loop.divergeReason.c_str());
   }

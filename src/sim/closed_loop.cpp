@@ -1,5 +1,6 @@
 #include "ommpc/sim/closed_loop.hpp"
 
+#include <algorithm>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -37,6 +38,25 @@ std::vector<double> LoopResult::series(const std::string& name) const {
   return v;
 }
 
+LoopResult::Stats LoopResult::stats(const std::string& name, double fromTime) const {
+  const int c = column(name), ct = column("t");
+  if (c < 0) throw ConfigError("LoopResult: no column '" + name + "'");
+  std::vector<double> v;
+  for (std::size_t r = 0; r < rows(); ++r)
+    if (ct < 0 || at(r, ct) >= fromTime - 1e-9) v.push_back(at(r, c));
+  Stats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  s.mean = sum / static_cast<double>(v.size());
+  std::sort(v.begin(), v.end());
+  s.min = v.front();
+  s.max = v.back();
+  s.median = v[v.size() / 2];
+  return s;
+}
+
 void writeLoopCsv(std::ostream& os, const LoopResult& r) {
   for (std::size_t i = 0; i < r.columns.size(); ++i) os << (i ? "," : "") << r.columns[i];
   os << '\n' << std::setprecision(10);
@@ -54,14 +74,9 @@ std::string loopSummaryJson(const LoopResult& r) {
   o["controller"] = r.controller;
   o["plant"] = r.plant;
   for (const std::string& c : r.metricColumns) {
-    const std::vector<double> v = r.series(c);
-    double sum = 0.0, mx = v.empty() ? 0.0 : v[0];
-    for (double x : v) {
-      sum += x;
-      mx = std::max(mx, x);
-    }
-    o[c + "_mean"] = v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-    o[c + "_max"] = mx;
+    const LoopResult::Stats s = r.stats(c);
+    o[c + "_mean"] = s.mean;
+    o[c + "_max"] = s.max;
   }
   const std::vector<double> us = r.rows() ? r.series("step_us") : std::vector<double>{};
   o["step_us_median"] = detail::percentile(us, 0.5);

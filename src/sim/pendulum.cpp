@@ -261,19 +261,11 @@ PendulumRun runPendulumSimulation(const PendulumConfig& cfg,
   while (first > 0 && err[first - 1] <= 1.0) --first;
   if (first < err.size() && !run.loop.diverged) {
     run.timeTo1Deg = t[first];
-    double sum = 0.0;
-    for (std::size_t k = first; k < err.size(); ++k) sum += err[k];
-    run.errAfter1DegMeanDeg = sum / static_cast<double>(err.size() - first);
+    run.errAfter1DegMeanDeg = run.loop.stats("angle_err_deg", run.timeTo1Deg).mean;
   }
-  double sum = 0.0;
-  std::size_t n = 0;
-  for (std::size_t k = 0; k < err.size(); ++k) {
-    if (t[k] < cfg.settleTime - 1e-9) continue;
-    sum += err[k];
-    ++n;
-    run.errAfterSettleMaxDeg = std::max(run.errAfterSettleMaxDeg, err[k]);
-  }
-  run.errAfterSettleMeanDeg = n ? sum / static_cast<double>(n) : 0.0;
+  const LoopResult::Stats settled = run.loop.stats("angle_err_deg", cfg.settleTime);
+  run.errAfterSettleMeanDeg = settled.mean;
+  run.errAfterSettleMaxDeg = settled.max;
   run.loop.extra = {{"start_angle_deg", cfg.startAngleDeg},
                     {"gravity_over_length", cfg.gravityOverLength},
                     {"time_to_1deg_s", run.timeTo1Deg},

@@ -1,6 +1,7 @@
 // The generic System test suite (ommpc/testing/system_suite.hpp) over every system of the
 // library: the models (quadrotor, its rate-loop model, the ground vehicle on hills, the 3-D
-// pendulum with and without gravity) and the prediction models of the baseline controllers.
+// pendulum with and without gravity, the slung load) and the prediction models of the baseline
+// controllers.
 #include <gtest/gtest.h>
 
 #include <numbers>
@@ -54,6 +55,14 @@ struct GravityPendulumCase {
   static System make() { return System(9.81); }
   static constexpr double kDt = 0.01;
 };
+struct SlungLoadCase {
+  using System = models::SlungLoad;
+  static System make() { return System{}; }
+  static System::Input input(std::mt19937_64& rng) {
+    std::normal_distribution<double> g(0.0, 1.0);
+    return System::Input(13.7 + 3 * g(rng), 2 * g(rng), 2 * g(rng), 2 * g(rng));
+  }
+};
 struct AttitudeCommandCase {
   using System = control::AttitudeCommandModel;
   static System make() { return System{}; }
@@ -76,8 +85,9 @@ struct EulerQuadrotorCase {
 }  // namespace
 
 namespace ommpc::testing {
-using Library = ::testing::Types<QuadrotorCase, RateLoopCase, GroundVehicleCase, PendulumCase,
-                                 GravityPendulumCase, AttitudeCommandCase, EulerQuadrotorCase>;
+using Library =
+    ::testing::Types<QuadrotorCase, RateLoopCase, GroundVehicleCase, PendulumCase,
+                     GravityPendulumCase, SlungLoadCase, AttitudeCommandCase, EulerQuadrotorCase>;
 INSTANTIATE_TYPED_TEST_SUITE_P(Library, SystemSuite, Library);
 }  // namespace ommpc::testing
 

@@ -7,6 +7,7 @@
 #include "ommpc/models/pendulum.hpp"
 #include "ommpc/models/quadrotor.hpp"
 #include "ommpc/models/quadrotor_rate_loop.hpp"
+#include "ommpc/models/slung_load.hpp"
 #include "ommpc/mpc/instantiate.hpp"
 #include "ommpc/qp/instantiate.hpp"
 
@@ -14,7 +15,9 @@ OMMPC_DECLARE_QP(9, 4);   // models::Quadrotor
 OMMPC_DECLARE_QP(13, 4);  // models::QuadrotorRateLoop
 OMMPC_DECLARE_QP(3, 2);   // models::GroundVehicle
 OMMPC_DECLARE_QP(5, 3);   // models::Pendulum
+OMMPC_DECLARE_QP(14, 4);  // models::SlungLoad
 OMMPC_DECLARE(::ommpc::models::Quadrotor);
 OMMPC_DECLARE(::ommpc::models::QuadrotorRateLoop);
 OMMPC_DECLARE(::ommpc::models::GroundVehicle);
 OMMPC_DECLARE(::ommpc::models::Pendulum);
+OMMPC_DECLARE(::ommpc::models::SlungLoad);

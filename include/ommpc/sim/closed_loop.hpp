@@ -158,6 +158,13 @@ struct LoopResult {
   double at(std::size_t row, int col) const { return values[row * columns.size() + col]; }
   /// The values of one column (throws ConfigError naming it when absent).
   std::vector<double> series(const std::string& name) const;
+  struct Stats {
+    double mean = 0.0, median = 0.0, min = 0.0, max = 0.0;
+    std::size_t n = 0;  ///< rows counted (0: all four are 0)
+  };
+  /// Mean, median (the upper one for an even count), min and max of one column over the rows
+  /// with t ≥ fromTime (ConfigError naming the column when it is absent).
+  Stats stats(const std::string& name, double fromTime = -1e300) const;
 };
 
 /// Ambient coordinate names of a manifold's point: "q0", "q1", "q2", "w0", ... (component names

@@ -1,0 +1,111 @@
+"""Figures of `ommpc sim slung-load` logs (one CSV per controller, same trajectory and plant).
+
+usage: python3 plot_slung_load.py LOG.csv [LOG.csv ...]
+writes slung-load_tracking.png beside the first log: the load's path seen from above (reference,
+each controller's load, the load-aware quadrotor), the load position error, the swing angle of
+the cable from the vertical (each controller and the reference's), and the cable tension.
+"""
+import csv
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+plt.rcParams.update({"font.size": 12, "axes.titlesize": 13, "legend.fontsize": 11})
+COLOURS = {"ommpc": "tab:blue", "ommpc-unaware": "tab:red"}
+LABELS = {"ommpc": "ommpc (load-aware)", "ommpc-unaware": "ommpc-unaware (quadrotor only)"}
+
+
+def save(fig, path):
+    """Writes the figure through a temporary file: a PNG is complete or absent."""
+    fig.savefig(path + ".tmp", dpi=90, format="png")
+    os.replace(path + ".tmp", path)
+
+
+def load(path):
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        rows = [[float(x) for x in r] for r in reader if r]
+    data = np.array(rows) if rows else np.zeros((0, len(header)))
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def cable_length(log_path):
+    cfg = os.path.join(os.path.dirname(log_path), "config.yaml")
+    try:
+        with open(cfg) as f:
+            m = re.search(r"^\s*cable_length:\s*([0-9.eE+-]+)", f.read(), re.M)
+            return float(m.group(1)) if m else None
+    except OSError:
+        return None
+
+
+def controller_of(path):
+    stem = os.path.splitext(os.path.basename(path))[0]
+    return stem[len("slung-load-"):] if stem.startswith("slung-load-") else stem
+
+
+def main():
+    paths = sys.argv[1:]
+    runs = [(controller_of(p), load(p)) for p in paths]
+    fig = plt.figure(figsize=(16, 9), constrained_layout=True)
+    gs = fig.add_gridspec(3, 2, width_ratios=[1.0, 1.1])
+
+    ax = fig.add_subplot(gs[:, 0])
+    d0 = runs[0][1]
+    ax.plot(d0["ref_p0"], d0["ref_p1"], color="0.2", linewidth=1.2, linestyle="--",
+            label="load reference", zorder=3)
+    for name, d in runs:
+        c = COLOURS.get(name, "tab:green")
+        ax.plot(d["p0"], d["p1"], color=c, linewidth=1.6, label="load, " + LABELS.get(name, name))
+    L = cable_length(paths[0])
+    for name, d in runs:
+        if name == "ommpc" and L is not None:  # the quadrotor at p - L q
+            ax.plot(d["p0"] - L * d["q0"], d["p1"] - L * d["q1"], color="tab:blue", alpha=0.35,
+                    linewidth=1.0, label="its quadrotor")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title("load path, seen from above")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper left", framealpha=0.9)
+
+    ax = fig.add_subplot(gs[0, 1])
+    for name, d in runs:
+        ax.plot(d["t"], d["load_err"] * 100.0, color=COLOURS.get(name, "tab:green"),
+                label=LABELS.get(name, name))
+    ax.set_ylabel("load position error (cm)")
+    ax.set_title("tracking of the load")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper right", framealpha=0.9)
+
+    ax = fig.add_subplot(gs[1, 1], sharex=ax)
+    qz = np.clip(-d0["ref_q2"], -1.0, 1.0)
+    ax.plot(d0["t"], np.degrees(np.arccos(qz)), color="0.2", linestyle="--", linewidth=1.2,
+            label="reference")
+    for name, d in runs:
+        ax.plot(d["t"], d["swing_deg"], color=COLOURS.get(name, "tab:green"),
+                label=LABELS.get(name, name))
+    ax.set_ylabel("swing from vertical (deg)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper right", framealpha=0.9)
+
+    ax = fig.add_subplot(gs[2, 1], sharex=ax)
+    for name, d in runs:
+        ax.plot(d["t"], d["tension"], color=COLOURS.get(name, "tab:green"),
+                label=LABELS.get(name, name))
+    ax.axhline(0.0, color="0.3", linestyle=":", linewidth=1)
+    ax.set_ylabel("cable tension (N)")
+    ax.set_xlabel("t (s)")
+    ax.grid(True, alpha=0.3)
+    save(fig, os.path.join(os.path.dirname(os.path.abspath(paths[0])), "slung-load_tracking.png"))
+
+
+if __name__ == "__main__":
+    main()
