@@ -80,7 +80,7 @@ if(OMMPC_BUILD_TESTS)
   add_test(NAME cli.sim_slung_load_bad_config COMMAND ommpc_cli sim slung-load
                                                       -c ${PROJECT_SOURCE_DIR}/tests/cli/slung_load_bad.yaml)
   set_tests_properties(cli.sim_slung_load_bad_config PROPERTIES PASS_REGULAR_EXPRESSION
-    "slung_load_bad\\.yaml:4: unknown key 'cable_lenght'")
+    "slung_load_bad\\.yaml:4: unknown key 'model\\.cable_lenght'.*did you mean 'cable_length'")
   add_test(NAME cli.sim_slung_load_bad_controller COMMAND ommpc_cli sim slung-load --controllers pid)
   set_tests_properties(cli.sim_slung_load_bad_controller PROPERTIES PASS_REGULAR_EXPRESSION
     "pid not in \\{ommpc,ommpc-unaware\\}")

@@ -134,15 +134,15 @@ const config::Schema<SlungLoadConfig>& slungLoadSchema() {
       {"plant", "thrust_lag", &C::thrustLag, 0.0, 1.0, "first-order thrust lag, s (realistic)"},
       {"plant", "rate_lag", &C::rateLag, 0.0, 1.0, "first-order body-rate lag, s (realistic)"},
       {"plant", "latency", &C::latency, 0.0, 1.0, "command latency, s (realistic)"},
-      {"plant", "quad_drag", &C::quadDrag, 0.0, 1e3, "linear drag on the quadrotor, N s/m"},
-      {"plant", "load_drag", &C::loadDrag, 0.0, 1e3, "linear drag on the load, N s/m"},
-      {"plant", "sensor_pos", &C::sensorPos, 0.0, 10.0, "std of the position noise, m"},
-      {"plant", "sensor_vel", &C::sensorVel, 0.0, 10.0, "std of the velocity noise, m/s"},
-      {"plant", "sensor_att_deg", &C::sensorAttDeg, 0.0, 90.0, "std of the attitude noise, deg"},
+      {"plant", "quad_drag", &C::quadDrag, 0.0, 1e3, "linear drag on the quadrotor, N s/m (realistic)"},
+      {"plant", "load_drag", &C::loadDrag, 0.0, 1e3, "linear drag on the load, N s/m (realistic)"},
+      {"plant", "sensor_pos", &C::sensorPos, 0.0, 10.0, "std of the position noise, m (realistic)"},
+      {"plant", "sensor_vel", &C::sensorVel, 0.0, 10.0, "std of the velocity noise, m/s (realistic)"},
+      {"plant", "sensor_att_deg", &C::sensorAttDeg, 0.0, 90.0, "std of the attitude noise, deg (realistic)"},
       {"plant", "sensor_cable_deg", &C::sensorCableDeg, 0.0, 90.0,
-       "std of the cable direction noise, deg"},
+       "std of the cable direction noise, deg (realistic)"},
       {"plant", "sensor_cable_rate", &C::sensorCableRate, 0.0, 100.0,
-       "std of the cable rate noise, rad/s"},
+       "std of the cable rate noise, rad/s (realistic)"},
   };
   return schema;
 }

@@ -5,7 +5,9 @@
 // error and the residual swing, on both trajectories.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <random>
+#include <sstream>
 
 #include "ommpc/models/instances.hpp"
 #include "ommpc/sim/slung_load.hpp"
@@ -165,4 +167,15 @@ TEST(SlungLoadSim, UnknownControllerIsAConfigError) {
   EXPECT_THROW(sim::runSlungLoadSimulation(SlungLoadConfig{}, "pid"), ConfigError);
 }
 
+}  // namespace
+
+namespace {
+TEST(SlungLoadConfig, TheDefaultFileHoldsTheCompiledDefaults) {
+  const auto path = std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() /
+                    "config" / "slung_load.yaml";
+  std::ostringstream a, b;
+  SlungLoadConfig::load(path.string()).write(a);
+  SlungLoadConfig().write(b);
+  EXPECT_EQ(a.str(), b.str());
+}
 }  // namespace

@@ -12,6 +12,7 @@
 ///   kMySchema.read(config::Reader::loadFile(path), cfg);   // then root.finish()
 ///   kMySchema.validate(cfg, "MyConfig");                    // the same ranges, for code
 ///   kMySchema.write(writer, cfg);
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -140,14 +141,19 @@ class Schema {
       std::visit([&](auto mp) { sec.set(f.key, c.*mp); }, f.member);
     }
   }
-  /// One line per key: path, default (c's value), range, help.
+  /// One line per key: path, default (c's value), range, help, in aligned columns.
   std::string describe(const C& c) const {
+    std::size_t wp = 0, wv = 0, wr = 0;
+    for (const Field<C>& f : fields_) {
+      wp = std::max(wp, f.path().size());
+      wv = std::max(wv, f.valueText(c).size());
+      wr = std::max(wr, f.rangeText().size());
+    }
     std::ostringstream os;
     for (const Field<C>& f : fields_) {
-      std::string p = f.path(), v = f.valueText(c), r = f.rangeText();
-      os << p << std::string(p.size() < 28 ? 28 - p.size() : 1, ' ') << v
-         << std::string(v.size() < 10 ? 10 - v.size() : 1, ' ') << r
-         << std::string(r.size() < 20 ? 20 - r.size() : 1, ' ') << f.help << '\n';
+      const std::string p = f.path(), v = f.valueText(c), r = f.rangeText();
+      os << p << std::string(wp + 2 - p.size(), ' ') << v << std::string(wv + 2 - v.size(), ' ')
+         << r << std::string(wr + 2 - r.size(), ' ') << f.help << '\n';
     }
     return os.str();
   }
