@@ -7,7 +7,6 @@ REPORT_DIR/<trajectory>.png (overlay of every controller: 3-D path, position err
 error) and REPORT_DIR/report.html (the report with the figures embedded as base64).
 """
 import base64
-import csv
 import glob
 import html
 import os
@@ -19,24 +18,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from plot_common import load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 COLORS = {"ommpc": "tab:blue", "euler-mpc": "tab:red", "attitude-mpc": "tab:green",
           "geometric": "tab:purple"}
-
-
-def save(fig, path, dpi):
-    """Writes the figure through a temporary file: a PNG is complete or absent."""
-    fig.savefig(path + ".tmp", dpi=dpi, format="png")
-    os.replace(path + ".tmp", path)
-
-
-def load(path):
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        rows = [[float(x) for x in r] for r in reader if r]
-    data = np.array(rows) if rows else np.zeros((0, len(header)))
-    return {name: data[:, i] for i, name in enumerate(header)}
 
 
 def figures(out, logs):

@@ -4,7 +4,6 @@ usage: python3 plot_pendulum.py LOG.csv   (config.yaml beside it gives the input
 writes LOG_tracking.png: the direction q on the sphere with the reference (both poles marked),
 the geodesic direction error on a log scale, the rate error, and the inputs with their bound.
 """
-import csv
 import os
 import re
 import sys
@@ -14,23 +13,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from plot_common import load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 plt.rcParams.update({"font.size": 12, "axes.titlesize": 13, "legend.fontsize": 11})
-
-
-def save(fig, path):
-    """Writes the figure through a temporary file: a PNG is complete or absent."""
-    fig.savefig(path + ".tmp", dpi=90, format="png")
-    os.replace(path + ".tmp", path)
-
-
-def load(path):
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        rows = [[float(x) for x in r] for r in reader if r]
-    data = np.array(rows) if rows else np.zeros((0, len(header)))
-    return {name: data[:, i] for i, name in enumerate(header)}
 
 
 def input_bound(log_path):

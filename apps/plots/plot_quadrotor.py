@@ -4,7 +4,6 @@ usage: python3 plot_quadrotor.py LOG.csv
 writes LOG_tracking.png (3-D path, position, position error, attitude, control efforts) and
 LOG_timing.png (error against speed; computation time per control cycle) beside the log.
 """
-import csv
 import math
 import os
 import sys
@@ -14,21 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-
-def save(fig, path):
-    """Writes the figure through a temporary file: a PNG is complete or absent."""
-    fig.savefig(path + ".tmp", dpi=90, format="png")
-    os.replace(path + ".tmp", path)
-
-
-def load(path):
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        rows = [[float(x) for x in r] for r in reader if r]
-    data = np.array(rows)
-    return {name: data[:, i] for i, name in enumerate(header)}
+from plot_common import load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 
 def euler_zyx_deg(qw, qx, qy, qz):

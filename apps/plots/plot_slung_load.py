@@ -5,7 +5,6 @@ writes slung-load_tracking.png beside the first log: the load's path seen from a
 each controller's load, the load-aware quadrotor), the load position error, the swing angle of
 the cable from the vertical (each controller and the reference's), and the cable tension.
 """
-import csv
 import os
 import re
 import sys
@@ -15,25 +14,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from plot_common import load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 plt.rcParams.update({"font.size": 12, "axes.titlesize": 13, "legend.fontsize": 11})
 COLOURS = {"ommpc": "tab:blue", "ommpc-unaware": "tab:red"}
 LABELS = {"ommpc": "ommpc (load-aware)", "ommpc-unaware": "ommpc-unaware (quadrotor only)"}
-
-
-def save(fig, path):
-    """Writes the figure through a temporary file: a PNG is complete or absent."""
-    fig.savefig(path + ".tmp", dpi=90, format="png")
-    os.replace(path + ".tmp", path)
-
-
-def load(path):
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        rows = [[float(x) for x in r] for r in reader if r]
-    data = np.array(rows) if rows else np.zeros((0, len(header)))
-    return {name: data[:, i] for i, name in enumerate(header)}
 
 
 def cable_length(log_path):

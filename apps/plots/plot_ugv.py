@@ -4,7 +4,6 @@ usage: python3 plot_ugv.py LOG.csv   (LOG_surface.csv beside it holds the surfac
 writes LOG_tracking.png: 3-D path over the shaded surface, speed, position error, orientation
 error.
 """
-import csv
 import os
 import sys
 
@@ -13,23 +12,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from plot_common import load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 from matplotlib import cm  # noqa: E402
 from matplotlib.colors import LightSource  # noqa: E402
-
-
-def save(fig, path):
-    """Writes the figure through a temporary file: a PNG is complete or absent."""
-    fig.savefig(path + ".tmp", dpi=90, format="png")
-    os.replace(path + ".tmp", path)
-
-
-def load(path):
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        rows = [[float(x) for x in r] for r in reader if r]
-    data = np.array(rows) if rows else np.zeros((0, len(header)))
-    return {name: data[:, i] for i, name in enumerate(header)}
 
 
 def main():

@@ -5,18 +5,14 @@
 #include <cstdio>
 #include <string>
 
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/manifold/so3.hpp"
 
 namespace ommpc::reference {
 
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+using detail::formatNumber;
 
 // Quintic smoothstep 6x⁵ − 15x⁴ + 10x³ on [0, 1] (C² at both ends) and its derivative.
 double smooth5(double x) {
@@ -49,11 +45,11 @@ void QuadrotorReference::Options::validate() const {
     if (!ok) throw ConfigError("QuadrotorReference::Options: " + what);
   };
   require(std::isfinite(tableDt) && tableDt > 0.0 && tableDt <= 1.0,
-          "tableDt must lie in (0, 1] s (got " + num(tableDt) + ")");
+          "tableDt must lie in (0, 1] s (got " + formatNumber(tableDt) + ")");
   require(substeps >= 1 && substeps <= 1000,
           "substeps must lie in [1, 1000] (got " + std::to_string(substeps) + ")");
   require(std::isfinite(headingGain) && headingGain >= 0.0,
-          "headingGain must be finite and >= 0 (got " + num(headingGain) + ")");
+          "headingGain must be finite and >= 0 (got " + formatNumber(headingGain) + ")");
   require(std::isfinite(eulerBlendLow) && std::isfinite(eulerBlendHigh) &&
               std::isfinite(twistBlendLow) && std::isfinite(twistBlendHigh) &&
               twistBlendLow > -1.0 && twistBlendLow < twistBlendHigh &&
@@ -61,8 +57,8 @@ void QuadrotorReference::Options::validate() const {
               eulerBlendLow < eulerBlendHigh && eulerBlendHigh <= 1.0,
           "need -1 < twistBlendLow < twistBlendHigh <= eulerBlendLow < eulerBlendHigh <= 1 and "
           "eulerBlendLow > 0 (got " +
-              num(twistBlendLow) + ", " + num(twistBlendHigh) + ", " + num(eulerBlendLow) + ", " +
-              num(eulerBlendHigh) + ")");
+              formatNumber(twistBlendLow) + ", " + formatNumber(twistBlendHigh) + ", " +
+              formatNumber(eulerBlendLow) + ", " + formatNumber(eulerBlendHigh) + ")");
 }
 
 double QuadrotorReference::heading(const Eigen::Matrix3d& R) {
@@ -219,36 +215,39 @@ Eigen::Quaterniond QuadrotorReference::rkStep(const Eigen::Quaterniond& q,
 void QuadrotorReference::checkThrust(double t, double aT) const {
   const auto& p = model_.params();
   auto where = [&] {
-    return "QuadrotorReference: trajectory '" + traj_->name() + "' at t = " + num(t) + " s: ";
+    return "QuadrotorReference: trajectory '" + traj_->name() + "' at t = " + formatNumber(t) +
+           " s: ";
   };
   if (!(aT >= thrustFloor(p.gravity))) {
-    throw DomainError(where() + "thrust a_T = " + num(aT) +
+    throw DomainError(where() + "thrust a_T = " + formatNumber(aT) +
                       " m/s^2 is (nearly) zero (free fall): the attitude is undefined");
   }
   if (!opt_.checkLimits) return;
   if (aT < p.thrustMin) {
-    throw DomainError(where() + "thrust a_T = " + num(aT) + " m/s^2 is below thrustMin = " +
-                      num(p.thrustMin) + " m/s^2 (free fall / low thrust)");
+    throw DomainError(where() + "thrust a_T = " + formatNumber(aT) +
+                      " m/s^2 is below thrustMin = " + formatNumber(p.thrustMin) +
+                      " m/s^2 (free fall / low thrust)");
   }
   if (aT > p.thrustMax) {
-    throw DomainError(where() + "thrust a_T = " + num(aT) +
-                      " m/s^2 exceeds thrustMax = " + num(p.thrustMax) + " m/s^2");
+    throw DomainError(where() + "thrust a_T = " + formatNumber(aT) +
+                      " m/s^2 exceeds thrustMax = " + formatNumber(p.thrustMax) + " m/s^2");
   }
 }
 
 void QuadrotorReference::checkRates(double t, const Eigen::Vector3d& w) const {
   if (!w.allFinite()) {
-    throw NonFiniteError("QuadrotorReference: trajectory '" + traj_->name() + "' at t = " + num(t) +
-                         " s: non-finite body rate");
+    throw NonFiniteError("QuadrotorReference: trajectory '" + traj_->name() +
+                         "' at t = " + formatNumber(t) + " s: non-finite body rate");
   }
   if (!opt_.checkLimits) return;
   const double rmax = model_.params().rateMax;
   for (int i = 0; i < 3; ++i) {
     if (std::abs(w[i]) > rmax) {
       static const char* axis[] = {"x", "y", "z"};
-      throw DomainError("QuadrotorReference: trajectory '" + traj_->name() + "' at t = " + num(t) +
-                        " s: body rate |omega_" + axis[i] + "| = " + num(std::abs(w[i])) +
-                        " rad/s exceeds rateMax = " + num(rmax) + " rad/s");
+      throw DomainError("QuadrotorReference: trajectory '" + traj_->name() +
+                        "' at t = " + formatNumber(t) + " s: body rate |omega_" + axis[i] +
+                        "| = " + formatNumber(std::abs(w[i])) +
+                        " rad/s exceeds rateMax = " + formatNumber(rmax) + " rad/s");
     }
   }
 }
@@ -259,7 +258,7 @@ void checkFinite(const FlatOutput& f, double t, const std::string& name) {
                   f.s.allFinite() && std::isfinite(f.heading) && std::isfinite(f.headingRate);
   if (!ok) {
     throw NonFiniteError("QuadrotorReference: trajectory '" + name +
-                         "' returns a non-finite flat output at t = " + num(t) + " s");
+                         "' returns a non-finite flat output at t = " + formatNumber(t) + " s");
   }
 }
 }  // namespace
@@ -282,13 +281,13 @@ QuadrotorReference::QuadrotorReference(TrajectoryPtr trajectory, const models::Q
   duration_ = traj_->duration();
   if (!std::isfinite(duration_) || duration_ < 0.0) {
     throw ConfigError("QuadrotorReference: trajectory '" + traj_->name() +
-                      "' has an invalid duration " + num(duration_));
+                      "' has an invalid duration " + formatNumber(duration_));
   }
   const double n = std::max(1.0, std::ceil(duration_ / opt_.tableDt - 1e-9)) * opt_.substeps;
   if (n > 1e7) {
-    throw ConfigError("trajectory '" + traj_->name() + "' lasts " + num(duration_) +
+    throw ConfigError("trajectory '" + traj_->name() + "' lasts " + formatNumber(duration_) +
                       " s: its attitude reference would need more than 1e7 integration nodes (" +
-                      num(opt_.tableDt) + " s apart, " + std::to_string(opt_.substeps) +
+                      formatNumber(opt_.tableDt) + " s apart, " + std::to_string(opt_.substeps) +
                       " substeps); shorten the trajectory");
   }
   intervals_ = duration_ > 0.0 ? static_cast<int>(n) : 0;
@@ -337,8 +336,8 @@ QuadrotorReference::QuadrotorReference(TrajectoryPtr trajectory, const models::Q
     const Eigen::Vector3d va = fa.a - g_, vm = fm.a - g_, vb = fb.a - g_;
     if (!(va.dot(vm) > 0.0) || !(vm.dot(vb) > 0.0)) {
       throw DomainError("QuadrotorReference: trajectory '" + traj_->name() +
-                        "': the thrust vector a - g reverses between t = " + num(ta) +
-                        " s and t = " + num(tb) +
+                        "': the thrust vector a - g reverses between t = " + formatNumber(ta) +
+                        " s and t = " + formatNumber(tb) +
                         " s: it passes through zero (free fall), the attitude is undefined");
     }
     checkThrust(tm, vm.norm());

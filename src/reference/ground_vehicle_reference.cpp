@@ -6,16 +6,12 @@
 #include <string>
 #include <utility>
 
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::reference {
 namespace {
-
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
+using detail::formatNumber;
 
 constexpr double kMaxNodes = 2e7;
 
@@ -24,18 +20,18 @@ constexpr double kMaxNodes = 2e7;
 void GroundVehicleReference::Options::validate() const {
   const std::string who = "GroundVehicleReference::Options: ";
   if (!(std::isfinite(rampUpTime) && rampUpTime >= 0.0)) {
-    throw ConfigError(who + "rampUpTime must be finite and >= 0, got " + num(rampUpTime));
+    throw ConfigError(who + "rampUpTime must be finite and >= 0, got " + formatNumber(rampUpTime));
   }
   if (loops < 1) throw ConfigError(who + "loops must be >= 1, got " + std::to_string(loops));
   if (!std::isfinite(startArcLength)) {
-    throw ConfigError(who + "startArcLength must be finite, got " + num(startArcLength));
+    throw ConfigError(who + "startArcLength must be finite, got " + formatNumber(startArcLength));
   }
   if (!(std::isfinite(tableDt) && tableDt > 0.0 && tableDt <= 1.0)) {
-    throw ConfigError(who + "tableDt must be in (0, 1] s, got " + num(tableDt));
+    throw ConfigError(who + "tableDt must be in (0, 1] s, got " + formatNumber(tableDt));
   }
   if (!(std::isfinite(domainCheckStep) && domainCheckStep > 0.0)) {
     throw ConfigError(who + "domainCheckStep must be positive and finite, got " +
-                      num(domainCheckStep));
+                      formatNumber(domainCheckStep));
   }
 }
 
@@ -49,7 +45,7 @@ GroundVehicleReference::GroundVehicleReference(Path2dPtr path, const models::Gro
   if (!path_) throw ConfigError("GroundVehicleReference: the path is null");
   if (!(std::isfinite(speed_) && speed_ > 0.0)) {
     throw ConfigError("GroundVehicleReference: speed v_x^d must be positive and finite, got " +
-                      num(speed_) + " m/s");
+                      formatNumber(speed_) + " m/s");
   }
   opt_.validate();
   const Path2d& P = *path_;
@@ -63,8 +59,9 @@ GroundVehicleReference::GroundVehicleReference(Path2dPtr path, const models::Gro
                         ", but path '" + P.name() + "' is open (it is driven once)");
     }
     if (!(opt_.startArcLength >= 0.0 && opt_.startArcLength < L)) {
-      throw ConfigError("GroundVehicleReference: startArcLength " + num(opt_.startArcLength) +
-                        " m is outside the open path '" + P.name() + "' [0, " + num(L) + ")");
+      throw ConfigError("GroundVehicleReference: startArcLength " +
+                        formatNumber(opt_.startArcLength) + " m is outside the open path '" +
+                        P.name() + "' [0, " + formatNumber(L) + ")");
     }
     s0_ = opt_.startArcLength;
     sEnd_ = L;
@@ -75,8 +72,9 @@ GroundVehicleReference::GroundVehicleReference(Path2dPtr path, const models::Gro
   const double span = std::min(sEnd_ - s0_, L);
   const double checks = std::ceil(span / opt_.domainCheckStep);
   if (!(checks <= kMaxNodes)) {
-    throw ConfigError("GroundVehicleReference: domainCheckStep " + num(opt_.domainCheckStep) +
-                      " m is too fine for a path of " + num(span) + " m");
+    throw ConfigError("GroundVehicleReference: domainCheckStep " +
+                      formatNumber(opt_.domainCheckStep) + " m is too fine for a path of " +
+                      formatNumber(span) + " m");
   }
   const int n = std::max(1, static_cast<int>(checks));
   double maxSlope = 0.0;  // max |hᵀd| along the path
@@ -87,12 +85,14 @@ GroundVehicleReference::GroundVehicleReference(Path2dPtr path, const models::Gro
     const bool inside = xy.allFinite() && F.contains(xy);
     if (!inside || !F.evaluate(xy).gradient.allFinite() || !std::isfinite(F.height(xy))) {
       const Eigen::AlignedBox2d box = F.domainBox();
-      throw DomainError("GroundVehicleReference: path '" + P.name() + "' at arc length s = " +
-                        num(P.normalize(s)) + " m, point (" + num(xy.x()) + ", " + num(xy.y()) +
+      throw DomainError("GroundVehicleReference: path '" + P.name() +
+                        "' at arc length s = " + formatNumber(P.normalize(s)) + " m, point (" +
+                        formatNumber(xy.x()) + ", " + formatNumber(xy.y()) +
                         (inside ? "), has a non-finite height or gradient on surface '"
                                 : "), is outside the domain of surface '") +
-                        F.name() + "' (box [" + num(box.min().x()) + ", " + num(box.max().x()) +
-                        "] x [" + num(box.min().y()) + ", " + num(box.max().y()) + "])");
+                        F.name() + "' (box [" + formatNumber(box.min().x()) + ", " +
+                        formatNumber(box.max().x()) + "] x [" + formatNumber(box.min().y()) + ", " +
+                        formatNumber(box.max().y()) + "])");
     }
     maxSlope = std::max(maxSlope, std::abs(F.evaluate(xy).gradient.dot(pp.tangent)));
   }
@@ -105,9 +105,10 @@ GroundVehicleReference::GroundVehicleReference(Path2dPtr path, const models::Gro
   const double minRate = speed_ / std::sqrt(1.0 + maxSlope * maxSlope);
   const double expected = (opt_.rampUpTime + (sEnd_ - s0_) / minRate) / dt_;
   if (!(expected <= kMaxNodes)) {
-    throw ConfigError("GroundVehicleReference: path '" + P.name() + "' (" + num(sEnd_ - s0_) +
-                      " m at " + num(speed_) + " m/s) needs about " + num(expected) +
-                      " table steps of " + num(dt_) + " s (limit " + num(kMaxNodes) +
+    throw ConfigError("GroundVehicleReference: path '" + P.name() + "' (" +
+                      formatNumber(sEnd_ - s0_) + " m at " + formatNumber(speed_) +
+                      " m/s) needs about " + formatNumber(expected) + " table steps of " +
+                      formatNumber(dt_) + " s (limit " + formatNumber(kMaxNodes) +
                       "): drive it fewer times (loops), faster (speed), or use a shorter path");
   }
   const double budget = 2.0 * expected + 16.0;
@@ -118,7 +119,7 @@ GroundVehicleReference::GroundVehicleReference(Path2dPtr path, const models::Gro
   while (true) {
     if (static_cast<double>(nodes_.size()) > budget) {
       throw ConfigError("GroundVehicleReference: s(t) does not reach the end of path '" + P.name() +
-                        "' in " + num(budget) + " steps");
+                        "' in " + formatNumber(budget) + " steps");
     }
     const double next = stepFrom(t, s, dt_, nodes_.back().sd);
     if (next >= sEnd_) break;

@@ -6,37 +6,34 @@
 #include <memory>
 #include <numbers>
 
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::reference {
 
 namespace {
+using detail::formatNumber;
 
 constexpr double kPi = std::numbers::pi;
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 class Checker {
  public:
   explicit Checker(const char* who) : who_(who) {}
   void finite(double v, const char* field) const {
-    if (!std::isfinite(v)) fail(std::string(field) + " must be finite (got " + num(v) + ")");
+    if (!std::isfinite(v))
+      fail(std::string(field) + " must be finite (got " + formatNumber(v) + ")");
   }
   void finite(const Eigen::Vector3d& v, const char* field) const {
     if (!v.allFinite()) fail(std::string(field) + " must be finite");
   }
   void positive(double v, const char* field) const {
     if (!(std::isfinite(v) && v > 0.0)) {
-      fail(std::string(field) + " must be positive and finite (got " + num(v) + ")");
+      fail(std::string(field) + " must be positive and finite (got " + formatNumber(v) + ")");
     }
   }
   void nonNegative(double v, const char* field) const {
     if (!(std::isfinite(v) && v >= 0.0)) {
-      fail(std::string(field) + " must be >= 0 and finite (got " + num(v) + ")");
+      fail(std::string(field) + " must be >= 0 and finite (got " + formatNumber(v) + ")");
     }
   }
   [[noreturn]] void fail(const std::string& what) const {
@@ -57,7 +54,7 @@ double clampTime(double t, double duration) {
 void validateDuration(const std::string& name, double duration) {
   if (!(std::isfinite(duration) && duration >= 0.0)) {
     throw ConfigError("trajectory '" + name + "': duration must be finite and >= 0 (got " +
-                      num(duration) + ")");
+                      formatNumber(duration) + ")");
   }
 }
 
@@ -77,8 +74,8 @@ void HelixFlips::Params::validate() const {
   c.finite(heading, "heading");
   const double loopTime = 2.0 * kPi * loops / loopRate;
   if (loopTime < rampTime) {
-    c.fail("the loops (" + num(loopTime) + " s at loopRate) must last at least rampTime (" +
-           num(rampTime) + " s)");
+    c.fail("the loops (" + formatNumber(loopTime) +
+           " s at loopRate) must last at least rampTime (" + formatNumber(rampTime) + " s)");
   }
 }
 
@@ -162,8 +159,8 @@ void AcceleratingCircle::Params::validate() const {
     c.fail("headingMode must be Constant or AlongPath");
   }
   if (!(rampTime < accelTime)) {
-    c.fail("rampTime (" + num(rampTime) + " s) must be shorter than accelTime (" + num(accelTime) +
-           " s)");
+    c.fail("rampTime (" + formatNumber(rampTime) + " s) must be shorter than accelTime (" +
+           formatNumber(accelTime) + " s)");
   }
 }
 
@@ -237,7 +234,8 @@ void Step::Params::validate() const {
   c.nonNegative(stepTime, "stepTime");
   c.nonNegative(duration, "duration");
   if (stepTime > duration) {
-    c.fail("stepTime (" + num(stepTime) + " s) must not exceed duration (" + num(duration) + " s)");
+    c.fail("stepTime (" + formatNumber(stepTime) + " s) must not exceed duration (" +
+           formatNumber(duration) + " s)");
   }
 }
 

@@ -8,20 +8,16 @@
 #include <string>
 #include <utility>
 
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::reference {
 namespace {
+using detail::formatNumber;
 
 constexpr double kPi = std::numbers::pi;
 constexpr int kPeakSamples = 200;    // per segment
 constexpr int kHeadingSubKnots = 8;  // per segment, HeadingMode::Velocity
-
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 std::string wpName(std::size_t i) {
   return "waypoint " + std::to_string(i);
@@ -206,13 +202,13 @@ std::vector<Waypoint> defaultMinSnapWaypoints() {
 void MinSnapParams::validate() const {
   auto fail = [](const std::string& what) { throw ConfigError("MinSnapParams: " + what); };
   if (!(std::isfinite(maxSpeed) && maxSpeed > 0.0)) {
-    fail("maxSpeed must be positive and finite, got " + num(maxSpeed));
+    fail("maxSpeed must be positive and finite, got " + formatNumber(maxSpeed));
   }
   if (!(std::isfinite(maxAcceleration) && maxAcceleration > 0.0)) {
-    fail("maxAcceleration must be positive and finite, got " + num(maxAcceleration));
+    fail("maxAcceleration must be positive and finite, got " + formatNumber(maxAcceleration));
   }
   if (!(std::isfinite(duration) && duration >= 0.0)) {
-    fail("duration must be >= 0 (0: from the limits), got " + num(duration));
+    fail("duration must be >= 0 (0: from the limits), got " + formatNumber(duration));
   }
   if (timeRefinementIterations < 0 || timeRefinementIterations > 1000) {
     fail("timeRefinementIterations must lie in [0, 1000], got " +
@@ -235,8 +231,8 @@ void MinSnapParams::validate() const {
     }
     if (timed && !std::isfinite(*w[i].t)) fail(wpName(i) + ": time is not finite");
     if (i > 0 && timed && !(*w[i].t > *w[i - 1].t)) {
-      fail(wpName(i) + ": time " + num(*w[i].t) + " is not after the previous waypoint's " +
-           num(*w[i - 1].t));
+      fail(wpName(i) + ": time " + formatNumber(*w[i].t) +
+           " is not after the previous waypoint's " + formatNumber(*w[i - 1].t));
     }
     if (i > 0 && !timed && (w[i].p - w[i - 1].p).norm() < 1e-9) {
       fail(wpName(i) + " coincides with " + wpName(i - 1) + " (give times to hover between them)");

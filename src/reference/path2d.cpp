@@ -8,11 +8,13 @@
 #include <numbers>
 #include <utility>
 
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/manifold/so2.hpp"
 
 namespace ommpc::reference {
 namespace {
+using detail::formatNumber;
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kMaxSamplesPerSegment = 4096;
@@ -24,12 +26,6 @@ constexpr double kGlX[5] = {0.5 - 0.5 * 0.9061798459386640, 0.5 - 0.5 * 0.538469
 constexpr double kGlW[5] = {0.5 * 0.2369268850561891, 0.5 * 0.4786286704993665,
                             0.5 * 0.5688888888888889, 0.5 * 0.4786286704993665,
                             0.5 * 0.2369268850561891};
-
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() * b.y() - a.y() * b.x();
@@ -104,15 +100,17 @@ Path2d::Path2d(std::vector<Eigen::Vector2d> waypoints, bool closed, std::string 
   for (int i = 0; i < N; ++i) {
     if (!waypoints_[i].allFinite()) {
       throw ConfigError(who + "waypoint " + std::to_string(i) + " is not finite (" +
-                        num(waypoints_[i].x()) + ", " + num(waypoints_[i].y()) + ")");
+                        formatNumber(waypoints_[i].x()) + ", " + formatNumber(waypoints_[i].y()) +
+                        ")");
     }
     scale = std::max(scale, waypoints_[i].cwiseAbs().maxCoeff());
   }
   for (int i = 0; i + 1 < N + (closed_ ? 1 : 0); ++i) {
     const int j = (i + 1) % N;
     if ((waypoints_[j] - waypoints_[i]).norm() <= 1e-9 * scale) {
-      throw ConfigError(who + "waypoint " + std::to_string(j) + " (" + num(waypoints_[j].x()) +
-                        ", " + num(waypoints_[j].y()) + ") repeats waypoint " + std::to_string(i) +
+      throw ConfigError(who + "waypoint " + std::to_string(j) + " (" +
+                        formatNumber(waypoints_[j].x()) + ", " + formatNumber(waypoints_[j].y()) +
+                        ") repeats waypoint " + std::to_string(i) +
                         (j == 0 ? " (a closed path closes itself: do not repeat the first)" : ""));
     }
   }

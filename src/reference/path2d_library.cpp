@@ -11,26 +11,17 @@
 #include <vector>
 
 #include "../util/input.hpp"
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/path2d.hpp"
 #include "ommpc/reference/trajectory_file.hpp"
 
 namespace ommpc::reference {
 namespace {
+using detail::lower;
+using detail::trim;
 
 constexpr double kPi = std::numbers::pi;
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 std::string join(const std::vector<std::string>& names) {
   std::string s;

@@ -9,10 +9,12 @@
 #include <utility>
 #include <vector>
 
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::reference {
 namespace {
+using detail::formatNumber;
 
 constexpr int kCoefficients = kMaxPolynomialDegree + 1;
 
@@ -146,12 +148,6 @@ void requireOrder(int order, const char* where) {
   }
 }
 
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", x);
-  return buf;
-}
-
 }  // namespace
 
 PiecewisePolynomial::PiecewisePolynomial(std::vector<double> breaks,
@@ -168,8 +164,8 @@ PiecewisePolynomial::PiecewisePolynomial(std::vector<double> breaks,
     }
     if (i > 0 && !(breaks_[i] > breaks_[i - 1])) {
       throw ConfigError("PiecewisePolynomial: breaks must increase strictly (break " +
-                        std::to_string(i) + " = " + num(breaks_[i]) + " after " +
-                        num(breaks_[i - 1]) + ")");
+                        std::to_string(i) + " = " + formatNumber(breaks_[i], 9) + " after " +
+                        formatNumber(breaks_[i - 1], 9) + ")");
     }
   }
   degree_ = 0;
@@ -254,7 +250,7 @@ PiecewisePolynomial::Coefficients hermiteSegment(const PiecewisePolynomial::Deri
   requireOrder(order, "hermiteSegment");
   if (!(std::isfinite(T) && T > 0.0)) {
     throw ConfigError("hermiteSegment: the segment length must be positive and finite, got " +
-                      num(T));
+                      formatNumber(T, 9));
   }
   const int n = order + 1;
   if (!start.topRows(n).allFinite() || !end.topRows(n).allFinite()) {
@@ -298,8 +294,8 @@ PiecewisePolynomial solveMinSnapSpline(const std::vector<SplineKnot>& knots, int
       T[k - 1] = knots[k].t - knots[k - 1].t;
       if (!(T[k - 1] > 0.0)) {
         throw ConfigError("solveMinSnapSpline: knot times must increase strictly (knot " +
-                          std::to_string(k) + " at " + num(knots[k].t) + " after " +
-                          num(knots[k - 1].t) + ")");
+                          std::to_string(k) + " at " + formatNumber(knots[k].t, 9) + " after " +
+                          formatNumber(knots[k - 1].t, 9) + ")");
       }
     }
     for (int ch = 0; ch < kFlatChannels; ++ch) {
@@ -454,7 +450,7 @@ PolynomialTrajectory::PolynomialTrajectory(std::string name, PiecewisePolynomial
   }
   if (polynomial_.startTime() != 0.0) {
     throw ConfigError("PolynomialTrajectory '" + name_ + "': must start at t = 0, starts at " +
-                      num(polynomial_.startTime()));
+                      formatNumber(polynomial_.startTime(), 9));
   }
 }
 

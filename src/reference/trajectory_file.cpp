@@ -17,32 +17,18 @@
 #include <utility>
 
 #include "../util/input.hpp"
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/min_snap.hpp"
 #include "ommpc/reference/spline.hpp"
 
 namespace ommpc::reference {
 namespace {
+using detail::formatNumber;
+using detail::lower;
+using detail::trim;
 
 constexpr double kPi = std::numbers::pi;
-
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 std::vector<std::string_view> split(std::string_view line) {
   std::vector<std::string_view> out;
@@ -279,9 +265,9 @@ std::string explainSplineFailure(const CsvTable& table, int timeColumn) {
   const double step = table.at(shortest, timeColumn) - table.at(shortest - 1, timeColumn);
   return table.path +
          ": the rows cannot be joined by a finite spline (the derivatives overflow): " +
-         "the shortest time step is " + num(step) + " s (lines " +
+         "the shortest time step is " + formatNumber(step) + " s (lines " +
          std::to_string(table.lines[shortest - 1]) + "-" + std::to_string(table.lines[shortest]) +
-         "), the largest value " + num(table.at(bigRow, bigCol)) + " (line " +
+         "), the largest value " + formatNumber(table.at(bigRow, bigCol)) + " (line " +
          std::to_string(table.lines[bigRow]) + ", column '" + table.columns[bigCol] +
          "'); space the rows further apart in time or check the units of the values";
 }
@@ -359,8 +345,9 @@ TrajectoryPtr trajectoryFromTable(const CsvTable& table, const TrajectoryFileOpt
   for (int r = 1; r < K; ++r) {
     const double t = table.at(r, ct), tp = table.at(r - 1, ct);
     if (!(t > tp)) {
-      throw ConfigError(table.where(r) + ": time " + num(t) + " is not after the previous row's " +
-                        num(tp) + " (times must increase strictly)");
+      throw ConfigError(table.where(r) + ": time " + formatNumber(t) +
+                        " is not after the previous row's " + formatNumber(tp) +
+                        " (times must increase strictly)");
     }
   }
 
@@ -369,12 +356,12 @@ TrajectoryPtr trajectoryFromTable(const CsvTable& table, const TrajectoryFileOpt
   std::vector<double> t(K);
   for (int r = 0; r < K; ++r) t[r] = table.at(r, ct) - t0;
   if (!std::isfinite(t[K - 1])) {
-    throw ConfigError(table.where(K - 1) + ": the times span from " + num(t0) + " to " +
-                      num(table.at(K - 1, ct)) + " s, too long to be represented");
+    throw ConfigError(table.where(K - 1) + ": the times span from " + formatNumber(t0) + " to " +
+                      formatNumber(table.at(K - 1, ct)) + " s, too long to be represented");
   }
   for (int r = 1; r < K; ++r) {
     if (!(t[r] > t[r - 1])) {
-      throw ConfigError(table.where(r) + ": time " + num(table.at(r, ct)) +
+      throw ConfigError(table.where(r) + ": time " + formatNumber(table.at(r, ct)) +
                         " is too close to the previous row's to be resolved");
     }
   }
@@ -447,10 +434,10 @@ TrajectoryPtr trajectoryFromTable(const CsvTable& table, const TrajectoryFileOpt
                                     ? path + ":" + std::to_string(table.lines[r]) + "-" +
                                           std::to_string(table.lines[r + 1]) + " (between the rows)"
                                     : table.where(r);
-      throw ConfigError(where + ": thrust reference |a - g| = " + num(thrust) +
-                        " m/s^2 is outside the vehicle's range [" + num(q.thrustMin) + ", " +
-                        num(q.thrustMax) + "] (a = (" + num(a.x()) + ", " + num(a.y()) + ", " +
-                        num(a.z()) + ") m/s^2)");
+      throw ConfigError(where + ": thrust reference |a - g| = " + formatNumber(thrust) +
+                        " m/s^2 is outside the vehicle's range [" + formatNumber(q.thrustMin) +
+                        ", " + formatNumber(q.thrustMax) + "] (a = (" + formatNumber(a.x()) + ", " +
+                        formatNumber(a.y()) + ", " + formatNumber(a.z()) + ") m/s^2)");
     };
     for (int r = 0; r < K; ++r) {
       check(r, false);
@@ -467,16 +454,17 @@ void writeTrajectoryFile(const std::string& path, const Trajectory& trajectory, 
                          const TrajectoryFileColumns& columns) {
   const double T = trajectory.duration();
   if (!(std::isfinite(dt) && dt > 0.0)) {
-    throw ConfigError(path + ": sample period dt must be positive and finite, got " + num(dt));
+    throw ConfigError(path + ": sample period dt must be positive and finite, got " +
+                      formatNumber(dt));
   }
   if (!(std::isfinite(T) && T > 0.0)) {
-    throw ConfigError(path + ": trajectory '" + trajectory.name() + "' has duration " + num(T) +
-                      "; a file needs a positive duration");
+    throw ConfigError(path + ": trajectory '" + trajectory.name() + "' has duration " +
+                      formatNumber(T) + "; a file needs a positive duration");
   }
   const double rows = std::ceil(T / dt);
   if (!(rows <= 1e7)) {
-    throw ConfigError(path + ": " + num(rows + 1) + " rows (duration " + num(T) + " s, dt " +
-                      num(dt) + " s) exceed the limit of 10^7");
+    throw ConfigError(path + ": " + formatNumber(rows + 1) + " rows (duration " + formatNumber(T) +
+                      " s, dt " + formatNumber(dt) + " s) exceed the limit of 10^7");
   }
   const int n = std::max(1, static_cast<int>(rows));
   std::ofstream out(path);
@@ -500,7 +488,7 @@ void writeTrajectoryFile(const std::string& path, const Trajectory& trajectory, 
       if (g > 0 && !groups[g - 1]) continue;
       if (!vec[g]->allFinite()) {
         throw ConfigError(path + ": trajectory '" + trajectory.name() + "' has a non-finite " +
-                          kGroupNames[g] + " at t = " + num(t));
+                          kGroupNames[g] + " at t = " + formatNumber(t));
       }
       for (int a = 0; a < 3; ++a) {
         line += ',';
@@ -518,7 +506,7 @@ void writeTrajectoryFile(const std::string& path, const Trajectory& trajectory, 
     if ((columns.heading && !std::isfinite(f.heading)) ||
         (columns.headingRate && !std::isfinite(f.headingRate))) {
       throw ConfigError(path + ": trajectory '" + trajectory.name() +
-                        "' has a non-finite heading at t = " + num(t));
+                        "' has a non-finite heading at t = " + formatNumber(t));
     }
     out << line << '\n';
   }
@@ -559,8 +547,8 @@ std::vector<Waypoint> waypointsFromTable(const CsvTable& table) {
     if (ct >= 0) w[r].t = table.at(r, ct);
     if (r == 0) continue;
     if (ct >= 0 && !(*w[r].t > *w[r - 1].t)) {
-      throw ConfigError(table.where(r) + ": time " + num(*w[r].t) +
-                        " is not after the previous row's " + num(*w[r - 1].t) +
+      throw ConfigError(table.where(r) + ": time " + formatNumber(*w[r].t) +
+                        " is not after the previous row's " + formatNumber(*w[r - 1].t) +
                         (*w[r].t == *w[r - 1].t ? " (two waypoints at the same time)" : "") +
                         "; times must increase strictly");
     }
@@ -571,7 +559,7 @@ std::vector<Waypoint> waypointsFromTable(const CsvTable& table) {
   }
   if (ct >= 0 && !std::isfinite(*w.back().t - *w.front().t)) {
     throw ConfigError(table.where(table.rowCount() - 1) + ": the times span from " +
-                      num(*w.front().t) + " to " + num(*w.back().t) +
+                      formatNumber(*w.front().t) + " to " + formatNumber(*w.back().t) +
                       " s, too long to be represented");
   }
   return w;
@@ -607,16 +595,16 @@ TrajectoryPtr minSnapFromTable(const CsvTable& table, const MinSnapParams& param
         table.path +
         ": no finite minimum-snap trajectory passes through these waypoints: the "
         "largest coordinate is " +
-        num(w[far].p.cwiseAbs().maxCoeff()) + " m (line " + std::to_string(table.lines[far]) +
-        "), the closest consecutive waypoints are " +
-        num((w[closest].p - w[closest - 1].p).norm()) + " m apart (lines " +
+        formatNumber(w[far].p.cwiseAbs().maxCoeff()) + " m (line " +
+        std::to_string(table.lines[far]) + "), the closest consecutive waypoints are " +
+        formatNumber((w[closest].p - w[closest - 1].p).norm()) + " m apart (lines " +
         std::to_string(table.lines[closest - 1]) + "-" + std::to_string(table.lines[closest]) + ")";
     if (timed) {
       std::size_t shortest = 1;
       for (std::size_t i = 2; i < w.size(); ++i) {
         if (*w[i].t - *w[i - 1].t < *w[shortest].t - *w[shortest - 1].t) shortest = i;
       }
-      msg += ", the shortest time step is " + num(*w[shortest].t - *w[shortest - 1].t) +
+      msg += ", the shortest time step is " + formatNumber(*w[shortest].t - *w[shortest - 1].t) +
              " s (lines " + std::to_string(table.lines[shortest - 1]) + "-" +
              std::to_string(table.lines[shortest]) + ")";
     }

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <string>
 
+#include "../util/text.hpp"
 #include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/sim/quadrotor_plant.hpp"
@@ -29,12 +30,7 @@ Eigen::Matrix3d QuadrotorPlantParams::inertiaMatrix() const {
 }
 
 namespace {
-
-std::string num(double x) {
-  std::ostringstream os;
-  os << x;
-  return os.str();
-}
+using detail::formatNumber;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw ConfigError("QuadrotorPlantParams: " + what);
@@ -47,7 +43,7 @@ bool finite(const Eigen::Vector3d& v) {
 }  // namespace
 
 void QuadrotorPlantParams::validate() const {
-  require(std::isfinite(mass) && mass > 0.0, "mass must be positive (" + num(mass) + ")");
+  require(std::isfinite(mass) && mass > 0.0, "mass must be positive (" + formatNumber(mass) + ")");
   require(std::isfinite(gravity) && gravity > 0.0, "gravity must be positive");
   require(finite(inertia) && finite(inertiaProducts), "inertia must be finite");
   require((inertia.array() > 0.0).all(), "inertia: the moments must be positive");
@@ -59,7 +55,7 @@ void QuadrotorPlantParams::validate() const {
   require(l[0] + l[1] >= l[2] - slack,
           "the inertia matrix violates the triangle inequality of a rigid body "
           "(principal moments " +
-              num(l[0]) + ", " + num(l[1]) + ", " + num(l[2]) + ")");
+              formatNumber(l[0]) + ", " + formatNumber(l[1]) + ", " + formatNumber(l[2]) + ")");
   require(std::isfinite(integratorRate) && integratorRate >= 1000.0,
           "integrator_rate must be at least 1000 Hz");
   require(std::isfinite(latency) && latency >= 0.0 && latency <= 0.5,
@@ -70,12 +66,12 @@ void QuadrotorPlantParams::validate() const {
           "motor.thrust_min must be >= 0");
   require(std::isfinite(motor.thrustMax) && motor.thrustMax > motor.thrustMin,
           "motor.thrust_max must exceed motor.thrust_min");
-  require(4.0 * motor.thrustMax > weight, "4 motor.thrust_max (" + num(4.0 * motor.thrustMax) +
-                                              " N) must exceed the weight mass * gravity (" +
-                                              num(weight) + " N)");
-  require(4.0 * motor.thrustMin < weight, "4 motor.thrust_min (" + num(4.0 * motor.thrustMin) +
-                                              " N) must be below the weight mass * gravity (" +
-                                              num(weight) + " N)");
+  require(4.0 * motor.thrustMax > weight,
+          "4 motor.thrust_max (" + formatNumber(4.0 * motor.thrustMax) +
+              " N) must exceed the weight mass * gravity (" + formatNumber(weight) + " N)");
+  require(4.0 * motor.thrustMin < weight,
+          "4 motor.thrust_min (" + formatNumber(4.0 * motor.thrustMin) +
+              " N) must be below the weight mass * gravity (" + formatNumber(weight) + " N)");
   const double minTau = 2.0 / integratorRate;
   require(std::isfinite(motor.tauUp) && motor.tauUp >= minTau && motor.tauUp <= 1.0,
           "motor.tau_up must lie in [2 / integrator_rate, 1] s");

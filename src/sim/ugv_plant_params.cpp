@@ -3,6 +3,7 @@
 #include <sstream>
 #include <string>
 
+#include "../util/text.hpp"
 #include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/sim/ugv_plant.hpp"
@@ -20,12 +21,7 @@ const char* toString(UgvKinematics kinematics) {
 }
 
 namespace {
-
-std::string num(double x) {
-  std::ostringstream os;
-  os << x;
-  return os.str();
-}
+using detail::formatNumber;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw ConfigError("UgvPlantParams: " + what);
@@ -43,9 +39,9 @@ bool positive(double x) {
 
 void UgvPlantParams::validate() const {
   require(std::isfinite(integratorRate) && integratorRate >= 200.0 && integratorRate <= 1e5,
-          "integrator_rate must lie in [200, 1e5] Hz (" + num(integratorRate) + ")");
+          "integrator_rate must lie in [200, 1e5] Hz (" + formatNumber(integratorRate) + ")");
   require(std::isfinite(latency) && latency >= 0.0 && latency <= 1.0,
-          "latency must lie in [0, 1] s (" + num(latency) + ")");
+          "latency must lie in [0, 1] s (" + formatNumber(latency) + ")");
   require(kinematics == UgvKinematics::Model || kinematics == UgvKinematics::Exact,
           "kinematics must be model or exact");
   // RK4 resolves a first-order lag when the step is at most half its time constant.
@@ -53,14 +49,14 @@ void UgvPlantParams::validate() const {
   require(std::isfinite(speed.timeConstant) && speed.timeConstant >= minTau &&
               speed.timeConstant <= 10.0,
           "speed.time_constant must lie in [2 / integrator_rate, 10] s (" +
-              num(speed.timeConstant) + ")");
+              formatNumber(speed.timeConstant) + ")");
   require(positive(speed.max), "speed.max must be positive");
   require(positive(speed.maxAcceleration), "speed.max_acceleration must be positive");
   require(positive(speed.maxDeceleration), "speed.max_deceleration must be positive");
   require(std::isfinite(yawRate.timeConstant) && yawRate.timeConstant >= minTau &&
               yawRate.timeConstant <= 10.0,
           "yaw_rate.time_constant must lie in [2 / integrator_rate, 10] s (" +
-              num(yawRate.timeConstant) + ")");
+              formatNumber(yawRate.timeConstant) + ")");
   require(positive(yawRate.max), "yaw_rate.max must be positive");
   require(nonNegative(slip.sigma), "slip.sigma must be >= 0");
   require(positive(slip.referenceSpeed), "slip.reference_speed must be positive");

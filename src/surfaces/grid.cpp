@@ -11,41 +11,20 @@
 #include <sstream>
 
 #include "../util/input.hpp"
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::surfaces {
 
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+using detail::formatNumber;
+using detail::trim;
 
 std::string inFile(const std::string& path) {
   return "file '" + path + "'";
 }
 std::string atLine(const std::string& path, int line) {
   return inFile(path) + ", line " + std::to_string(line);
-}
-
-std::string_view trim(std::string_view s) {
-  const char* ws = " \t\r\n";
-  const std::size_t b = s.find_first_not_of(ws);
-  if (b == std::string_view::npos) return {};
-  const std::size_t e = s.find_last_not_of(ws);
-  return s.substr(b, e - b + 1);
-}
-
-/// Parses a whole field as a double; false if it is not a number.
-bool parseDouble(std::string_view s, double& v) {
-  s = trim(s);
-  if (s.empty()) return false;
-  if (s.front() == '+') s.remove_prefix(1);
-  const char* end = s.data() + s.size();
-  const auto r = std::from_chars(s.data(), end, v);
-  return r.ec == std::errc() && r.ptr == end;
 }
 
 /// Hermite data [p(0), p(1), p'(0), p'(1)] → power coefficients [a0, a1, a2, a3].
@@ -69,8 +48,8 @@ Eigen::AlignedBox2d ElevationGrid::box() const {
 void ElevationGrid::validate(const std::string& source) const {
   if (!origin.allFinite()) throw ConfigError(source + ": the origin must be finite");
   if (!std::isfinite(dx) || !(dx > 0.0) || !std::isfinite(dy) || !(dy > 0.0)) {
-    throw ConfigError(source + ": the spacings must be positive and finite (dx = " + num(dx) +
-                      ", dy = " + num(dy) + ")");
+    throw ConfigError(source + ": the spacings must be positive and finite (dx = " +
+                      formatNumber(dx) + ", dy = " + formatNumber(dy) + ")");
   }
   if (nx() < 4 || ny() < 4) {
     throw ConfigError(source + ": " + std::to_string(nx()) + " x " + std::to_string(ny()) +
@@ -212,7 +191,7 @@ std::vector<double> parseHeaderNumbers(std::string_view s, const std::string& pa
   std::istringstream is(text);
   while (is >> field) {
     double v;
-    if (!parseDouble(field, v) || !std::isfinite(v)) {
+    if (!detail::parseNumber(trim(field), v) || !std::isfinite(v)) {
       throw ConfigError(atLine(path, line) + ": '" + key + "' value " + detail::quote(field) +
                         " is not a finite number");
     }
@@ -292,7 +271,7 @@ ElevationGrid parseElevationCsv(std::string_view contents, const std::string& pa
         throw ConfigError(atLine(path, line) + ", column " + std::to_string(column) +
                           ": empty field");
       }
-      if (!parseDouble(field, v)) {
+      if (!detail::parseNumber(trim(field), v)) {
         throw ConfigError(atLine(path, line) + ", column " + std::to_string(column) + ": " +
                           detail::quote(trim(field)) + " is not a number");
       }

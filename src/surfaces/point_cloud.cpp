@@ -15,23 +15,19 @@
 #include <vector>
 
 #include "../util/input.hpp"
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::surfaces {
 
 namespace {
+using detail::formatNumber;
 
 std::string inFile(const std::string& path) {
   return "file '" + path + "'";
 }
 std::string atLine(const std::string& path, int line) {
   return inFile(path) + ", line " + std::to_string(line);
-}
-
-std::string num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
 }
 
 std::vector<std::string_view> splitTokens(std::string_view s) {
@@ -44,13 +40,6 @@ std::vector<std::string_view> splitTokens(std::string_view s) {
     if (p > b) out.push_back(s.substr(b, p - b));
   }
   return out;
-}
-
-bool parseDouble(std::string_view s, double& v) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
 PointCloud toCloud(const std::vector<Eigen::Vector3d>& pts) {
@@ -226,7 +215,7 @@ PointCloud parsePly(std::string_view contents, const std::string& path,
       const int idx = static_cast<int>(q);
       if (idx == ix || idx == iy || idx == iz) {
         double v;
-        if (!parseDouble(t[pos], v)) {
+        if (!detail::parseNumber(t[pos], v)) {
           throw ConfigError(atLine(path, line) + ": vertex " + V.properties[q].name + " " +
                             detail::quote(t[pos]) + " is not a number");
         }
@@ -296,7 +285,7 @@ PointCloud parseXyz(std::string_view contents, const std::string& path,
     Eigen::Vector3d p;
     for (int c = 0; c < 3; ++c) {
       double v;
-      if (!parseDouble(t[static_cast<std::size_t>(c)], v)) {
+      if (!detail::parseNumber(t[static_cast<std::size_t>(c)], v)) {
         throw ConfigError(atLine(path, line) + ": " + "xyz"[c] + std::string(" value ") +
                           detail::quote(t[static_cast<std::size_t>(c)]) + " is not a number");
       }
@@ -655,14 +644,14 @@ static GroundFit fitGroundImpl(const PointCloud& cloud, const GroundFitParams& P
   const Eigen::Vector2d size = area.sizes();
   const double cellsX = std::ceil(size.x() / h - 1e-9), cellsY = std::ceil(size.y() / h - 1e-9);
   if (!(cellsX >= 3.0) || !(cellsY >= 3.0)) {
-    throw ConfigError("fitGround: the area " + num(size.x()) + " m x " + num(size.y()) +
-                      " m must span more than 2 spacings (" + num(h) +
-                      " m) per axis: a C2 spline needs 4 nodes");
+    throw ConfigError("fitGround: the area " + formatNumber(size.x()) + " m x " +
+                      formatNumber(size.y()) + " m must span more than 2 spacings (" +
+                      formatNumber(h) + " m) per axis: a C2 spline needs 4 nodes");
   }
   if (!((cellsX + 1.0) * (cellsY + 1.0) <= static_cast<double>(P.max_cells))) {
-    throw ConfigError("fitGround: the area " + num(size.x()) + " m x " + num(size.y()) +
-                      " m at a spacing of " + num(h) + " m needs " +
-                      num((cellsX + 1.0) * (cellsY + 1.0)) +
+    throw ConfigError("fitGround: the area " + formatNumber(size.x()) + " m x " +
+                      formatNumber(size.y()) + " m at a spacing of " + formatNumber(h) +
+                      " m needs " + formatNumber((cellsX + 1.0) * (cellsY + 1.0)) +
                       " grid nodes, more than max_cells = " + std::to_string(P.max_cells) +
                       "; use a larger spacing, a smaller area (a cloud with stray far points has a "
                       "large bounding box), or raise max_cells");
