@@ -134,16 +134,12 @@ void PendulumPlant::reset(const Point& x, const Input& u) {
   x_ = x;
   ua_ = uc_ = u;
   t_ = 0.0;
-  pending_.clear();
+  delay_ = control::CommandHistory<Input>(latency(), u);
 }
 
 void PendulumPlant::command(const Input& u) {
   ommpc::detail::requireFinite(u, "PendulumPlant::command");
-  if (latency() > 0.0) {
-    pending_.emplace_back(t_ + latency_, u);
-  } else {
-    uc_ = u;
-  }
+  delay_.push(t_, u);
 }
 
 void PendulumPlant::advance(double dt) {
@@ -155,10 +151,8 @@ void PendulumPlant::advance(double dt) {
   const double gamma = model_.gravityOverLength();
   const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
   for (int s = 0; s < substeps_; ++s) {
-    while (!pending_.empty() && pending_.front().first <= t_ + 1e-12) {
-      uc_ = pending_.front().second;
-      pending_.pop_front();
-    }
+    delay_.dropBefore(t_);
+    uc_ = delay_.actingAt(t_);
     // The applied input over the substep: the command (ideal) or its first-order lag, exact.
     const bool lagged = realistic_ && lag_ > 0.0;
     const Input u0 = lagged ? ua_ : uc_;

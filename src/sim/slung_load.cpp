@@ -134,11 +134,14 @@ const config::Schema<SlungLoadConfig>& slungLoadSchema() {
       {"plant", "thrust_lag", &C::thrustLag, 0.0, 1.0, "first-order thrust lag, s (realistic)"},
       {"plant", "rate_lag", &C::rateLag, 0.0, 1.0, "first-order body-rate lag, s (realistic)"},
       {"plant", "latency", &C::latency, 0.0, 1.0, "command latency, s (realistic)"},
-      {"plant", "quad_drag", &C::quadDrag, 0.0, 1e3, "linear drag on the quadrotor, N s/m (realistic)"},
+      {"plant", "quad_drag", &C::quadDrag, 0.0, 1e3,
+       "linear drag on the quadrotor, N s/m (realistic)"},
       {"plant", "load_drag", &C::loadDrag, 0.0, 1e3, "linear drag on the load, N s/m (realistic)"},
       {"plant", "sensor_pos", &C::sensorPos, 0.0, 10.0, "std of the position noise, m (realistic)"},
-      {"plant", "sensor_vel", &C::sensorVel, 0.0, 10.0, "std of the velocity noise, m/s (realistic)"},
-      {"plant", "sensor_att_deg", &C::sensorAttDeg, 0.0, 90.0, "std of the attitude noise, deg (realistic)"},
+      {"plant", "sensor_vel", &C::sensorVel, 0.0, 10.0,
+       "std of the velocity noise, m/s (realistic)"},
+      {"plant", "sensor_att_deg", &C::sensorAttDeg, 0.0, 90.0,
+       "std of the attitude noise, deg (realistic)"},
       {"plant", "sensor_cable_deg", &C::sensorCableDeg, 0.0, 90.0,
        "std of the cable direction noise, deg (realistic)"},
       {"plant", "sensor_cable_rate", &C::sensorCableRate, 0.0, 100.0,
@@ -298,16 +301,12 @@ void SlungLoadPlant::reset(const Point& x, const Input& u) {
   x_ = x;
   ua_ = uc_ = u;
   t_ = 0.0;
-  pending_.clear();
+  delay_ = control::CommandHistory<Input>(latency(), u);
 }
 
 void SlungLoadPlant::command(const Input& u) {
   ommpc::detail::requireFinite(u, "SlungLoadPlant::command");
-  if (latency() > 0.0) {
-    pending_.emplace_back(t_ + latency_, u);
-  } else {
-    uc_ = u;
-  }
+  delay_.push(t_, u);
 }
 
 void SlungLoadPlant::advance(double dt) {
@@ -335,10 +334,8 @@ void SlungLoadPlant::advance(double dt) {
   };
   const Eigen::Vector4d tau(thrustLag_, rateLag_, rateLag_, rateLag_);
   for (int s = 0; s < substeps_; ++s) {
-    while (!pending_.empty() && pending_.front().first <= t_ + 1e-12) {
-      uc_ = pending_.front().second;
-      pending_.pop_front();
-    }
+    delay_.dropBefore(t_);
+    uc_ = delay_.actingAt(t_);
     // The applied input over the substep: the command (ideal) or its first-order lags, exact.
     Input u1 = uc_;
     if (realistic_)

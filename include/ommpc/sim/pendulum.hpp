@@ -10,13 +10,13 @@
 /// control period); `realistic` adds an actuator lag, a latency, a random disturbance torque
 /// and sensor noise.
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <iosfwd>
 #include <random>
 #include <string>
 
 #include "ommpc/config/schema.hpp"
+#include "ommpc/control/command_history.hpp"
 #include "ommpc/models/pendulum.hpp"
 #include "ommpc/sim/closed_loop.hpp"
 
@@ -98,7 +98,7 @@ class PendulumPlant {
   Point x_;
   Input ua_ = Input::Zero(), uc_ = Input::Zero();
   double t_ = 0.0;
-  std::deque<std::pair<double, Input>> pending_;  ///< commands not yet acting (latency)
+  control::CommandHistory<Input> delay_;  ///< commands not yet acting (latency)
 };
 static_assert(Plant<PendulumPlant, models::Pendulum>);
 

@@ -26,7 +26,6 @@
 /// adds first-order thrust and rate lags, a command latency, linear air drag on the quadrotor
 /// and the load (which neither controller models) and sensor noise.
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <iosfwd>
 #include <memory>
@@ -35,6 +34,7 @@
 #include <vector>
 
 #include "ommpc/config/schema.hpp"
+#include "ommpc/control/command_history.hpp"
 #include "ommpc/models/quadrotor.hpp"
 #include "ommpc/models/slung_load.hpp"
 #include "ommpc/reference/flatness.hpp"
@@ -160,7 +160,7 @@ class SlungLoadPlant {
   Point x_;
   Input ua_ = Input::Zero(), uc_ = Input::Zero();
   double t_ = 0.0;
-  std::deque<std::pair<double, Input>> pending_;
+  control::CommandHistory<Input> delay_;  ///< commands not yet acting (latency)
 };
 static_assert(Plant<SlungLoadPlant, models::SlungLoad>);
 
