@@ -81,6 +81,9 @@ if(OMMPC_BUILD_TESTS)
                                                       -c ${PROJECT_SOURCE_DIR}/tests/cli/slung_load_bad.yaml)
   set_tests_properties(cli.sim_slung_load_bad_config PROPERTIES PASS_REGULAR_EXPRESSION
     "slung_load_bad\\.yaml:4: unknown key 'model\\.cable_lenght'.*did you mean 'cable_length'")
+  add_test(NAME cli.sim_slung_load_twice COMMAND ommpc_cli sim slung-load --controllers ommpc,ommpc)
+  set_tests_properties(cli.sim_slung_load_twice PROPERTIES PASS_REGULAR_EXPRESSION
+    "--controllers: 'ommpc' is given twice")
   add_test(NAME cli.sim_slung_load_bad_controller COMMAND ommpc_cli sim slung-load --controllers pid)
   set_tests_properties(cli.sim_slung_load_bad_controller PROPERTIES PASS_REGULAR_EXPRESSION
     "pid not in \\{ommpc,ommpc-unaware\\}")

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "ommpc/errors.hpp"
 #include "ommpc/sim/slung_load.hpp"
 #include "output.hpp"
 #include "plot_scripts.hpp"
@@ -29,6 +30,11 @@ int runSimSlungLoad(const SimSlungLoadOptions& opt) {
   cfg.validate();
   const std::vector<std::string> controllers =
       opt.controllers.empty() ? sim::slungLoadControllers() : opt.controllers;
+  for (std::size_t i = 0; i < controllers.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (controllers[i] == controllers[j])
+        throw ConfigError("--controllers: '" + controllers[i] +
+                          "' is given twice (each controller runs once)");
 
   OutputDir out;
   if (!opt.out.empty() || opt.plot)

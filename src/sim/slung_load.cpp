@@ -6,6 +6,7 @@
 #include <numbers>
 #include <ostream>
 
+#include "../util/text.hpp"
 #include "ommpc/models/instances.hpp"
 #include "ommpc/reference/library.hpp"
 
@@ -171,6 +172,13 @@ void SlungLoadConfig::write(std::ostream& os) const {
 void SlungLoadConfig::validate() const {
   slungLoadSchema().validate(*this, "slung-load config");
   modelParams().validate();
+  // Before any table is built: the reference stores the attitude every 0.625 ms.
+  const double T = duration();
+  if (!(T <= kMaxDuration))
+    throw ConfigError("slung-load config: the run would last " + ommpc::detail::formatNumber(T) +
+                      " s (reference.hover_time, loops, speed, size, ramp_time, transfer_time, "
+                      "settle_time), more than " +
+                      ommpc::detail::formatNumber(kMaxDuration) + " s");
 }
 
 models::SlungLoadParams SlungLoadConfig::modelParams() const {

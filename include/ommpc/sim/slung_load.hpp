@@ -82,6 +82,8 @@ struct SlungLoadConfig {
   double sensorPos = 0.003, sensorVel = 0.01;  ///< m, m/s (realistic)
   double sensorAttDeg = 0.1, sensorCableDeg = 0.2, sensorCableRate = 0.01;  ///< (realistic)
 
+  static constexpr double kMaxDuration = 600.0;  ///< s, the longest run validate() accepts
+
   static SlungLoadConfig load(const std::string& path);
   void read(const config::Reader& root);  ///< and root.finish()
   void write(std::ostream& os) const;
