@@ -172,6 +172,15 @@ void SlungLoadConfig::write(std::ostream& os) const {
 void SlungLoadConfig::validate() const {
   slungLoadSchema().validate(*this, "slung-load config");
   modelParams().validate();
+  if (trajectory == "figure-eight" && speed > 0.0) {
+    // RampedPhase needs the ramps in and out to fit in the motion: ramp ≤ the loops' time.
+    const double loopsTime = 2.0 * std::numbers::pi * loops * std::numbers::sqrt2 * size / speed;
+    if (rampTime > loopsTime)
+      throw ConfigError(
+          "slung-load config: reference.ramp_time = " + ommpc::detail::formatNumber(rampTime) +
+          " s exceeds the time of the loops (" + ommpc::detail::formatNumber(loopsTime) +
+          " s from reference.loops, size and speed)");
+  }
   // Before any table is built: the reference stores the attitude every 0.625 ms.
   const double T = duration();
   if (!(T <= kMaxDuration))
@@ -507,8 +516,9 @@ SlungLoadRun runSlungLoadSimulation(const SlungLoadConfig& cfg, const std::strin
   run.loop.robot = "slung-load";
   run.loop.plant = cfg.plant;
   const double calm = path->motionEnd() + 1.0;
-  run.residualSwingDeg = run.loop.stats("swing_deg", calm).max;
-  run.loadErrFinalMean = run.loop.stats("load_err", calm).mean;
+  const LoopResult::Stats swing = run.loop.stats("swing_deg", calm);
+  run.residualSwingDeg = swing.n ? swing.max : -1.0;  // −1: the run stopped before the hover
+  run.loadErrFinalMean = swing.n ? run.loop.stats("load_err", calm).mean : -1.0;
   run.minTension = run.loop.stats("tension").min;
   run.loop.extra = {{"load_mass", cfg.loadMass},
                     {"cable_length", cfg.cableLength},

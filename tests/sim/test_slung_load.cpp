@@ -173,6 +173,15 @@ TEST(SlungLoadConfig, ARunLongerThanTheLimitIsRejectedBeforeAnythingIsBuilt) {
   EXPECT_THROW(sim::runSlungLoadSimulation(cfg, "ommpc"), ConfigError);
 }
 
+TEST(SlungLoadConfig, RampsLongerThanTheLoopsAreRejected) {
+  SlungLoadConfig cfg;
+  cfg.speed = 50.0;  // two loops in 0.71 s
+  cfg.rampTime = 5.0;
+  EXPECT_THROW(cfg.validate(), ConfigError);
+  cfg.rampTime = 0.5;
+  EXPECT_NO_THROW(cfg.validate());
+}
+
 TEST(SlungLoadSim, UnknownControllerIsAConfigError) {
   EXPECT_THROW(sim::runSlungLoadSimulation(SlungLoadConfig{}, "pid"), ConfigError);
 }

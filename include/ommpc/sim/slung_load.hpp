@@ -207,8 +207,10 @@ OnManifoldMpc<models::SlungLoad>::Settings slungLoadMpcSettings(const SlungLoadC
 
 struct SlungLoadRun {
   LoopResult loop;
-  double residualSwingDeg = 0.0;  ///< max swing in the final hover (after the motion, +1 s)
-  double loadErrFinalMean = 0.0;  ///< mean load error in the final hover, m
+  /// Max swing from vertical in the final hover (from 1 s after the motion); −1: the run
+  /// stopped before it.
+  double residualSwingDeg = 0.0;
+  double loadErrFinalMean = 0.0;  ///< mean load error in the final hover, m (−1: none)
   double minTension = 0.0;        ///< N (< 0: the cable would have gone slack)
 };
 
