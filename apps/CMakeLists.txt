@@ -43,6 +43,24 @@ if(OMMPC_BUILD_TESTS)
   add_test(NAME cli.sim_plot
            COMMAND ommpc_cli sim quadrotor -t hover -q --plot --out ${CMAKE_BINARY_DIR}/cli_sim_plot)
   set_tests_properties(cli.sim_plot PROPERTIES PASS_REGULAR_EXPRESSION "figures written to")
+  # The recovery study: its keys and the exit code (the recovery itself is asserted in
+  # tests/sim/test_recovery.cpp and tests/mpc/test_sqp.cpp).
+  add_test(NAME cli.sim_recovery_json
+           COMMAND ommpc_cli sim quadrotor --scenario recovery --trials 3
+                   --controllers ommpc-sqp,geometric --json -q)
+  set_tests_properties(cli.sim_recovery_json PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"controller\": \"ommpc-sqp\",[ \n]+\"trials\": 3,.*\"inverted\": 1,.*\"altitude_lost_max_m\": [0-9.e-]+,.*\"controller\": \"geometric\"")
+  add_test(NAME cli.sim_recovery_plot
+           COMMAND ommpc_cli sim quadrotor --scenario recovery --trials 2 --controllers ommpc-sqp,ommpc
+                   -q --plot --out ${CMAKE_BINARY_DIR}/cli_recovery_plot)
+  set_tests_properties(cli.sim_recovery_plot PROPERTIES PASS_REGULAR_EXPRESSION "figures written to")
+  add_test(NAME cli.sim_recovery_bad_controller
+           COMMAND ommpc_cli sim quadrotor --scenario recovery --controllers pid)
+  set_tests_properties(cli.sim_recovery_bad_controller PROPERTIES PASS_REGULAR_EXPRESSION
+    "unknown controller 'pid'.*ommpc-reference")
+  add_test(NAME cli.sim_no_trajectory COMMAND ommpc_cli sim quadrotor)
+  set_tests_properties(cli.sim_no_trajectory PROPERTIES PASS_REGULAR_EXPRESSION
+    "give -t/--trajectory")
 endif()
 
 if(OMMPC_BUILD_TESTS)

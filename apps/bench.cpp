@@ -45,6 +45,15 @@ int runBench(const BenchOptions& opt) {
     rows.push_back({"quadrotor-step/N=" + std::to_string(N), s.median_us, s.p99_us, s.max_us,
                     s.iters_mean, s.failures});
   }
+  // the iterated linearization about the plan: one real-time iteration, K = 3 SQP iterations
+  for (int K : {1, 3}) {
+    for (int N : {8, 20}) {
+      const auto s = bench::runQuadrotorStepCase(N, opt.steps, 7, K);
+      rows.push_back(
+          {std::string(K == 1 ? "quadrotor-rti" : "quadrotor-sqp3") + "/N=" + std::to_string(N),
+           s.median_us, s.p99_us, s.max_us, s.iters_mean, s.failures});
+    }
+  }
   // The full controller step of the closed loop (reference window sampling, latency prediction,
   // linearization, QP) as `ommpc sim quadrotor` runs it on helix-flips, realistic plant: the
   // default configuration, then one piece swapped at a time.

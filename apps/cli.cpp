@@ -7,6 +7,7 @@
 
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/compare.hpp"
+#include "ommpc/sim/recovery.hpp"
 #include "ommpc/sim/slung_load.hpp"
 #include "ommpc/sim/ugv_scenario.hpp"
 #include "ommpc/version.hpp"
@@ -64,8 +65,17 @@ void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt) {
   c->add_option("-t,--trajectory", opt.trajectories,
                 "library names (" + reference::joinNames(reference::trajectoryNames()) +
                     ") or CSV trajectory files; several allowed (comma-separated or repeated)")
-      ->delimiter(',')
-      ->required();
+      ->delimiter(',');
+  c->add_option("--scenario", opt.scenario,
+                "recovery: random starts (any attitude, rates, velocity) that must reach hover "
+                "above a floor, every controller on the same trials (instead of -t)")
+      ->check(CLI::IsMember({"recovery"}));
+  c->add_option("--trials", opt.trials, "recovery: number of seeded trials")
+      ->check(CLI::Range(1, 1000000));
+  c->add_option("--controllers", opt.controllers,
+                "recovery: controllers (" + reference::joinNames(sim::recoveryControllers()) +
+                    "; default: all)")
+      ->delimiter(',');
   c->add_option("--waypoints", opt.waypoints, "waypoint CSV file for the min-snap trajectory")
       ->check(CLI::ExistingFile);
   c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim)")

@@ -30,6 +30,9 @@ struct SimQuadrotorOptions {
   std::string waypoints, config, plant, out;
   std::string seed;  ///< empty: the configuration's
   bool plot = false, json = false, quiet = false;
+  std::string scenario;  ///< "recovery": the recovery study instead of trajectories
+  int trials = 1000;
+  std::vector<std::string> controllers;  ///< recovery: empty means every one
 };
 void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt);
 int runSimQuadrotor(const SimQuadrotorOptions& opt);

@@ -12,6 +12,7 @@
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/quadrotor_scenario.hpp"
+#include "ommpc/sim/recovery.hpp"
 #include "output.hpp"
 #include "plot_scripts.hpp"
 
@@ -55,6 +56,66 @@ void warnAbout(const sim::QuadrotorSummary& s) {
                  s.trajectory.c_str(), s.stepUsP99, s.controlPeriod * 1e6);
 }
 
+// `--scenario recovery`: the study's table, per-trial CSV, the inverted trial 0's logs and figure.
+int runRecovery(const SimQuadrotorOptions& opt, const sim::QuadrotorSimConfig& cfg) {
+  sim::RecoveryOptions ro;
+  ro.trials = opt.trials;
+  ro.seed = cfg.seed;
+  std::vector<std::string> ctrls = opt.controllers;
+  if (ctrls.empty()) ctrls = sim::recoveryControllers();
+  for (std::size_t i = 0; i < ctrls.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (ctrls[i] == ctrls[j]) throw ConfigError("--controllers: '" + ctrls[i] + "' given twice");
+  OutputDir out;
+  if (!opt.out.empty() || opt.plot)
+    out = OutputDir(opt.out.empty() ? "ommpc-recovery" : opt.out,
+                    {"summary.json", "config.yaml", "recovery.md", "trials.csv"});
+  const bool tty = !opt.quiet && isatty(STDERR_FILENO);
+  std::vector<std::vector<sim::RecoveryTrial>> trials;
+  const auto rows = sim::runRecoveryStudy(cfg, ctrls, ro, &trials, [&](int done, int total) {
+    if (tty) std::fprintf(stderr, "\rrecovery: %d / %d trials", done, total);
+  });
+  if (tty) std::fprintf(stderr, "\r%60s\r", "");
+  std::vector<std::string> objects;
+  for (const auto& r : rows) objects.push_back(sim::recoveryJson(r));
+  const std::string json = jsonArray(objects);
+  const std::string md = sim::recoveryMarkdown(rows, ro, cfg);
+  if (opt.json)
+    std::cout << json;
+  else
+    std::cout << md;
+  if (out.enabled()) {
+    std::ostringstream csv;
+    csv << "controller,trial,inverted,success,recovery_time_s,altitude_lost_m,below_floor,"
+           "diverged,solver_failures,reason\n";
+    for (std::size_t c = 0; c < ctrls.size(); ++c)
+      for (const auto& t : trials[c]) {
+        std::string reason = t.reason;
+        std::replace(reason.begin(), reason.end(), '"', '\'');
+        csv << ctrls[c] << ',' << t.trial << ',' << t.inverted << ',' << t.success << ','
+            << t.recoveryTime << ',' << t.altitudeLost << ',' << t.floorViolated << ','
+            << t.diverged << ',' << t.solverFailures << ",\"" << reason << "\"\n";
+      }
+    out.write("trials.csv", csv.str());
+    out.write("recovery.md", md);
+    // trial 0 starts exactly inverted: each controller's flight of it
+    std::vector<std::string> logs;
+    for (const auto& c : ctrls) {
+      std::vector<sim::QuadrotorLogRow> log;
+      sim::runRecoveryTrial(cfg, c, ro, 0, &log);
+      std::ostringstream os;
+      sim::writeCsvLog(os, log);
+      logs.push_back(out.write(out.uniqueName("inverted-" + c, ".csv"), os.str()));
+    }
+    writeRunRecord(out, cfg, json);
+    if (opt.plot) {
+      runPlotScript(out, "plot_recovery.py", kPlotRecoveryPy, logs, "the recovery figure");
+      if (!opt.json) std::printf("figures written to %s\n", out.dir().c_str());
+    }
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int runSimQuadrotor(const SimQuadrotorOptions& opt) {
@@ -62,6 +123,14 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
       opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
   if (!opt.seed.empty()) cfg.seed = parseSeed(opt.seed, "--seed");
+  if (opt.scenario == "recovery") {
+    if (!opt.trajectories.empty() || !opt.waypoints.empty())
+      throw ConfigError("--scenario recovery flies its own starts: drop -t / --waypoints");
+    return runRecovery(opt, cfg);
+  }
+  if (opt.trajectories.empty()) throw ConfigError("give -t/--trajectory (or --scenario recovery)");
+  if (!opt.controllers.empty() || opt.trials != 1000)
+    throw ConfigError("--controllers and --trials belong to --scenario recovery");
   if (!opt.waypoints.empty() && std::find(opt.trajectories.begin(), opt.trajectories.end(),
                                           "min-snap") == opt.trajectories.end())
     throw ConfigError(

@@ -104,7 +104,8 @@ struct Loop {
   }
 };
 
-std::unique_ptr<Loop<Quadrotor>> makeQuadrotorLoop(int N, int maxSteps, std::uint64_t seed) {
+std::unique_ptr<Loop<Quadrotor>> makeQuadrotorLoop(int N, int maxSteps, std::uint64_t seed,
+                                                   int iterations) {
   models::QuadrotorParams p;
   p.rateMax = 12.0;
   const Quadrotor q(p);
@@ -116,6 +117,11 @@ std::unique_ptr<Loop<Quadrotor>> makeQuadrotorLoop(int N, int maxSteps, std::uin
   s.R = models::paperInputWeight();
   s.uMin = q.inputLowerBound();
   s.uMax = q.inputUpperBound();
+  if (iterations > 0) {
+    s.linearizeAbout = LinearizeAbout::Plan;
+    s.sqp.maxIterations = iterations;
+    s.sqp.tolerance = 0.0;
+  }
   auto loop = std::make_unique<Loop<Quadrotor>>(q, s, maxSteps, seed);
   const int len = maxSteps + N + 1;
   loop->xd.reserve(len);
@@ -168,9 +174,10 @@ struct StepRunner::Impl {
   std::variant<std::unique_ptr<Loop<Quadrotor>>, std::unique_ptr<Loop<GroundVehicle>>> loop;
 };
 
-StepRunner::StepRunner(Kind kind, int N, int maxSteps, std::uint64_t seed) : impl_(new Impl) {
+StepRunner::StepRunner(Kind kind, int N, int maxSteps, std::uint64_t seed, int iterations)
+    : impl_(new Impl) {
   if (kind == Kind::Quadrotor) {
-    impl_->loop = makeQuadrotorLoop(N, maxSteps, seed);
+    impl_->loop = makeQuadrotorLoop(N, maxSteps, seed, iterations);
   } else {
     impl_->loop = makeGroundVehicleLoop(N, maxSteps, seed);
   }
@@ -191,8 +198,8 @@ StepStats StepRunner::stats() const {
   return std::visit([](const auto& l) { return l->stats(); }, impl_->loop);
 }
 
-StepStats runQuadrotorStepCase(int N, int steps, std::uint64_t seed) {
-  StepRunner r(StepRunner::Kind::Quadrotor, N, steps, seed);
+StepStats runQuadrotorStepCase(int N, int steps, std::uint64_t seed, int iterations) {
+  StepRunner r(StepRunner::Kind::Quadrotor, N, steps, seed, iterations);
   for (int i = 0; i < steps; ++i) r.step();
   return r.stats();
 }

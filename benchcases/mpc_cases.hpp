@@ -8,6 +8,9 @@
 ///   along an aggressive reference (a_T^d from 3 to 37 m/s², rates up to 11 rad/s, continuous
 ///   flips) integrated from the model. The plant is the model plus a random velocity and
 ///   attitude kick every step, so the controller always has work and input bounds become active.
+///   With `iterations` K ≥ 1 the same loop runs the iterated linearization
+///   (LinearizeAbout::Plan, SqpSettings::maxIterations = K, tolerance 0: exactly K QPs per step;
+///   K = 1 is the real-time iteration); 0 is the paper's linearization along the reference.
 /// ugv-size-step: the ground vehicle on sinusoidal hills (n = 3, m = 2), N = 45, Δt = 0.02,
 ///   Q = P = diag(10, 10, 10), R = diag(0.5, 0.5), 2.4 m/s with a weaving yaw rate.
 #include <cstdint>
@@ -31,7 +34,7 @@ struct StepStats {
 class StepRunner {
  public:
   enum class Kind { Quadrotor, GroundVehicle };
-  StepRunner(Kind kind, int N, int maxSteps, std::uint64_t seed = 7);
+  StepRunner(Kind kind, int N, int maxSteps, std::uint64_t seed = 7, int iterations = 0);
   ~StepRunner();
   StepRunner(const StepRunner&) = delete;
   StepRunner& operator=(const StepRunner&) = delete;
@@ -47,7 +50,8 @@ class StepRunner {
   std::unique_ptr<Impl> impl_;
 };
 
-StepStats runQuadrotorStepCase(int N, int steps = 10000, std::uint64_t seed = 7);
+StepStats runQuadrotorStepCase(int N, int steps = 10000, std::uint64_t seed = 7,
+                               int iterations = 0);
 StepStats runGroundVehicleStepCase(int N, int steps = 10000, std::uint64_t seed = 7);
 
 /// Median, p99 and max of a sample (copies it).

@@ -20,7 +20,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from plot_common import load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
-COLORS = {"ommpc": "tab:blue", "euler-mpc": "tab:red", "attitude-mpc": "tab:green",
+COLORS = {"ommpc": "tab:blue", "ommpc-sqp": "tab:cyan", "euler-mpc": "tab:red",
+          "attitude-mpc": "tab:green",
           "geometric": "tab:purple"}
 
 

@@ -29,8 +29,8 @@ ControlOutput output(const qp::Status status, const char* message, int iteration
 }  // namespace
 
 OmmpcController::OmmpcController(const models::Quadrotor& model, const Mpc::Settings& settings,
-                                 double period)
-    : mpc_(model, settings), period_(checkedPeriod(period, settings.dt)) {}
+                                 double period, std::string name)
+    : mpc_(model, settings), period_(checkedPeriod(period, settings.dt)), name_(std::move(name)) {}
 
 ControlOutput OmmpcController::step(double t, const models::Quadrotor::Point& x,
                                     const reference::QuadrotorReference& ref) {
@@ -39,10 +39,11 @@ ControlOutput OmmpcController::step(double t, const models::Quadrotor::Point& x,
 }
 
 OmmpcRateLoopController::OmmpcRateLoopController(const Model& model, const Mpc::Settings& settings,
-                                                 double period)
+                                                 double period, std::string name)
     : model_(model),
       mpc_(model, settings),
       period_(checkedPeriod(period, settings.dt)),
+      name_(std::move(name)),
       predicted_(model.manifold().identity()) {}
 
 void OmmpcRateLoopController::setCommandLatency(double seconds) {

@@ -40,6 +40,9 @@ control::QuadrotorControllerPtr makeEulerMpcLikePaper(const QuadrotorSimConfig& 
   return control::makeEulerMpc(p);
 }
 
+// The iterations of the comparison's ommpc-sqp (docs/mpc.md: where more stop paying).
+constexpr int kSqpIterations = 3;
+
 }  // namespace
 
 const std::vector<ComparisonController>& comparisonRegistry() {
@@ -47,6 +50,16 @@ const std::vector<ComparisonController>& comparisonRegistry() {
       {"ommpc", "the on-manifold MPC of this library (configured by the mpc: section)",
        [](const QuadrotorSimConfig& cfg, const models::Quadrotor& model,
           const std::string& trajectory) { return makeOmmpcController(cfg, model, trajectory); }},
+      {"ommpc-sqp",
+       "the on-manifold MPC iterated about its plan: 3 SQP iterations per step with the line "
+       "search (mpc.iterations when it is larger)",
+       [](const QuadrotorSimConfig& cfg, const models::Quadrotor& model,
+          const std::string& trajectory) {
+         QuadrotorSimConfig c = cfg;
+         c.mpc.iterations = std::max(c.mpc.iterations, kSqpIterations);
+         c.mpc.constraints.linearize = "plan";
+         return makeOmmpcController(c, model, trajectory, "ommpc-sqp");
+       }},
       {"euler-mpc", "MPC on ZYX Euler angles (the paper's set-up)",
        [](const QuadrotorSimConfig& cfg, const models::Quadrotor&, const std::string& trajectory) {
          return makeEulerMpcLikePaper(cfg, trajectory);

@@ -84,6 +84,11 @@ void QuadrotorMpcConfig::validate() const {
     throw ConfigError("mpc.tau_rate and mpc.tau_thrust must be positive");
   if (!(thrustMin < thrustMax)) throw ConfigError("mpc.thrust_min must be below mpc.thrust_max");
   if (!(rateMax > 0.0)) throw ConfigError("mpc.rate_max must be positive");
+  if (iterations < 1 || iterations > 100) throw ConfigError("mpc.iterations must be in [1, 100]");
+  if (iterations > 1 && constraints.linearize == "reference")
+    throw ConfigError(
+        "mpc.iterations > 1 iterates the linearization about the plan; it needs "
+        "mpc.constraints.linearize: plan or auto, not reference");
   if (weights == "custom" &&
       ((q.array() <= 0.0).any() || (r.array() <= 0.0).any() || (p.array() <= 0.0).any())) {
     throw ConfigError("mpc.q, mpc.r and mpc.p must be positive with weights: custom");
@@ -109,6 +114,8 @@ void QuadrotorMpcConfig::read(const config::Reader& s) {
   s.get("thrust_min", thrustMin, 0.0, 200.0);
   s.get("thrust_max", thrustMax, 0.1, 200.0);
   s.get("rate_max", rateMax, 0.1, 100.0);
+  s.get("iterations", iterations, 1, 100);
+  s.get("line_search", lineSearch);
   if (s.has("constraints")) constraints.read(s.child("constraints"));
   s.finish();
   validate();
@@ -132,6 +139,8 @@ void QuadrotorMpcConfig::write(config::Writer& w) const {
   w.set("thrust_min", thrustMin);
   w.set("thrust_max", thrustMax);
   w.set("rate_max", rateMax);
+  w.set("iterations", iterations);
+  w.set("line_search", lineSearch);
   constraints.write(w.child("constraints"));
 }
 
@@ -191,7 +200,11 @@ void commonSettings(const QuadrotorMpcConfig& c, MpcSettings& ms) {
   ms.defect = c.defect ? DefectHandling::Exact : DefectHandling::Off;
   ms.discretization =
       c.discretization == "midpoint" ? Discretization::Midpoint : Discretization::Euler;
-  ms.linearizeAbout = c.constraints.linearizeAbout();
+  ms.linearizeAbout = c.iterations > 1 && c.constraints.linearize == "auto"
+                          ? LinearizeAbout::Plan
+                          : c.constraints.linearizeAbout();
+  ms.sqp.maxIterations = c.iterations;
+  ms.sqp.lineSearch = c.lineSearch;
   ms.uRateMax = c.constraints.rateLimit();
 }
 
@@ -199,7 +212,8 @@ void commonSettings(const QuadrotorMpcConfig& c, MpcSettings& ms) {
 
 control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cfg,
                                                     const models::Quadrotor& model,
-                                                    const std::string& trajectory) {
+                                                    const std::string& trajectory,
+                                                    const std::string& name) {
   const QuadrotorMpcConfig& c = cfg.mpc;
   c.validate();
   Vec9 Q, P;
@@ -219,7 +233,7 @@ control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cf
     ms.uMin = model.inputLowerBound();
     ms.uMax = model.inputUpperBound();
     ms.constraints = c.constraints.build<Ctrl::Model>();
-    return std::make_unique<Ctrl>(lagged, ms, c.period());
+    return std::make_unique<Ctrl>(lagged, ms, c.period(), name);
   }
   control::OmmpcController::Mpc::Settings ms;
   commonSettings(c, ms);
@@ -229,7 +243,7 @@ control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cf
   ms.uMin = model.inputLowerBound();
   ms.uMax = model.inputUpperBound();
   ms.constraints = c.constraints.build<models::Quadrotor>();
-  return std::make_unique<control::OmmpcController>(model, ms, c.period());
+  return std::make_unique<control::OmmpcController>(model, ms, c.period(), name);
 }
 
 namespace {
@@ -269,7 +283,8 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
                                         const reference::QuadrotorReference& ref,
                                         control::QuadrotorController& ctrl,
                                         std::vector<QuadrotorLogRow>* log,
-                                        const std::function<void(double)>& progress) {
+                                        const std::function<void(double)>& progress,
+                                        const PlantState* start) {
   using Clock = std::chrono::steady_clock;
   using Point = models::Quadrotor::Point;
   using Input = models::Quadrotor::Input;
@@ -283,7 +298,10 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
   Point xd0;
   Input ud0;
   ref.sample(0.0, xd0, ud0);
-  plant.reset(xd0, ud0);
+  if (start)
+    plant.reset(*start, ud0);
+  else
+    plant.reset(xd0, ud0);
 
   const double Tc = ctrl.period();
   if (!(Tc > 0.0)) throw ConfigError("controller " + ctrl.name() + ": period must be positive");

@@ -186,6 +186,32 @@ TYPED_TEST_P(ManifoldSuite, BoxplusJacobianMatchesFiniteDifferences) {
   }
 }
 
+// T = ∂((y ⊞ ε) ⊟ x)/∂ε at y = x ⊞ d against central differences of ⊟ itself (the Gauss–Newton
+// cost Jacobian of the iterated MPC and the chart transport of the defect).
+TYPED_TEST_P(ManifoldSuite, BoxminusJacobianMatchesFiniteDifferences) {
+  auto& m = this->m;
+  using Tangent = typename TypeParam::M::Tangent;
+  constexpr int n = TypeParam::M::kDim;
+  for (int i = 0; i < 200; ++i) {
+    const auto x = i == 0 ? m.identity() : m.random(this->rng);
+    const Tangent d =
+        i == 1 ? Tangent(Tangent::Zero(m.dim())) : Tangent(0.9 * randomTangent(m, x, this->rng));
+    const auto y = m.boxplus(x, d);
+    Eigen::Matrix<double, n, n> T(m.dim(), m.dim());
+    boxminusJacobian(m, x, d, T);
+    Eigen::Matrix<double, n, n> Tfd(m.dim(), m.dim());
+    const double h = 1e-6;
+    for (int j = 0; j < m.dim(); ++j) {
+      Tangent e = Tangent::Zero(m.dim());
+      e[j] = h;
+      Tfd.col(j) =
+          (m.boxminus(m.boxplus(y, e), x) - m.boxminus(m.boxplus(y, (-e).eval()), x)) / (2.0 * h);
+    }
+    EXPECT_LE((T - Tfd).template lpNorm<Eigen::Infinity>(), kJacobianTol)
+        << "d = " << d.transpose();
+  }
+}
+
 TYPED_TEST_P(ManifoldSuite, RandomPointsAreValid) {
   auto& m = this->m;
   for (int i = 0; i < 100; ++i) EXPECT_NO_THROW(m.validate(m.random(this->rng)));
@@ -205,7 +231,8 @@ TYPED_TEST_P(ManifoldSuite, NonFiniteTangentIsRejected) {
 REGISTER_TYPED_TEST_SUITE_P(ManifoldSuite, DimensionsAreConsistent, ZeroIsIdentityOfBoxplus,
                             AxiomsAtIdentity, AxiomsNearIdentity, AxiomsAtRandomPoints,
                             AxiomsNearChartBoundary, GxGfMatchFiniteDifferences,
-                            BoxplusJacobianMatchesFiniteDifferences, RandomPointsAreValid,
+                            BoxplusJacobianMatchesFiniteDifferences,
+                            BoxminusJacobianMatchesFiniteDifferences, RandomPointsAreValid,
                             NonFiniteTangentIsRejected);
 
 // Helpers for Case::boundary: tangents of norm r in random directions at random points.

@@ -23,8 +23,8 @@ class OmmpcController final : public QuadrotorController {
   using Mpc = OnManifoldMpc<models::Quadrotor>;
   /// period ≤ 0: the prediction step Δt (the paper: one solve per stage).
   OmmpcController(const models::Quadrotor& model, const Mpc::Settings& settings,
-                  double period = 0.0);
-  std::string name() const override { return "ommpc"; }
+                  double period = 0.0, std::string name = "ommpc");
+  std::string name() const override { return name_; }
   double period() const override { return period_; }
   ControlOutput step(double t, const models::Quadrotor::Point& x,
                      const reference::QuadrotorReference& ref) override;
@@ -34,14 +34,16 @@ class OmmpcController final : public QuadrotorController {
  private:
   Mpc mpc_;
   double period_;
+  std::string name_;
 };
 
 class OmmpcRateLoopController final : public QuadrotorController {
  public:
   using Model = models::QuadrotorRateLoop;
   using Mpc = OnManifoldMpc<Model>;
-  OmmpcRateLoopController(const Model& model, const Mpc::Settings& settings, double period = 0.0);
-  std::string name() const override { return "ommpc"; }
+  OmmpcRateLoopController(const Model& model, const Mpc::Settings& settings, double period = 0.0,
+                          std::string name = "ommpc");
+  std::string name() const override { return name_; }
   double period() const override { return period_; }
   ControlOutput step(double t, const models::Quadrotor::Point& x,
                      const reference::QuadrotorReference& ref) override;
@@ -65,6 +67,7 @@ class OmmpcRateLoopController final : public QuadrotorController {
   Model model_;
   Mpc mpc_;
   double period_;
+  std::string name_;
   double latency_ = 0.0;
   Eigen::Vector3d w_ = Eigen::Vector3d::Zero();
   double a_ = 0.0;

@@ -1,6 +1,7 @@
 #pragma once
 /// \file manifold.hpp
 /// All manifold primitives and products.
+#include "ommpc/manifold/boxminus_jacobian.hpp"
 #include "ommpc/manifold/concepts.hpp"
 #include "ommpc/manifold/numeric.hpp"
 #include "ommpc/manifold/product.hpp"

@@ -42,6 +42,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -59,12 +60,35 @@ namespace ommpc {
 ///    model from the measured state, x̄_0 = x, x̄_{k+1} = x̄_k ⊕ Δt f̄(x̄_k, ū_k), with
 ///    x = x̄_k ⊞ ε_k, u = ū_k + η_k and the cost ‖(x̄_k ⊞ ε_k) ⊟ x^d_k‖²_Q linearized by
 ///    Gauss–Newton: e_k + T_k ε_k with e_k = x̄_k ⊟ x^d_k, T_k = ∂((x̄_k ⊞ ε) ⊟ x^d_k)/∂ε
-///    (one real-time iteration per step). Exact at the plan rather than at the reference: what
+///    (one real-time iteration per step, or up to Settings::sqp.maxIterations: SQP, below).
+///    Exact at the plan rather than at the reference: what
 ///    constraints need once the vehicle leaves the reference (a tilt cone the reference
 ///    exceeds), where dynamics linearized at the reference and rows linearized at the plan
 ///    disagree and the QP exploits the disagreement. Falls back to `Reference` for a step with
 ///    no plan (the first, or after a failed solve).
 enum class LinearizeAbout { Reference, Plan };
+
+/// The iterated linearization of LinearizeAbout::Plan (Gauss–Newton SQP on the manifold,
+/// docs/mpc.md). Each iteration solves the QP about the current iterate (x̄, ū), then steps
+/// ū ← ū + α η and rolls the model out from the measured state, x̄_0 = x,
+/// x̄_{k+1} = x̄_k ⊕ Δt f̄(x̄_k, ū_k): every iterate is a trajectory of the model, on the
+/// manifold. α comes from a backtracking line search (α = 1, ½, …, 1/32; Armijo) on the merit
+///   φ(x̄, ū) = Σ_k ‖x̄_k ⊟ x^d_k‖²_{Q_k} + Σ_k ‖ū_k − u^d_k‖²_{R_k}
+///             + Σ_rows [hard: μ·max(0, h); soft: l1·s + ½·l2·s², s = max(0, h)],
+/// μ = max(meritPenalty, 2·max λ_g), the exact L1 penalty of the hard rows. The first iteration
+/// of a step without a plan is linearized along the reference and takes the full step.
+struct SqpSettings {
+  /// QP solves per control step: 1 is the real-time iteration (warm-started from the previous
+  /// plan shifted by the elapsed time), K > 1 iterates until converged.
+  int maxIterations = 1;
+  /// Seconds per step (+inf: none): no further iteration starts once the step has used this
+  /// long, with the last iteration's time as the estimate of the next one's. At least one.
+  double timeBudget = std::numeric_limits<double>::infinity();
+  bool lineSearch = true;  ///< false: full steps (α = 1)
+  /// Converged when α·max(|η|∞, |ε|∞) of a step is at most this (no further QP).
+  double tolerance = 1e-6;
+  double meritPenalty = 1e3;  ///< the floor of μ, the L1 weight of hard-row violation
+};
 
 template <System S>
 class OnManifoldMpc {
@@ -110,6 +134,7 @@ class OnManifoldMpc {
     Input uRateMax = Input::Constant(qp::kInf);
     qp::SolverSettings solver{};
     bool warmStart = true;
+    SqpSettings sqp{};      ///< iterations of LinearizeAbout::Plan
     void validate() const;  ///< throws ConfigError
   };
 
@@ -122,7 +147,13 @@ class OnManifoldMpc {
     qp::Status status = qp::Status::InvalidInput;
     const char* message = "no step yet";
     bool fallback = false;  ///< true when u is the safe command
-    int iterations = 0;
+    int iterations = 0;     ///< QP solver iterations, summed over the SQP iterations
+    int sqpIterations = 0;  ///< QP solves this step (1 about the reference)
+    /// The merit φ of each iterate of LinearizeAbout::Plan (sqp.maxIterations + 1 slots): the
+    /// initial rollout of the shifted plan (NaN without one), then after each step;
+    /// meritCount are set.
+    std::vector<double> merit;
+    int meritCount = 0;
     Timing timing;
     std::vector<Point> predicted;  ///< x^d_k ⊞ δx_k, k = 0..N (x^d_k after a failed solve)
     std::vector<Input> plan;       ///< u^d_k + δu_k, k = 0..N−1 (u^d_k after a failed solve)
@@ -261,10 +292,22 @@ class OnManifoldMpc {
   }
   void loadPlanCost(const Point* xd, const Input* ud);
   bool rolloutPlan(const Point& x, double shift);
+  bool rollout(const Point& x, const Input* u, std::vector<Point>& xs) const;
+  double merit(const Point* xs, const Input* us, const Point* xd, const Input* ud, double tWindow,
+               double mu) const;
+  double hardViolation(const Point* xs, const Input* us, const Point* xd, const Input* ud,
+                       double tWindow) const;
+  double meritWeight() const;
+  void linearizeAlong(const Point* xl, const Input* ul);
+  void loadQp(const Point& x, const Point* xd, const Input* ud, const Point* xl, const Input* ul,
+              double shift, double tWindow, bool aboutPlan);
+  bool takeStep(const Point& x, const Point* xd, const Input* ud, const Input* ul, double tWindow,
+                bool fromRollout, double& stepSize, double& phiStart);
 
   const Result& solveWindow(const Point& x, const Point* xd, const Input* ud, double shift,
                             double t0);
   void loadInputBounds(const Input* ul, double shift);
+  void stageInputBox(int k, double shift, Input& lo, Input& hi) const;
   void loadConstraintRows(const Point* xd, const Input* ud, double shift, double t0,
                           bool aboutPlan);
 
@@ -283,6 +326,11 @@ class OnManifoldMpc {
   std::vector<MatUU> Wr_;
   std::vector<Point> xbar_;  // the plan rolled out (LinearizeAbout::Plan)
   std::vector<Input> ubar_;
+  std::vector<Point> xtry_;  // a line-search candidate
+  std::vector<Input> utry_;
+  double meritBar_ = 0.0;     // φ(x̄, ū), NaN when unknown
+  double mu_ = 0.0;           // the merit's L1 weight of hard rows, this step
+  bool qpGuessValid_ = true;  // sol_ holds a solved QP (what the next warm start reads)
   qp::QpStructure refStructure_{};
   bool reference_ = true;  // this step is linearized along the reference
   int rowsPerStage_ = 0;
@@ -294,19 +342,155 @@ class OnManifoldMpc {
 };
 
 template <System S>
-bool OnManifoldMpc<S>::rolloutPlan(const Point& x, double shift) {
+bool OnManifoldMpc<S>::rollout(const Point& x, const Input* u, std::vector<Point>& xs) const {
   const int N = set_.horizon;
   try {
-    xbar_[0] = x;
-    for (int k = 0; k < N; ++k) {
-      ubar_[k] = planAt(k + shift);
-      xbar_[k + 1] = discreteStep(sys_, xbar_[k], ubar_[k], set_.dt, set_.discretization);
-    }
+    xs[0] = x;
+    for (int k = 0; k < N; ++k)
+      xs[k + 1] = discreteStep(sys_, xs[k], u[k], set_.dt, set_.discretization);
   } catch (const Error&) {
-    return false;  // the rollout overflowed: linearize along the reference this step
+    return false;  // the rollout overflowed (or left a surface's domain)
+  }
+  return true;
+}
+
+template <System S>
+bool OnManifoldMpc<S>::rolloutPlan(const Point& x, double shift) {
+  const int N = set_.horizon;
+  // the shifted plan, clipped into this step's input box (the rate box moves with the last
+  // command): a feasible start, so the QP's step is a descent direction of the merit
+  Input lo, hi;
+  for (int k = 0; k < N; ++k) {
+    stageInputBox(k, shift, lo, hi);
+    ubar_[k] = planAt(k + shift).cwiseMax(lo).cwiseMin(hi);
   }
   ubar_[N] = ubar_[N - 1];
+  if (!rollout(x, ubar_.data(), xbar_)) return false;  // linearize along the reference
+  meritBar_ = std::numeric_limits<double>::quiet_NaN();
   return true;
+}
+
+template <System S>
+double OnManifoldMpc<S>::merit(const Point* xs, const Input* us, const Point* xd, const Input* ud,
+                               double tWindow, double mu) const {
+  const int N = set_.horizon;
+  const auto& M = sys_.manifold();
+  double phi = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    const VecX e = M.boxminus(xs[k], xd[k]);
+    phi += e.dot(Wq_[k] * e);
+    if (k == N) break;
+    const Input du = us[k] - ud[k];
+    phi += du.dot(Wr_[k] * du);
+  }
+  if (rowsPerStage_ == 0) return phi;
+  typename StageConstraint<S>::RowX Hx;
+  typename StageConstraint<S>::RowU Hu;
+  for (int k = 0; k <= N; ++k) {
+    const int ku = std::min(k, N - 1);
+    const typename StageConstraint<S>::Stage stage{k, tWindow + k * set_.dt, &xd[k], &ud[ku]};
+    for (const auto& c : set_.constraints) {
+      if ((c->usesInput() && k == N) || (!c->usesInput() && k == 0)) continue;
+      for (int j = 0; j < c->rows(); ++j) {
+        const double v = std::max(0.0, c->evaluate(j, sys_, xs[k], us[ku], stage, Hx, Hu));
+        phi += c->soft() ? c->l1 * v + 0.5 * c->l2 * v * v : mu * v;
+      }
+    }
+  }
+  return phi;
+}
+
+template <System S>
+double OnManifoldMpc<S>::meritWeight() const {
+  double lam = 0.0;  // the largest multiplier of a hard row
+  for (int k = 0; k <= set_.horizon; ++k)
+    for (int i = 0; i < qp_.ng[k]; ++i)
+      if (qp_.zg[k][i] == 0.0 && qp_.Zg[k][i] == 0.0)
+        lam = std::max(lam, std::abs(sol_.lam_g[k][i]));
+  return std::max(set_.sqp.meritPenalty, 2.0 * lam);
+}
+
+template <System S>
+bool OnManifoldMpc<S>::takeStep(const Point& x, const Point* xd, const Input* ud, const Input* ul,
+                                double tWindow, bool fromRollout, double& stepSize,
+                                double& phiStart) {
+  const int N = set_.horizon;
+  mu_ = std::max(mu_, meritWeight());  // non-decreasing within a step
+  const double mu = mu_;
+  const bool search = set_.sqp.lineSearch && fromRollout;
+  double phi0 = 0.0, slope = 0.0;
+  if (search) {
+    // φ at α = 0 and the decrease the QP's model predicts for the full step: the linear cost
+    // terms on (ε, η) (the rollout's first-order change is the QP's ε: no defect about a
+    // rollout) and the change of the rows' penalties, the rows being exact linearizations about
+    // the rollout (value −d at 0, C ε + D η − d at the step). Negative for a solved QP.
+    phi0 = merit(xbar_.data(), ubar_.data(), xd, ud, tWindow, mu);
+    for (int k = 0; k <= N; ++k) {
+      slope += qp_.q[k].dot(sol_.x[k]);
+      if (k < N) slope += qp_.r[k].dot(sol_.u[k]);
+      for (int i = 0; i < qp_.ng[k]; ++i) {
+        const double h0 = std::max(0.0, -qp_.d[k][i]);
+        double h1 = qp_.C[k].row(i).dot(sol_.x[k]) - qp_.d[k][i];
+        if (k < N) h1 += qp_.D[k].row(i).dot(sol_.u[k]);
+        h1 = std::max(0.0, h1);
+        const double z = qp_.zg[k][i], Z = qp_.Zg[k][i];
+        slope +=
+            z > 0.0 || Z > 0.0 ? z * (h1 - h0) + 0.5 * Z * (h1 * h1 - h0 * h0) : mu * (h1 - h0);
+      }
+    }
+    slope = std::min(slope, 0.0);  // no predicted decrease (round-off): ask for any decrease
+  }
+  phiStart = search ? phi0 : std::numeric_limits<double>::quiet_NaN();
+  // Backtracking: α = 1, ½, …, 2^-kMaxHalvings until φ(α) ≤ φ(0) + 10⁻⁴ α·slope. None: the
+  // iterate stays (α = 0, the merit does not grow) and the iterations stop.
+  constexpr int kMaxHalvings = 5;
+  double alpha = 1.0, phi = std::numeric_limits<double>::quiet_NaN();
+  bool accepted = false;
+  for (int ls = 0; ls <= kMaxHalvings; ++ls, alpha *= 0.5) {
+    for (int k = 0; k < N; ++k) utry_[k] = ul[k] + alpha * sol_.u[k];
+    utry_[N] = utry_[N - 1];
+    if (!rollout(x, utry_.data(), xtry_)) continue;  // overflow: a shorter step
+    phi = merit(xtry_.data(), utry_.data(), xd, ud, tWindow, mu);
+    if (!search || phi <= phi0 + 1e-4 * alpha * slope) {
+      accepted = true;
+      break;
+    }
+  }
+  if (!accepted) {
+    if (!search) return false;  // not even a short step from the reference is representable
+    meritBar_ = phi0;
+    stepSize = 0.0;  // stop: the iterate (x̄, ū) stays the plan
+    return true;
+  }
+  std::swap(xbar_, xtry_);  // swaps the buffers, no allocation
+  std::swap(ubar_, utry_);
+  meritBar_ = phi;
+  double big = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    big = std::max(big, sol_.x[k].cwiseAbs().maxCoeff());
+    if (k < N) big = std::max(big, sol_.u[k].cwiseAbs().maxCoeff());
+  }
+  stepSize = alpha * big;
+  return true;
+}
+
+template <System S>
+double OnManifoldMpc<S>::hardViolation(const Point* xs, const Input* us, const Point* xd,
+                                       const Input* ud, double tWindow) const {
+  const int N = set_.horizon;
+  double v = 0.0;
+  typename StageConstraint<S>::RowX Hx;
+  typename StageConstraint<S>::RowU Hu;
+  for (int k = 0; k <= N; ++k) {
+    const int ku = std::min(k, N - 1);
+    const typename StageConstraint<S>::Stage stage{k, tWindow + k * set_.dt, &xd[k], &ud[ku]};
+    for (const auto& c : set_.constraints) {
+      if (c->soft() || (c->usesInput() && k == N) || (!c->usesInput() && k == 0)) continue;
+      for (int j = 0; j < c->rows(); ++j)
+        v += std::max(0.0, c->evaluate(j, sys_, xs[k], us[ku], stage, Hx, Hu));
+    }
+  }
+  return v;
 }
 
 template <System S>
@@ -316,7 +500,7 @@ void OnManifoldMpc<S>::loadPlanCost(const Point* xd, const Input* ud) {
   MatXX T;
   for (int k = 0; k <= N; ++k) {
     const VecX e = M.boxminus(xbar_[k], xd[k]);
-    detail::chartTransport(M, xd[k], e, T);
+    boxminusJacobian(M, xd[k], e, T);
     const MatXX WT = Wq_[k] * T;
     qp_.Q[k].noalias() = 2.0 * T.transpose() * WT;
     qp_.q[k].noalias() = 2.0 * WT.transpose() * e;
@@ -327,22 +511,27 @@ void OnManifoldMpc<S>::loadPlanCost(const Point* xd, const Input* ud) {
 }
 
 template <System S>
+void OnManifoldMpc<S>::stageInputBox(int k, double shift, Input& lo, Input& hi) const {
+  lo = set_.uMin;
+  hi = set_.uMax;
+  if (!(rateLimited_ && haveLastU_)) return;
+  // the rate box about the previous command, widening by uRateMax·Δt per stage
+  const double T = std::isfinite(shift) ? std::max(shift, 0.0) * set_.dt : set_.dt;
+  const double span = T + k * set_.dt;  // may be 0 (the same time twice): no change allowed
+  for (int i = 0; i < m; ++i) {
+    if (!std::isfinite(set_.uRateMax[i])) continue;  // no limit (and no ∞·0)
+    const double w = set_.uRateMax[i] * span;
+    lo[i] = std::max(lo[i], lastU_[i] - w);
+    hi[i] = std::min(hi[i], lastU_[i] + w);
+  }
+}
+
+template <System S>
 void OnManifoldMpc<S>::loadInputBounds(const Input* ud, double shift) {
   const int N = set_.horizon;
-  // the rate box about the previous command, widening by uRateMax·Δt per stage
-  const bool rate = rateLimited_ && haveLastU_;
-  const double T = std::isfinite(shift) ? std::max(shift, 0.0) * set_.dt : set_.dt;
   for (int k = 0; k < N; ++k) {
-    Input lo = set_.uMin, hi = set_.uMax;
-    if (rate) {
-      const double span = T + k * set_.dt;  // may be 0 (the same time twice): no change allowed
-      for (int i = 0; i < m; ++i) {
-        if (!std::isfinite(set_.uRateMax[i])) continue;  // no limit (and no ∞·0)
-        const double w = set_.uRateMax[i] * span;
-        lo[i] = std::max(lo[i], lastU_[i] - w);
-        hi[i] = std::min(hi[i], lastU_[i] + w);
-      }
-    }
+    Input lo, hi;
+    stageInputBox(k, shift, lo, hi);
     if (k == 0) {  // the command's own box, unrounded (lbu_0 + u_0 need not give it back)
       cmdLo_ = lo;
       cmdHi_ = hi;
@@ -415,26 +604,16 @@ void OnManifoldMpc<S>::loadConstraintRows(const Point* xd, const Input* ud, doub
 }
 
 template <System S>
-const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
-    const Point& x, const Point* xd, const Input* ud, double shift, double tWindow) {
-  const auto t0 = Clock::now();
-  const auto& M = sys_.manifold();
-  const int N = set_.horizon;
-  M.validate(x);
-  for (int k = 0; k <= N; ++k) M.validate(xd[k]);
-  for (int k = 0; k < N; ++k) detail::requireFinite(ud[k], "OnManifoldMpc::step: reference input");
-
-  const bool aboutPlan =
-      set_.linearizeAbout == LinearizeAbout::Plan && havePlan_ && rolloutPlan(x, shift);
-  // the linearization trajectory (x^l_k, u^l_k): the reference, or the plan rolled out
-  const Point* xl = aboutPlan ? xbar_.data() : xd;
-  const Input* ul = aboutPlan ? ubar_.data() : ud;
-  for (int k = 0; k < N; ++k) {
+void OnManifoldMpc<S>::linearizeAlong(const Point* xl, const Input* ul) {
+  for (int k = 0; k < set_.horizon; ++k) {
     linearizeStage(sys_, xl[k], ul[k], xl[k + 1], set_.dt, set_.defect, qp_.A[k], qp_.B[k],
                    qp_.c[k], set_.jacobians, set_.discretization);
   }
-  const auto t1 = Clock::now();
+}
 
+template <System S>
+void OnManifoldMpc<S>::loadQp(const Point& x, const Point* xd, const Input* ud, const Point* xl,
+                              const Input* ul, double shift, double tWindow, bool aboutPlan) {
   if (aboutPlan) {
     loadPlanCost(xd, ud);
     qp_.structure = refStructure_;
@@ -444,12 +623,32 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
     qp_.structure = refStructure_;
   }
   reference_ = !aboutPlan;
-  qp_.x0 = M.boxminus(x, xl[0]);
+  qp_.x0 = sys_.manifold().boxminus(x, xl[0]);
   loadInputBounds(ul, shift);
   if (rowsPerStage_ > 0) loadConstraintRows(xd, ud, shift, tWindow, aboutPlan);
+}
+
+template <System S>
+const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
+    const Point& x, const Point* xd, const Input* ud, double shift, double tWindow) {
+  const auto t0 = Clock::now();
+  const auto& M = sys_.manifold();
+  const int N = set_.horizon;
+  M.validate(x);
+  for (int k = 0; k <= N; ++k) M.validate(xd[k]);
+  for (int k = 0; k < N; ++k) detail::requireFinite(ud[k], "OnManifoldMpc::step: reference input");
+
+  const bool iterate = set_.linearizeAbout == LinearizeAbout::Plan;
+  bool aboutPlan = iterate && havePlan_ && rolloutPlan(x, shift);
+  // the linearization trajectory (x^l_k, u^l_k): the reference, or the plan rolled out
+  const Point* xl = aboutPlan ? xbar_.data() : xd;
+  const Input* ul = aboutPlan ? ubar_.data() : ud;
+  linearizeAlong(xl, ul);
+  const auto t1 = Clock::now();
+  loadQp(x, xd, ud, xl, ul, shift, tWindow, aboutPlan);
   const auto t2 = Clock::now();
 
-  if (set_.warmStart && havePlan_) {
+  if (set_.warmStart && havePlan_ && qpGuessValid_) {
     // About the plan the previous correction (ε, η) is already inside x̄, ū: the primal guess
     // is 0 (the interior point reads it; the active sets read only multipliers).
     if (aboutPlan) {
@@ -460,21 +659,73 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
   } else {
     solver_.coldStart();
   }
-  const qp::Status st = solver_.solve(qp_, sol_);
+  qp::Status st = solver_.solve(qp_, sol_);
+  qpGuessValid_ = true;
   const auto t3 = Clock::now();
-  sol_.info.solveTimeNs = ns(t2, t3);  // the solver's own clock is off (one pair of reads less)
+  std::int64_t linNs = ns(t0, t1), buildNs = ns(t1, t2), solveNs = ns(t2, t3);
+  res_.iterations = sol_.info.iterations;
+  res_.sqpIterations = 1;
+  res_.meritCount = 0;
+  mu_ = 0.0;
+
+  // SQP: step along the QP's solution on the rollout, then iterate about the new rollout.
+  bool stepped = false;  // the plan is the rollout (x̄, ū)
+  if (iterate && st == qp::Status::Solved) {
+    std::int64_t lastNs = ns(t0, t3);
+    for (;;) {
+      const auto ta = Clock::now();
+      double stepSize = 0.0, phiStart = 0.0;
+      const bool took = takeStep(x, xd, ud, ul, tWindow, aboutPlan, stepSize, phiStart);
+      if (res_.meritCount == 0 && aboutPlan) res_.merit[res_.meritCount++] = phiStart;
+      if (!took) break;
+      stepped = true;
+      aboutPlan = true;
+      xl = xbar_.data();
+      ul = ubar_.data();
+      if (res_.meritCount < static_cast<int>(res_.merit.size()))
+        res_.merit[res_.meritCount++] = meritBar_;
+      const double elapsed = 1e-9 * static_cast<double>(ns(t0, Clock::now()) + lastNs);
+      if (stepSize <= set_.sqp.tolerance || res_.sqpIterations >= set_.sqp.maxIterations ||
+          elapsed > set_.sqp.timeBudget)
+        break;
+      linearizeAlong(xl, ul);
+      const auto tb = Clock::now();
+      loadQp(x, xd, ud, xl, ul, shift, tWindow, true);
+      const auto tc = Clock::now();
+      for (auto& v : sol_.x) v.setZero();
+      for (auto& v : sol_.u) v.setZero();
+      if (set_.warmStart)
+        solver_.warmStart(sol_, 0.0);
+      else
+        solver_.coldStart();
+      const qp::Status sti = solver_.solve(qp_, sol_);
+      const auto td = Clock::now();
+      linNs += ns(ta, tb);
+      buildNs += ns(tb, tc);
+      solveNs += ns(tc, td);
+      lastNs = ns(ta, td);
+      res_.iterations += sol_.info.iterations;
+      ++res_.sqpIterations;
+      // a later QP that fails leaves the last iterate, a rollout of the model, as the plan
+      if (sti != qp::Status::Solved) {
+        qpGuessValid_ = false;  // what the failed solve left is no warm start
+        break;
+      }
+    }
+  }
 
   res_.status = st;
   res_.message = sol_.info.message;
-  res_.iterations = sol_.info.iterations;
   bool ok = st == qp::Status::Solved;
   if (ok) {
     // The solver's final check made sol_ a finite KKT point; the plan and the predictions must be
     // representable too (u^d + δu can overflow, and x^d ⊞ δx throws for a δx too large for ⊞).
-    for (int k = 0; k < N; ++k) res_.plan[k] = ul[k] + sol_.u[k];
+    // After an SQP step the plan is the rollout (x̄, ū), finite by construction of the rollout.
+    for (int k = 0; k < N; ++k) res_.plan[k] = stepped ? ubar_[k] : Input(ul[k] + sol_.u[k]);
     for (int k = 0; k < N && ok; ++k) ok = res_.plan[k].allFinite();
     try {
-      for (int k = 0; k <= N && ok; ++k) res_.predicted[k] = M.boxplus(xl[k], sol_.x[k]);
+      for (int k = 0; k <= N && ok; ++k)
+        res_.predicted[k] = stepped ? xbar_[k] : M.boxplus(xl[k], sol_.x[k]);
     } catch (const Error&) {
       ok = false;
     }
@@ -505,7 +756,7 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
   lastU_ = res_.u;
   haveLastU_ = true;
   const auto t4 = Clock::now();
-  res_.timing = Timing{ns(t0, t1), ns(t1, t2), ns(t2, t3), ns(t0, t4)};
+  res_.timing = Timing{linNs, buildNs, solveNs, ns(t0, t4)};
   return res_;
 }
 
@@ -536,6 +787,9 @@ OnManifoldMpc<S>::OnManifoldMpc(S system, const Settings& settings)
   Wr_.assign(N, set_.R);
   xbar_.assign(N + 1, sys_.manifold().identity());
   ubar_.assign(N + 1, Input::Zero());
+  xtry_.assign(N + 1, sys_.manifold().identity());
+  utry_.assign(N + 1, Input::Zero());
+  res_.merit.assign(set_.sqp.maxIterations + 1, std::numeric_limits<double>::quiet_NaN());
   updateStructure();
 }
 
@@ -595,6 +849,15 @@ void OnManifoldMpc<S>::Settings::validate() const {
                       " rows per stage (at most 10000)");
   if (solver.maxIterations < 1)
     throw ConfigError("MPC settings: solver.maxIterations must be >= 1");
+  if (sqp.maxIterations < 1 || sqp.maxIterations > 1000)
+    throw ConfigError("MPC settings: sqp.maxIterations must be in [1, 1000], got " +
+                      std::to_string(sqp.maxIterations));
+  if (!(sqp.timeBudget > 0.0))
+    throw ConfigError("MPC settings: sqp.timeBudget must be positive (+inf for none)");
+  if (!(std::isfinite(sqp.tolerance) && sqp.tolerance >= 0.0))
+    throw ConfigError("MPC settings: sqp.tolerance must be finite and >= 0");
+  if (!(std::isfinite(sqp.meritPenalty) && sqp.meritPenalty > 0.0))
+    throw ConfigError("MPC settings: sqp.meritPenalty must be positive and finite");
   if (const char* msg = solver.error()) throw ConfigError(std::string("MPC settings: ") + msg);
 }
 

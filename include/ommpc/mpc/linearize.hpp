@@ -14,8 +14,7 @@
 ///   T_k = ∂((y_k ⊞ ε) ⊟ x^d_{k+1})/∂ε = [∂((x^d_{k+1} ⊞ (c_k + ε)) ⊟ (x^d_{k+1} ⊞ c_k))/∂ε]⁻¹,
 /// which keeps the prediction exact to first order in δ for any reference. `Off` reproduces the
 /// paper: c_k = 0, A_k = F_x, B_k = F_u.
-#include <type_traits>
-
+#include "ommpc/manifold/boxminus_jacobian.hpp"
 #include "ommpc/manifold/product.hpp"
 #include "ommpc/manifold/rn.hpp"
 #include "ommpc/system/jacobians.hpp"
@@ -37,18 +36,6 @@ struct StageLinearization {
 
 namespace detail {
 
-template <class M>
-struct IsRn : std::false_type {};
-template <int N>
-struct IsRn<Rn<N>> : std::true_type {};
-template <FixedString Name, int N>
-struct IsRn<Named<Name, Rn<N>>> : std::true_type {};
-
-template <class M>
-struct IsProduct : std::false_type {};
-template <class... Ms>
-struct IsProduct<Product<Ms...>> : std::true_type {};
-
 /// x ⊕ v with G_x and G_f; uses the manifold's fused `oplusWithJacobians` when it has one.
 template <Manifold M>
 typename M::Point oplusWithJacobians(const M& m, const typename M::Point& x,
@@ -61,45 +48,6 @@ typename M::Point oplusWithJacobians(const M& m, const typename M::Point& x,
     Gx = m.Gx(x, v);
     Gf = m.Gf(x, v);
     return m.oplus(x, v);
-  }
-}
-
-/// T = ∂((y ⊞ ε) ⊟ x)/∂ε at y = x ⊞ δ, the inverse of the ⊞ Jacobian.
-template <Manifold M>
-Eigen::Matrix<double, M::kDim, M::kDim> boxplusJacobianInverse(const M& m,
-                                                               const typename M::Point& x,
-                                                               const typename M::Tangent& d) {
-  if constexpr (HasBoxplusJacobianInverse<M>) {
-    return m.boxplusJacobianInverse(x, d);
-  } else {
-    Eigen::Matrix<double, M::kDim, M::kDim> J(m.dim(), m.dim());
-    (void)m.boxplus(x, d, &J);
-    return J.inverse();
-  }
-}
-
-/// T = ∂((y ⊞ ε) ⊟ x)/∂ε at y = x ⊞ δ for any manifold, block by block on a product (identity on
-/// R^n blocks); fixed-size, allocation free.
-template <Manifold M>
-void chartTransport(const M& m, const typename M::Point& x, const typename M::Tangent& d,
-                    Eigen::Matrix<double, M::kDim, M::kDim>& T) {
-  if constexpr (IsProduct<M>::value) {
-    T.setZero();
-    forIndex<M::kCount>([&](auto I) {
-      using Mi = typename M::template Component<I>;
-      auto blk = m.template block<I, I, false>(T);
-      if constexpr (IsRn<Mi>::value) {
-        blk.setIdentity();
-      } else {
-        const auto di = m.template segment<I>(d);
-        blk = boxplusJacobianInverse(m.template component<I>(), x.template get<I>(),
-                                     typename Mi::Tangent(di));
-      }
-    });
-  } else if constexpr (IsRn<M>::value) {
-    T.setIdentity();
-  } else {
-    T = boxplusJacobianInverse(m, x, d);
   }
 }
 

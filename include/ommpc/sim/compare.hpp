@@ -19,7 +19,7 @@ struct ComparisonController {
                                                 const std::string& trajectory)>
       make;
 };
-/// The registry, in report order: ommpc, euler-mpc, attitude-mpc, geometric.
+/// The registry, in report order: ommpc, ommpc-sqp, euler-mpc, attitude-mpc, geometric.
 const std::vector<ComparisonController>& comparisonRegistry();
 /// The registry's names.
 std::vector<std::string> comparisonControllers();

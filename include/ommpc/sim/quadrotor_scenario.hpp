@@ -67,6 +67,11 @@ struct QuadrotorMpcConfig {
   double thrustMin = 0.5;           ///< input bounds, m/s² and rad/s
   double thrustMax = 39.0;
   double rateMax = 12.0;
+  /// Iterations of the linearization per control step (SqpSettings::maxIterations): 1 is the
+  /// real-time iteration; > 1 (SQP) linearizes about the plan (constraints.linearize: auto
+  /// then means plan).
+  int iterations = 1;
+  bool lineSearch = true;  ///< the SQP's line search on the rollout's merit (false: full steps)
   /// Robot constraints and input-rate limits (section `constraints:`; none by default).
   QuadrotorConstraintConfig constraints{};
   /// The weights actually used for a trajectory name (q_inner: the lag states' weights).
@@ -152,16 +157,19 @@ reference::TrajectoryOptions trajectoryOptions(const QuadrotorSimConfig& cfg);
 /// The on-manifold MPC configured by `cfg.mpc` (weights resolved for `trajectory`).
 control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cfg,
                                                     const models::Quadrotor& model,
-                                                    const std::string& trajectory);
+                                                    const std::string& trajectory,
+                                                    const std::string& name = "ommpc");
 
 /// Any controller flying the plant of `cfg` along `ref`.  The estimate handed to the controller
 /// is predicted over the plant's command latency when cfg.mpc.latencyCompensation is set (for
-/// every controller alike), and the controller is asked for time t + latency.
+/// every controller alike), and the controller is asked for time t + latency. The plant starts
+/// on the reference at rest, or in `start` (QuadrotorPlant::reset(state, hover)).
 QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
                                         const reference::QuadrotorReference& ref,
                                         control::QuadrotorController& controller,
                                         std::vector<QuadrotorLogRow>* log = nullptr,
-                                        const std::function<void(double)>& progress = {});
+                                        const std::function<void(double)>& progress = {},
+                                        const PlantState* start = nullptr);
 
 /// The on-manifold MPC on one trajectory.  `progress(fraction)` is called now and then.
 QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
