@@ -121,6 +121,14 @@ if(OMMPC_BUILD_TESTS)
                                      $<TARGET_FILE:ommpc_cli> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.hostile PROPERTIES PASS_REGULAR_EXPRESSION "all hostile-input checks passed"
                                               FAIL_REGULAR_EXPRESSION "FAIL:")
+  add_test(NAME cli.compare_time_scale
+           COMMAND ommpc_cli compare -t polynomial --time-scale 1.0,2.0 --controllers ommpc,geometric
+                   -q --no-figures --out ${CMAKE_BINARY_DIR}/cli_compare_limits)
+  set_tests_properties(cli.compare_time_scale PROPERTIES PASS_REGULAR_EXPRESSION
+    "polynomial@2 .*## Actuator limits.*\\| polynomial \\| 1\\.00 \\|.*\\| polynomial \\| 2\\.00 \\|.*\\| polynomial \\| ommpc \\| [0-9.]+ / [0-9.]+")
+  add_test(NAME cli.compare_time_scale_twice COMMAND ommpc_cli compare --time-scale 1.2,1.2)
+  set_tests_properties(cli.compare_time_scale_twice PROPERTIES PASS_REGULAR_EXPRESSION
+    "--time-scale: 1.2.* given twice")
   add_test(NAME cli.compare_bad_controller COMMAND ommpc_cli compare --controllers pid)
   set_tests_properties(cli.compare_bad_controller PROPERTIES PASS_REGULAR_EXPRESSION
     "unknown controller 'pid'")

@@ -72,6 +72,10 @@ void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt) {
       ->check(CLI::IsMember({"recovery"}));
   c->add_option("--trials", opt.trials, "recovery: number of seeded trials")
       ->check(CLI::Range(1, 1000000));
+  c->add_option("--figure-trial", opt.figureTrial,
+                "recovery: the trial whose flights --out logs and --plot draws (default 0, an "
+                "inverted start)")
+      ->check(CLI::Range(0, 999999));
   c->add_option("--controllers", opt.controllers,
                 "recovery: controllers (" + reference::joinNames(sim::recoveryControllers()) +
                     "; default: all)")
@@ -162,6 +166,12 @@ void addCompareCommand(CLI::App& app, CompareOptions& opt) {
   addPlantOption(c, opt);
   c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)");
   c->add_option("-o,--out", opt.out, "report directory (report.md, report.html, figures, logs)");
+  c->add_option("--time-scale", opt.timeScales,
+                "the actuator-limit study: fly each trajectory this many times faster, for each "
+                "scale given (e.g. 1.0,1.2,1.4,1.6); the reference's limit check is off and the "
+                "report says how far each scaled trajectory exceeds the limits")
+      ->delimiter(',')
+      ->check(finiteRange(0.25, 4.0));
   c->add_flag("--json", opt.json, "print the table as a JSON array");
   c->add_flag("--no-figures", opt.noFigures,
               "skip the figures and the HTML page (no Python needed)");

@@ -32,6 +32,7 @@ struct SimQuadrotorOptions {
   bool plot = false, json = false, quiet = false;
   std::string scenario;  ///< "recovery": the recovery study instead of trajectories
   int trials = 1000;
+  int figureTrial = 0;                   ///< recovery: the trial whose flights are logged and drawn
   std::vector<std::string> controllers;  ///< recovery: empty means every one
 };
 void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt);
@@ -66,6 +67,7 @@ struct CompareOptions {
   std::vector<std::string> trajectories, controllers;
   std::string config, plant, out;
   std::string seed;
+  std::vector<double> timeScales;  ///< the actuator-limit study: each trajectory at each scale
   bool json = false, noFigures = false, quiet = false;
 };
 void addCompareCommand(CLI::App& app, CompareOptions& opt);

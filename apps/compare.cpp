@@ -12,6 +12,7 @@
 #include "ommpc/errors.hpp"
 #include "ommpc/io/files.hpp"
 #include "ommpc/reference/flatness.hpp"
+#include "ommpc/reference/library.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/compare.hpp"
 #include "output.hpp"
@@ -30,18 +31,41 @@ int runCompare(const CompareOptions& opt) {
   const std::vector<std::string> ctrls = sim::resolveComparisonControllers(opt.controllers);
   const reference::TrajectoryOptions topt = sim::trajectoryOptions(cfg);
   const models::Quadrotor model = sim::vehicleModel(cfg);
-  // every trajectory is resolved before anything flies or is written
-  std::vector<reference::TrajectoryPtr> trajectories;
-  for (const auto& tname : trajs) trajectories.push_back(reference::makeTrajectory(tname, topt));
+  // every trajectory is resolved before anything flies or is written; with --time-scale each is
+  // flown at each scale, its reference's limit check off (the report measures the excess)
+  const bool scaled = !opt.timeScales.empty();
+  for (std::size_t i = 0; i < opt.timeScales.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (opt.timeScales[i] == opt.timeScales[j])
+        throw ConfigError("--time-scale: " + (std::ostringstream() << opt.timeScales[i]).str() +
+                          " given twice");
+  struct Case {
+    reference::TrajectoryPtr traj;
+    std::string base;
+    double scale;
+  };
+  std::vector<Case> cases;
+  for (const auto& tname : trajs) {
+    const reference::TrajectoryPtr t = reference::makeTrajectory(tname, topt);
+    if (!scaled) cases.push_back({t, t->name(), 1.0});
+    for (double s : opt.timeScales)
+      cases.push_back({std::make_shared<const reference::TimeScaled>(t, s), t->name(), s});
+  }
+  reference::QuadrotorReference::Options refOptions;
+  refOptions.checkLimits = !scaled;
+  std::vector<sim::ReferenceDemand> demands;
 
-  OutputDir out(opt.out.empty() ? "ommpc-report" : opt.out,
-                {"summary.json", "config.yaml", "report.md", "report.html"});
+  OutputDir out(
+      opt.out.empty() ? "ommpc-report" : opt.out,
+      {"summary.json", "config.yaml", "report.md", "report.html", "limits.csv", "limits.png"});
   io::ensureDirectory(out.path("logs"));
   const bool tty = !opt.quiet && isatty(STDERR_FILENO);
   std::vector<sim::ComparisonRow> rows;
   std::vector<std::string> objects, logFiles;
-  for (const reference::TrajectoryPtr& traj : trajectories) {
-    const reference::QuadrotorReference ref(traj, model);
+  for (const Case& cs : cases) {
+    const reference::TrajectoryPtr& traj = cs.traj;
+    const reference::QuadrotorReference ref(traj, model, refOptions);
+    if (scaled) demands.push_back(sim::referenceDemand(ref, cs.base, cs.scale));
     const std::string stem = out.uniqueName(traj->name(), "");
     for (const auto& cname : ctrls) {
       if (tty) std::fprintf(stderr, "\r%-14s on %-24s", cname.c_str(), traj->name().c_str());
@@ -64,7 +88,21 @@ int runCompare(const CompareOptions& opt) {
   std::ostringstream c;
   cfg.write(c);
   out.write("config.yaml", c.str());
-  out.write("report.md", sim::comparisonMarkdown(rows, toString(cfg.plant), cfg.seed));
+  std::string report = sim::comparisonMarkdown(rows, toString(cfg.plant), cfg.seed);
+  std::string limits;
+  if (scaled) {
+    limits = sim::limitsMarkdown(demands, model.params(), rows);
+    report += "\n" + limits + (opt.noFigures ? "" : "\n![actuator limits](limits.png)\n");
+    std::ostringstream csv;
+    csv << "controller,trajectory,scale,pos_err_mean_m,pos_err_max_m,failed\n";
+    for (const auto& r : rows)
+      for (const auto& d : demands)
+        if (d.trajectory == r.summary.trajectory)
+          csv << r.summary.controller << ',' << d.base << ',' << d.scale << ','
+              << r.summary.posErrMean << ',' << r.summary.posErrMax << ',' << r.failed() << '\n';
+    out.write("limits.csv", csv.str());
+  }
+  out.write("report.md", report);
   if (opt.json) {
     std::cout << json;
   } else {
@@ -77,7 +115,11 @@ int runCompare(const CompareOptions& opt) {
                   r.failed() ? "yes" : "no", s.stepUsMedian);
     }
   }
+  if (scaled && !opt.json) std::printf("\n%s", limits.c_str());
   if (!opt.noFigures) {
+    if (scaled)
+      runPlotScript(out, "plot_limits.py", kPlotLimitsPy, {out.path("limits.csv")},
+                    "the actuator-limit figure (--no-figures skips it)");
     std::vector<std::string> args{out.dir()};
     args.insert(args.end(), logFiles.begin(), logFiles.end());
     runPlotScript(out, "plot_compare.py", kPlotComparePy, args,

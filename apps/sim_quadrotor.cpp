@@ -61,6 +61,9 @@ int runRecovery(const SimQuadrotorOptions& opt, const sim::QuadrotorSimConfig& c
   sim::RecoveryOptions ro;
   ro.trials = opt.trials;
   ro.seed = cfg.seed;
+  if (opt.figureTrial >= opt.trials)
+    throw ConfigError("--figure-trial " + std::to_string(opt.figureTrial) + " is not among the " +
+                      std::to_string(opt.trials) + " trials");
   std::vector<std::string> ctrls = opt.controllers;
   if (ctrls.empty()) ctrls = sim::recoveryControllers();
   for (std::size_t i = 0; i < ctrls.size(); ++i)
@@ -98,14 +101,15 @@ int runRecovery(const SimQuadrotorOptions& opt, const sim::QuadrotorSimConfig& c
       }
     out.write("trials.csv", csv.str());
     out.write("recovery.md", md);
-    // trial 0 starts exactly inverted: each controller's flight of it
+    // each controller's flight of --figure-trial (trial 0 starts exactly inverted)
     std::vector<std::string> logs;
+    const std::string tag = "trial" + std::to_string(opt.figureTrial) + "-";
     for (const auto& c : ctrls) {
       std::vector<sim::QuadrotorLogRow> log;
-      sim::runRecoveryTrial(cfg, c, ro, 0, &log);
+      sim::runRecoveryTrial(cfg, c, ro, opt.figureTrial, &log);
       std::ostringstream os;
       sim::writeCsvLog(os, log);
-      logs.push_back(out.write(out.uniqueName("inverted-" + c, ".csv"), os.str()));
+      logs.push_back(out.write(out.uniqueName(tag + c, ".csv"), os.str()));
     }
     writeRunRecord(out, cfg, json);
     if (opt.plot) {
@@ -129,8 +133,8 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
     return runRecovery(opt, cfg);
   }
   if (opt.trajectories.empty()) throw ConfigError("give -t/--trajectory (or --scenario recovery)");
-  if (!opt.controllers.empty() || opt.trials != 1000)
-    throw ConfigError("--controllers and --trials belong to --scenario recovery");
+  if (!opt.controllers.empty() || opt.trials != 1000 || opt.figureTrial != 0)
+    throw ConfigError("--controllers, --trials and --figure-trial belong to --scenario recovery");
   if (!opt.waypoints.empty() && std::find(opt.trajectories.begin(), opt.trajectories.end(),
                                           "min-snap") == opt.trajectories.end())
     throw ConfigError(

@@ -1,13 +1,14 @@
-"""The figure of `ommpc sim quadrotor --scenario recovery`: one exactly inverted start (trial 0)
-flown by each controller.
+"""The figure of `ommpc sim quadrotor --scenario recovery`: one trial (--figure-trial, by
+default trial 0, an exactly inverted start) flown by each controller.
 
-usage: python3 plot_recovery.py inverted-CONTROLLER.csv [...]
-writes recovery_inverted.png beside the first log: left, the 3-D paths from the start (dot) to
-the target (star) above the floor z = 0, with the body z axis (the thrust direction) drawn every
-50 ms over the first second for the controllers whose name starts with ommpc; right, the
-position error, the height and the tilt (angle of the body z axis from up) against time.
+usage: python3 plot_recovery.py trialN-CONTROLLER.csv [...]
+writes recovery_trialN.png beside the first log: left, the 3-D paths from the start (dot) to the
+target (star) above the floor z = 0, with the body z axis (the thrust direction) drawn every
+50 ms over the first second for the first ommpc controller; right, the position error, the
+height and the tilt (angle of the body z axis from up) against time.
 """
 import os
+import re
 import sys
 
 import matplotlib
@@ -22,9 +23,11 @@ COLOURS = ["tab:blue", "tab:green", "tab:orange", "tab:red", "tab:purple", "tab:
            "tab:gray"]
 
 
-def controller_of(path):
+def split_name(path):
+    """(trial tag, controller) of a log named trialN-CONTROLLER.csv."""
     stem = os.path.splitext(os.path.basename(path))[0]
-    return stem[len("inverted-"):] if stem.startswith("inverted-") else stem
+    m = re.match(r"^(trial[0-9]+)-(.+)$", stem)
+    return (m.group(1), m.group(2)) if m else ("trial", stem)
 
 
 def body_z(d):
@@ -37,11 +40,15 @@ def main():
     paths = sys.argv[1:]
     if not paths:
         sys.exit(__doc__)
-    logs = [(controller_of(p), load(p)) for p in paths]
-    fig = plt.figure(figsize=(15, 7.5))
-    ax = fig.add_subplot(1, 2, 1, projection="3d")
-    right = [fig.add_subplot(3, 2, 2 * i + 2) for i in range(3)]
+    tag = split_name(paths[0])[0]
+    logs = [(split_name(p)[1], load(p)) for p in paths]
+    fig = plt.figure(figsize=(16, 7.5))
+    grid = fig.add_gridspec(3, 2, width_ratios=[1.15, 1.0], left=0.02, right=0.98, wspace=0.12,
+                            hspace=0.3, top=0.92, bottom=0.08)
+    ax = fig.add_subplot(grid[:, 0], projection="3d")
+    right = [fig.add_subplot(grid[i, 1]) for i in range(3)]
     target = None
+    arrows = next((n for n, _ in logs if n.startswith("ommpc")), None)
     for i, (name, d) in enumerate(logs):
         if len(d["t"]) == 0:
             continue
@@ -49,7 +56,7 @@ def main():
         p = np.stack([d["p.x"], d["p.y"], d["p.z"]], axis=1)
         target = np.array([d["p_ref.x"][0], d["p_ref.y"][0], d["p_ref.z"][0]])
         ax.plot(p[:, 0], p[:, 1], p[:, 2], color=c, lw=2, label=name)
-        if name.startswith("ommpc"):
+        if name == arrows:
             b = body_z(d)
             idx = np.arange(0, min(len(d["t"]), 101), 5)
             ax.quiver(p[idx, 0], p[idx, 1], p[idx, 2], b[idx, 0], b[idx, 1], b[idx, 2],
@@ -58,8 +65,11 @@ def main():
         right[0].plot(d["t"], d["pos_err"], color=c, label=name)
         right[1].plot(d["t"], d["p.z"], color=c)
         right[2].plot(d["t"], tilt, color=c)
-    start = np.array([logs[0][1]["p.x"][0], logs[0][1]["p.y"][0], logs[0][1]["p.z"][0]])
-    ax.scatter(*start, color="k", s=40, label="start (inverted)")
+    d0 = logs[0][1]
+    start = np.array([d0["p.x"][0], d0["p.y"][0], d0["p.z"][0]])
+    v0 = np.array([d0["v.x"][0], d0["v.y"][0], d0["v.z"][0]])
+    tilt0 = np.degrees(np.arccos(np.clip(body_z(d0)[0, 2], -1.0, 1.0)))
+    ax.scatter(*start, color="k", s=40, label="start")
     if target is not None:
         ax.scatter(*target, color="k", marker="*", s=160, label="target")
     lim = ax.get_xlim(), ax.get_ylim()
@@ -69,7 +79,8 @@ def main():
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
-    ax.set_title("An exactly inverted start (floor z = 0 shaded)")
+    fig.suptitle(f"Recovery {tag}: start tilted {tilt0:.0f}°, |v| = {np.linalg.norm(v0):.1f} m/s "
+                 f"(v_z = {v0[2]:.1f}), floor z = 0 shaded; body z axis every 50 ms for {arrows}")
     ax.legend(loc="upper left")
     right[0].set_ylabel("position error (m)")
     right[0].set_yscale("log")
@@ -81,8 +92,7 @@ def main():
     right[2].set_xlabel("t (s)")
     for a in right:
         a.grid(alpha=0.3)
-    fig.tight_layout()
-    save(fig, os.path.join(os.path.dirname(os.path.abspath(paths[0])), "recovery_inverted.png"))
+    save(fig, os.path.join(os.path.dirname(os.path.abspath(paths[0])), f"recovery_{tag}.png"))
 
 
 if __name__ == "__main__":

@@ -219,6 +219,24 @@ Hover::Hover(const Params& p) : p_(p) {
   p_.validate();
 }
 
+TimeScaled::TimeScaled(TrajectoryPtr base, double scale) : base_(std::move(base)), scale_(scale) {
+  if (!base_) throw ConfigError("TimeScaled: no trajectory");
+  if (!(scale >= 0.1 && scale <= 10.0))
+    throw ConfigError("TimeScaled: scale must be in [0.1, 10], got " + formatNumber(scale));
+  name_ = base_->name() + "@" + formatNumber(scale);
+}
+
+FlatOutput TimeScaled::evaluate(double t) const {
+  FlatOutput f = base_->evaluate(scale_ * t);
+  const double s = scale_, s2 = s * s;
+  f.v *= s;
+  f.a *= s2;
+  f.j *= s2 * s;
+  f.s *= s2 * s2;
+  f.headingRate *= s;
+  return f;
+}
+
 FlatOutput Hover::evaluate(double /*t*/) const {
   FlatOutput f;
   f.p = p_.position;

@@ -1,6 +1,7 @@
 #include "ommpc/sim/compare.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -164,6 +165,84 @@ std::string comparisonMarkdown(const std::vector<ComparisonRow>& rows, const std
       << ".png)\n\n";
   }
   return o.str();
+}
+
+ReferenceDemand referenceDemand(const reference::QuadrotorReference& ref, const std::string& base,
+                                double scale) {
+  ReferenceDemand d;
+  d.trajectory = ref.trajectory().name();
+  d.base = base;
+  d.scale = scale;
+  reference::QuadrotorReference::Point x;
+  reference::QuadrotorReference::Input u;
+  const int n = static_cast<int>(std::ceil(ref.duration() / 0.005));
+  for (int k = 0; k <= n; ++k) {
+    ref.sample(std::min(k * 0.005, ref.duration()), x, u);
+    d.peakThrust = std::max(d.peakThrust, u[0]);
+    d.peakRate = std::max(d.peakRate, u.tail<3>().cwiseAbs().maxCoeff());
+  }
+  return d;
+}
+
+std::string limitsMarkdown(const std::vector<ReferenceDemand>& demands,
+                           const models::QuadrotorParams& limits,
+                           const std::vector<ComparisonRow>& rows) {
+  const auto fixed = [](double x, int decimals) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
+    return std::string(buf);
+  };
+  std::ostringstream md;
+  md << "## Actuator limits\n\nEach trajectory flown faster by the time scale s (thrust grows "
+        "with s², body rates with s); the vehicle's limits stay (a_T ≤ "
+     << fixed(limits.thrustMax, 1) << " m/s², |ω_i| ≤ " << fixed(limits.rateMax, 1)
+     << " rad/s in the MPCs; the plant's motors saturate on their own), the reference's limit "
+        "check is off. What each scaled reference asks for:\n\n"
+        "| trajectory | scale | peak a_T^d (m/s²) | of the limit | peak \\|ω^d_i\\| (rad/s) | of "
+        "the limit |\n|---|---|---|---|---|---|\n";
+  for (const auto& d : demands)
+    md << "| " << d.base << " | " << fixed(d.scale, 2) << " | " << fixed(d.peakThrust, 1) << " | "
+       << fixed(100.0 * d.peakThrust / limits.thrustMax, 0) << " % | " << fixed(d.peakRate, 1)
+       << " | " << fixed(100.0 * d.peakRate / limits.rateMax, 0) << " % |\n";
+  // mean / max position error per (trajectory, controller) and scale
+  std::vector<double> scales;
+  for (const auto& d : demands)
+    if (std::find(scales.begin(), scales.end(), d.scale) == scales.end()) scales.push_back(d.scale);
+  md << "\nMean / max position error (m) per scale (*F*: failed):\n\n| trajectory | controller |";
+  for (double sc : scales) md << " s = " << fixed(sc, 2) << " |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < scales.size(); ++i) md << "---|";
+  md << "\n";
+  std::vector<std::pair<std::string, std::string>> keys;  // (base, controller) in report order
+  const auto demandOf = [&](const std::string& traj) -> const ReferenceDemand* {
+    for (const auto& d : demands)
+      if (d.trajectory == traj) return &d;
+    return nullptr;
+  };
+  for (const auto& r : rows) {
+    const ReferenceDemand* d = demandOf(r.summary.trajectory);
+    if (!d) continue;
+    const std::pair<std::string, std::string> k{d->base, r.summary.controller};
+    if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+  }
+  for (const auto& [base, ctrl] : keys) {
+    md << "| " << base << " | " << ctrl << " |";
+    for (double sc : scales) {
+      const ComparisonRow* hit = nullptr;
+      for (const auto& r : rows) {
+        const ReferenceDemand* d = demandOf(r.summary.trajectory);
+        if (d && d->base == base && d->scale == sc && r.summary.controller == ctrl) hit = &r;
+      }
+      if (!hit) {
+        md << " |";
+        continue;
+      }
+      md << " " << fixed(hit->summary.posErrMean, 3) << " / " << fixed(hit->summary.posErrMax, 3)
+         << (hit->failed() ? " *F*" : "") << " |";
+    }
+    md << "\n";
+  }
+  return md.str();
 }
 
 }  // namespace ommpc::sim

@@ -113,6 +113,12 @@ TEST(Sqp, OneIterationIsTheExactOptimumOnALinearSystem) {
       const auto& r = mpc.step(x0, xd, ud);
       ASSERT_EQ(r.status, qp::Status::Solved) << r.message;
       EXPECT_EQ(r.sqpIterations, 1);
+      // pass 0 about the reference (x_0 = x ⊟ x^d_0), pass 1 about the rolled-out plan (x_0 = 0)
+      if (pass == 0) {
+        EXPECT_GT(mpc.lastQp().x0.norm(), 0.1);
+      } else {
+        EXPECT_LE(mpc.lastQp().x0.norm(), 1e-12);
+      }
       const auto u = denseOptimum(s, st.dt, 12, x0, xd, ud, st.Q, st.P, st.R);
       for (int k = 0; k < 12; ++k)
         EXPECT_LE((r.plan[k] - u[k]).lpNorm<Eigen::Infinity>(), 1e-7 * (1.0 + u[k].norm()))
@@ -187,6 +193,15 @@ TEST(Sqp, IterationsDoNotIncreaseTheMeritAndStayOnTheManifold) {
     auto* ref = trial % 2 ? &loop : &hover;
     auto s = sqpSettings(q, 8);
     s.sqp.tolerance = 0.0;
+    // a third of the trials with a soft tilt cone (its L1/L2 price in the merit, no μ)
+    const bool soft = trial % 3 == 2;
+    if (soft) {
+      auto tilt =
+          std::make_shared<models::TiltConstraint<Quadrotor>>(0.8, models::QuadrotorFrame{});
+      tilt->l1 = 1e3;
+      tilt->l2 = 10.0;
+      s.constraints = {tilt};
+    }
     Mpc mpc(q, s);
     const auto x = randomState(rng, 0.5);
     // two steps: the first starts from the reference, the second from the shifted plan
@@ -195,16 +210,19 @@ TEST(Sqp, IterationsDoNotIncreaseTheMeritAndStayOnTheManifold) {
       ASSERT_EQ(r.status, qp::Status::Solved) << r.message;
       ASSERT_GE(r.meritCount, 2) << "trial " << trial;
       ASSERT_LE(r.sqpIterations, 8);
-      const int first = t0 == 0.0 ? 0 : 1;  // merit[0] of the second step: the shifted plan
-      for (int i = first; i + 1 < r.meritCount; ++i)
+      // merit[0]: after the step from the reference (first step), the shifted plan's rollout
+      // (second step); every later entry an accepted Armijo step or the same iterate
+      for (int i = 0; i + 1 < r.meritCount; ++i)
         EXPECT_LE(r.merit[i + 1], r.merit[i] * (1.0 + 1e-12)) << "trial " << trial << " i " << i;
       if (t0 > 0.0) {
         EXPECT_TRUE(std::isfinite(r.merit[0]));
         improved += r.merit[r.meritCount - 1] < 0.99 * r.merit[0];
       }
       // the merit is the nonlinear cost of the returned plan, and the prediction its rollout
-      EXPECT_NEAR(meritOf(mpc, x, r.plan, t0, ref), r.merit[r.meritCount - 1],
-                  1e-9 * (1.0 + r.merit[r.meritCount - 1]));
+      if (!soft) {
+        EXPECT_NEAR(meritOf(mpc, x, r.plan, t0, ref), r.merit[r.meritCount - 1],
+                    1e-9 * (1.0 + r.merit[r.meritCount - 1]));
+      }
       EXPECT_LE(q.manifold().boxminus(r.predicted[0], x).norm(), 1e-12);
       for (int k = 0; k <= s.horizon; ++k) {
         EXPECT_NO_THROW(q.manifold().validate(r.predicted[k]));
@@ -238,6 +256,9 @@ TEST(Sqp, AnIterationFromAConvergedPlanChangesNothing) {
     const auto& r2 = mpc.step(x, 0.0, ref);
     ASSERT_EQ(r2.status, qp::Status::Solved);
     EXPECT_EQ(r2.sqpIterations, 1);
+    // a fixed point, not a stalled line search: the QP's own step about the plan is ~0
+    for (int k = 0; k < s.horizon; ++k)
+      EXPECT_LE(mpc.lastSolution().u[k].lpNorm<Eigen::Infinity>(), 1e-5) << "stage " << k;
     for (int k = 0; k < s.horizon; ++k)
       EXPECT_LE((r2.plan[k] - r1.plan[k]).lpNorm<Eigen::Infinity>(), 1e-6) << "stage " << k;
     EXPECT_NEAR(r2.merit[0], r1.merit[r1.meritCount - 1], 1e-9 * (1.0 + r2.merit[0]));
@@ -275,6 +296,11 @@ TEST(Sqp, TimeBudgetStopsTheIterations) {
   const auto& r = mpc.step(x, 0.0, hover);
   EXPECT_EQ(r.status, qp::Status::Solved);
   EXPECT_EQ(r.sqpIterations, 1);
+  // a budget of an hour lets all ten run
+  s.sqp.maxIterations = 10;
+  s.sqp.timeBudget = 3600.0;
+  Mpc roomy(q, s);
+  EXPECT_EQ(roomy.step(x, 0.0, hover).sqpIterations, 10);
 }
 
 TEST(Sqp, SettingsAreValidated) {
@@ -301,21 +327,25 @@ TEST(Sqp, AConstrainedSqpStepDoesNotAllocate) {
   s.sqp.tolerance = 0.0;
   auto tilt = std::make_shared<models::TiltConstraint<Quadrotor>>(0.6, models::QuadrotorFrame{});
   tilt->l1 = 1e5;
-  s.constraints = {tilt, std::make_shared<models::KeepOutConstraint<Quadrotor>>(
-                             Eigen::Vector3d(0, 1, 0), 0.3, true, models::QuadrotorFrame{}, "c")};
+  // a hard pillar 5 cm beside the loop's side at y = 1 (its row near active there)
+  s.constraints = {tilt,
+                   std::make_shared<models::KeepOutConstraint<Quadrotor>>(
+                       Eigen::Vector3d(0.35, 1, 0), 0.3, true, models::QuadrotorFrame{}, "c")};
   s.uRateMax = Quadrotor::Input::Constant(100.0);
   Mpc mpc(q, s);
   Quadrotor::Point x = q.manifold().identity();
   for (int i = 0; i < 10; ++i) x = discreteStep(q, x, mpc.step(x, 0.01 * i, loop).u, 0.01);
   const long before = g_allocations.load();
-  int iterations = 0;
+  int iterations = 0, solved = 0;
   for (int i = 10; i < 60; ++i) {
     const auto& r = mpc.step(x, 0.01 * i, loop);
     iterations += r.sqpIterations;
+    solved += r.status == qp::Status::Solved;
     x = discreteStep(q, x, r.u, 0.01);
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
-  EXPECT_GT(iterations, 50);  // iterated (fewer than 3 where the line search stopped them)
+  EXPECT_EQ(solved, 50);
+  EXPECT_GT(iterations, 100);  // iterated (fewer than 3 where the line search stopped them)
 }
 
 // Exactly inverted at rest, 3 m above the target: the SQP controller turns the vehicle over and

@@ -70,6 +70,41 @@ TEST(Library, DerivativesMatchFiniteDifferences) {
   }
 }
 
+// A time-scaled trajectory is the base at s·t with each derivative consistent with its own
+// position (finite differences of the scaled p), its duration T/s and its name base@s.
+TEST(Library, TimeScaledDerivativesMatchFiniteDifferences) {
+  for (const double scale : {0.5, 1.4, 2.0}) {
+    const TrajectoryPtr base = makeLibraryTrajectory("helix-flips");
+    const TimeScaled traj(base, scale);
+    EXPECT_EQ(traj.name(), "helix-flips@" + std::string(scale == 0.5   ? "0.5"
+                                                        : scale == 1.4 ? "1.4"
+                                                                       : "2"));
+    EXPECT_DOUBLE_EQ(traj.duration(), base->duration() / scale);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> ut(0.01, traj.duration() - 0.01);
+    const double h = 1e-5;
+    for (int i = 0; i < 100; ++i) {
+      const double t = ut(rng);
+      const FlatOutput f = traj.evaluate(t), a = traj.evaluate(t + h), b = traj.evaluate(t - h);
+      EXPECT_LE((f.p - base->evaluate(scale * t).p).norm(), 1e-15);
+      auto check = [&](const Eigen::Vector3d& d, const Eigen::Vector3d& hi,
+                       const Eigen::Vector3d& lo, const char* what) {
+        const Eigen::Vector3d fd = (hi - lo) / (2 * h);
+        EXPECT_LE((fd - d).norm(), 1e-6 * (1.0 + d.norm()) + 1e-10 * hi.norm() / h)
+            << "scale " << scale << " " << what << " at t = " << t;
+      };
+      check(f.v, a.p, b.p, "v = ṗ");
+      check(f.a, a.v, b.v, "a = v̇");
+      check(f.j, a.a, b.a, "j = ȧ");
+      check(f.s, a.j, b.j, "s = j̇");
+      EXPECT_NEAR(f.headingRate, (a.heading - b.heading) / (2 * h), 1e-6);
+    }
+  }
+  EXPECT_THROW(TimeScaled(nullptr, 1.0), ConfigError);
+  EXPECT_THROW(TimeScaled(makeLibraryTrajectory("hover"), 0.0), ConfigError);
+  EXPECT_THROW(TimeScaled(makeLibraryTrajectory("hover"), std::nan("")), ConfigError);
+}
+
 TEST(Library, ClampedOutsideTheInterval) {
   for (const std::string& n : libraryNames()) {
     const TrajectoryPtr traj = makeLibraryTrajectory(n);

@@ -75,16 +75,19 @@ enum class LinearizeAbout { Reference, Plan };
 /// manifold. α comes from a backtracking line search (α = 1, ½, …, 1/32; Armijo) on the merit
 ///   φ(x̄, ū) = Σ_k ‖x̄_k ⊟ x^d_k‖²_{Q_k} + Σ_k ‖ū_k − u^d_k‖²_{R_k}
 ///             + Σ_rows [hard: μ·max(0, h); soft: l1·s + ½·l2·s², s = max(0, h)],
-/// μ = max(meritPenalty, 2·max λ_g), the exact L1 penalty of the hard rows. The first iteration
-/// of a step without a plan is linearized along the reference and takes the full step.
+/// μ = max(meritPenalty, 2·max λ_g over the hard rows), the exact L1 penalty, non-decreasing
+/// within a step. No acceptable α: the iterate stays and the iterations stop. The first
+/// iteration of a step without a plan (the first step, after a failed solve, or when the
+/// shifted plan's rollout overflows) is linearized along the reference and takes the full step.
 struct SqpSettings {
   /// QP solves per control step: 1 is the real-time iteration (warm-started from the previous
   /// plan shifted by the elapsed time), K > 1 iterates until converged.
   int maxIterations = 1;
-  /// Seconds per step (+inf: none): no further iteration starts once the step has used this
-  /// long, with the last iteration's time as the estimate of the next one's. At least one.
+  /// Seconds per step (+inf: none): no further iteration starts when the time used so far plus
+  /// the last iteration's time (the estimate of the next) exceeds it. The first QP and its step
+  /// always run.
   double timeBudget = std::numeric_limits<double>::infinity();
-  bool lineSearch = true;  ///< false: full steps (α = 1)
+  bool lineSearch = true;  ///< false: full steps (α = 1, halved only where the rollout overflows)
   /// Converged when α·max(|η|∞, |ε|∞) of a step is at most this (no further QP).
   double tolerance = 1e-6;
   double meritPenalty = 1e3;  ///< the floor of μ, the L1 weight of hard-row violation
@@ -149,9 +152,11 @@ class OnManifoldMpc {
     bool fallback = false;  ///< true when u is the safe command
     int iterations = 0;     ///< QP solver iterations, summed over the SQP iterations
     int sqpIterations = 0;  ///< QP solves this step (1 about the reference)
-    /// The merit φ of each iterate of LinearizeAbout::Plan (sqp.maxIterations + 1 slots): the
-    /// initial rollout of the shifted plan (NaN without one), then after each step;
-    /// meritCount are set.
+    /// The merit φ of the iterates of LinearizeAbout::Plan (sqp.maxIterations + 1 slots,
+    /// meritCount set): when the step starts from the shifted plan, first that plan's rollout
+    /// (NaN when lineSearch is off), else first the iterate after the step from the reference;
+    /// then the iterate after each step. Each value is taken with the μ of its own iteration
+    /// (μ may rise with the hard rows' multipliers: monotone only at a fixed μ).
     std::vector<double> merit;
     int meritCount = 0;
     Timing timing;
@@ -295,8 +300,6 @@ class OnManifoldMpc {
   bool rollout(const Point& x, const Input* u, std::vector<Point>& xs) const;
   double merit(const Point* xs, const Input* us, const Point* xd, const Input* ud, double tWindow,
                double mu) const;
-  double hardViolation(const Point* xs, const Input* us, const Point* xd, const Input* ud,
-                       double tWindow) const;
   double meritWeight() const;
   void linearizeAlong(const Point* xl, const Input* ul);
   void loadQp(const Point& x, const Point* xd, const Input* ud, const Point* xl, const Input* ul,
@@ -475,25 +478,6 @@ bool OnManifoldMpc<S>::takeStep(const Point& x, const Point* xd, const Input* ud
 }
 
 template <System S>
-double OnManifoldMpc<S>::hardViolation(const Point* xs, const Input* us, const Point* xd,
-                                       const Input* ud, double tWindow) const {
-  const int N = set_.horizon;
-  double v = 0.0;
-  typename StageConstraint<S>::RowX Hx;
-  typename StageConstraint<S>::RowU Hu;
-  for (int k = 0; k <= N; ++k) {
-    const int ku = std::min(k, N - 1);
-    const typename StageConstraint<S>::Stage stage{k, tWindow + k * set_.dt, &xd[k], &ud[ku]};
-    for (const auto& c : set_.constraints) {
-      if (c->soft() || (c->usesInput() && k == N) || (!c->usesInput() && k == 0)) continue;
-      for (int j = 0; j < c->rows(); ++j)
-        v += std::max(0.0, c->evaluate(j, sys_, xs[k], us[ku], stage, Hx, Hu));
-    }
-  }
-  return v;
-}
-
-template <System S>
 void OnManifoldMpc<S>::loadPlanCost(const Point* xd, const Input* ud) {
   const int N = set_.horizon;
   const auto& M = sys_.manifold();
@@ -651,7 +635,9 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
   if (set_.warmStart && havePlan_ && qpGuessValid_) {
     // About the plan the previous correction (ε, η) is already inside x̄, ū: the primal guess
     // is 0 (the interior point reads it; the active sets read only multipliers).
-    if (aboutPlan) {
+    // In Plan mode the previous solution is relative to the previous plan, not to this
+    // step's reference either: no primal guess in both cases.
+    if (iterate) {
       for (auto& v : sol_.x) v.setZero();
       for (auto& v : sol_.u) v.setZero();
     }
@@ -659,7 +645,8 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
   } else {
     solver_.coldStart();
   }
-  qp::Status st = solver_.solve(qp_, sol_);
+  const qp::Status st = solver_.solve(qp_, sol_);
+  const char* message = sol_.info.message;
   qpGuessValid_ = true;
   const auto t3 = Clock::now();
   std::int64_t linNs = ns(t0, t1), buildNs = ns(t1, t2), solveNs = ns(t2, t3);
@@ -678,6 +665,7 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
       const bool took = takeStep(x, xd, ud, ul, tWindow, aboutPlan, stepSize, phiStart);
       if (res_.meritCount == 0 && aboutPlan) res_.merit[res_.meritCount++] = phiStart;
       if (!took) break;
+      const auto ts = Clock::now();
       stepped = true;
       aboutPlan = true;
       xl = xbar_.data();
@@ -700,7 +688,7 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
         solver_.coldStart();
       const qp::Status sti = solver_.solve(qp_, sol_);
       const auto td = Clock::now();
-      linNs += ns(ta, tb);
+      linNs += ns(ts, tb);  // the step's rollouts count in the total only
       buildNs += ns(tb, tc);
       solveNs += ns(tc, td);
       lastNs = ns(ta, td);
@@ -709,13 +697,14 @@ const typename OnManifoldMpc<S>::Result& OnManifoldMpc<S>::solveWindow(
       // a later QP that fails leaves the last iterate, a rollout of the model, as the plan
       if (sti != qp::Status::Solved) {
         qpGuessValid_ = false;  // what the failed solve left is no warm start
+        message = "solved; a later SQP iteration's QP was not (its last iterate is the plan)";
         break;
       }
     }
   }
 
   res_.status = st;
-  res_.message = sol_.info.message;
+  res_.message = message;
   bool ok = st == qp::Status::Solved;
   if (ok) {
     // The solver's final check made sol_ a finite KKT point; the plan and the predictions must be

@@ -268,6 +268,24 @@ class AcceleratingCircle final : public Trajectory {
   double duration_ = 0.0;
 };
 
+/// A trajectory flown `scale` times faster: p_s(t) = p(scale·t) on [0, duration/scale], each
+/// derivative of order k multiplied by scale^k (thrust and body rates then grow with scale² and
+/// scale: the actuator-limit study of `ommpc compare --time-scale`). Named "<name>@<scale>".
+/// ConfigError for a null base or a scale outside [0.1, 10].
+class TimeScaled final : public Trajectory {
+ public:
+  TimeScaled(TrajectoryPtr base, double scale);
+  std::string name() const override { return name_; }
+  double duration() const override { return base_->duration() / scale_; }
+  FlatOutput evaluate(double t) const override;
+  double scale() const { return scale_; }
+
+ private:
+  TrajectoryPtr base_;
+  double scale_;
+  std::string name_;
+};
+
 /// Hold a point and heading for `duration`.
 class Hover final : public Trajectory {
  public:

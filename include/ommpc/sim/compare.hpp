@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ommpc/control/quadrotor_controller.hpp"
+#include "ommpc/reference/flatness.hpp"
 #include "ommpc/sim/quadrotor_scenario.hpp"
 
 namespace ommpc::sim {
@@ -47,5 +48,22 @@ std::string comparisonJson(const ComparisonRow& row);
 /// The report's Markdown: the table, then one figure per trajectory (`<stem>.png`).
 std::string comparisonMarkdown(const std::vector<ComparisonRow>& rows, const std::string& plant,
                                std::uint64_t seed);
+
+/// What a reference asks of the vehicle (the actuator-limit study, `ommpc compare
+/// --time-scale`): its peak collective thrust a_T^d and body rate max_i |ω^d_i|, sampled every
+/// 5 ms.
+struct ReferenceDemand {
+  std::string trajectory;  ///< the scaled trajectory's name, "<name>@<scale>"
+  std::string base;        ///< the library name or file
+  double scale = 1.0;
+  double peakThrust = 0.0, peakRate = 0.0;
+};
+ReferenceDemand referenceDemand(const reference::QuadrotorReference& ref, const std::string& base,
+                                double scale);
+/// The study's Markdown: each scaled trajectory's demand against the vehicle's limits, then the
+/// mean / max position error of every controller at every scale (F: failed).
+std::string limitsMarkdown(const std::vector<ReferenceDemand>& demands,
+                           const models::QuadrotorParams& limits,
+                           const std::vector<ComparisonRow>& rows);
 
 }  // namespace ommpc::sim
