@@ -17,6 +17,7 @@
 #include <random>
 
 #include "support/count_allocations.hpp"
+#include "support/quadrotor_settings.hpp"
 
 namespace ommpc {
 namespace {
@@ -129,16 +130,7 @@ TEST(Constraints, GroundVehicleJacobiansMatchCentralDifferences) {
 }
 
 Mpc::Settings settings(const Quadrotor& q, int N = 20) {
-  Mpc::Settings s;
-  s.horizon = N;
-  s.dt = 0.01;
-  s.Q = models::paperStateWeight();
-  s.P = s.Q;
-  s.R = models::paperInputWeight();
-  s.uMin = q.inputLowerBound();
-  s.uMax = q.inputUpperBound();
-  s.discretization = Discretization::Midpoint;
-  return s;
+  return testing::paperQuadrotorSettings(q, N);
 }
 
 double tiltDeg(const Quadrotor::Point& x) {

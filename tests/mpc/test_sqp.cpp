@@ -16,6 +16,7 @@
 #include <random>
 
 #include "support/count_allocations.hpp"
+#include "support/quadrotor_settings.hpp"
 
 namespace ommpc {
 namespace {
@@ -143,15 +144,7 @@ void loop(double t, Quadrotor::Point& x, Quadrotor::Input& u) {
 }
 
 Mpc::Settings sqpSettings(const Quadrotor& q, int K, int N = 20) {
-  Mpc::Settings s;
-  s.horizon = N;
-  s.dt = 0.01;
-  s.Q = models::paperStateWeight();
-  s.P = s.Q;
-  s.R = models::paperInputWeight();
-  s.uMin = q.inputLowerBound();
-  s.uMax = q.inputUpperBound();
-  s.discretization = Discretization::Midpoint;
+  Mpc::Settings s = testing::paperQuadrotorSettings(q, N);
   s.linearizeAbout = LinearizeAbout::Plan;
   s.sqp.maxIterations = K;
   return s;
