@@ -1,4 +1,4 @@
-# The configuration of the recovery study (docs/recovery.md):
+# The configuration of the recovery study (docs/large-errors.md):
 #   ommpc sim quadrotor --scenario recovery -c config/recovery.yaml
 # Recovering from any attitude needs a horizon longer than a flip (about 0.3 s at 12 rad/s) and
 # weights that put the vehicle upright and slow before they pull it to the target: N = 40 at

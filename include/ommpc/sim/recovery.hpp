@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The recovery study of `ommpc sim quadrotor --scenario recovery` (docs/recovery.md): a
+/// The recovery study of `ommpc sim quadrotor --scenario recovery` (docs/large-errors.md): a
 /// quadrotor released in a random state — attitude uniform on SO(3), every n-th trial exactly
 /// inverted, body rates, velocity — must reach hover at a target near its start without going
 /// below a floor, on the realistic plant. Each controller flies the same seeded trials.
