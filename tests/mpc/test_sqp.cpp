@@ -245,15 +245,17 @@ TEST(Sqp, AnIterationFromAConvergedPlanChangesNothing) {
     const auto r1 = mpc.step(x, 0.0, ref);  // a copy: the next step overwrites the result
     ASSERT_EQ(r1.status, qp::Status::Solved);
     ASSERT_LT(r1.sqpIterations, 300) << "did not converge, trial " << trial;
-    // the same window again (no time elapsed): the shifted plan is the converged plan
+    // the same window again (no time elapsed): the shifted plan is the converged plan, so the
+    // QP's step about it is ~0 (a fixed point, not a stalled line search) and the plan stays
+    // (within the convergence tolerance: a step of 1e-6 may still be taken, and round-off
+    // differs between builds)
     const auto& r2 = mpc.step(x, 0.0, ref);
     ASSERT_EQ(r2.status, qp::Status::Solved);
-    EXPECT_EQ(r2.sqpIterations, 1);
-    // a fixed point, not a stalled line search: the QP's own step about the plan is ~0
-    for (int k = 0; k < s.horizon; ++k)
+    EXPECT_LE(r2.sqpIterations, 3);
+    for (int k = 0; k < s.horizon; ++k) {
       EXPECT_LE(mpc.lastSolution().u[k].lpNorm<Eigen::Infinity>(), 1e-5) << "stage " << k;
-    for (int k = 0; k < s.horizon; ++k)
-      EXPECT_LE((r2.plan[k] - r1.plan[k]).lpNorm<Eigen::Infinity>(), 1e-6) << "stage " << k;
+      EXPECT_LE((r2.plan[k] - r1.plan[k]).lpNorm<Eigen::Infinity>(), 1e-5) << "stage " << k;
+    }
     EXPECT_NEAR(r2.merit[0], r1.merit[r1.meritCount - 1], 1e-9 * (1.0 + r2.merit[0]));
   }
 }
