@@ -5,7 +5,9 @@
 set -eu
 PKGS="build-essential cmake pkg-config libeigen3-dev googletest libgtest-dev libgmock-dev \
 libbenchmark-dev libyaml-cpp-dev libcli11-dev python3-matplotlib python3-numpy clang \
-libclang-rt-14-dev nlohmann-json3-dev libfuzzer-14-dev"
+libclang-rt-14-dev nlohmann-json3-dev libfuzzer-14-dev python3-dev pybind11-dev python3-pybind11 \
+python3-pytest python3-setuptools python3-wheel python3-pip python3-yaml python3-distributed \
+python3-tqdm"
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
