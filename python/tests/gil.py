@@ -19,8 +19,10 @@ def longest_main_thread_stall(work):
         done.set()
 
     worker = threading.Thread(target=run)
-    worker.start()
+    # from before the start: the new thread may run (and, holding the GIL, finish) before
+    # start() returns here
     last = time.perf_counter()
+    worker.start()
     gap = 0.0
     while not done.is_set():
         now = time.perf_counter()
