@@ -11,6 +11,7 @@ through pybind11, with NumPy arrays in and out:
   planar paths.
 * ``ommpc.sim``: ``quadrotor()``, ``ugv()``, ``compare()``: the command line's closed loops,
   configured by the same YAML reader (a config dict is read as a YAML document).
+* ``ommpc.sweep``: Monte Carlo campaigns on Dask distributed (``python3 -m ommpc.sweep SPEC``).
 
 Errors are the C++ ones: ``ommpc.Error`` (a ``RuntimeError``) and its subclasses
 ``NonFiniteError``, ``NotOnManifoldError``, ``DomainError``, ``ConfigError``, ``IoError``, with the
@@ -27,7 +28,7 @@ from ._ommpc import (  # noqa: F401
     NotOnManifoldError,
     __version__,
 )
-from . import manifold, models, reference, sim  # noqa: F401
+from . import manifold, models, reference, sim, sweep  # noqa: F401
 from .sim import compare  # noqa: F401
 
 __all__ = [
@@ -41,6 +42,7 @@ __all__ = [
     "models",
     "reference",
     "sim",
+    "sweep",
     "compare",
     "__version__",
 ]
