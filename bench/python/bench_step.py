@@ -77,6 +77,8 @@ def make_loop(N, window_mode, steps):
 
 def step_table(horizons, steps, rounds):
     print(f"One control step (quadrotor, helix-flips, {steps} steps x {rounds} rounds, medians, us)")
+    print("(overhead: the Python call minus OnManifoldMpc::step's own time, per step; for")
+    print(" step_reference it includes sampling the window in C++, timed alone below it)")
     print(f"{'call':<34} {'N':>3} {'Python':>9} {'C++ step':>9} {'overhead':>9} {'ovh p90':>8}")
     for N in horizons:
         loops = {"step(x, xd, ud)": make_loop(N, True, steps),
@@ -91,6 +93,16 @@ def step_table(horizons, steps, rounds):
         for name, (wall, cpp, ovh) in acc.items():
             print(f"{name:<34} {N:>3} {np.median(wall) / 1e3:9.2f} {np.median(cpp) / 1e3:9.2f} "
                   f"{np.median(ovh) / 1e3:9.2f} {np.percentile(ovh, 90) / 1e3:8.2f}")
+        # what step_reference does besides the step: sampling the N + 1 reference points in C++
+        # (outside OnManifoldMpc::step's own timing), i.e. ref.window without its arrays
+        ref = QuadrotorReference(ommpc.reference.trajectory("helix-flips"), Quadrotor())
+        clock = time.perf_counter_ns
+        tw = []
+        for i in range(steps):
+            t0 = clock()
+            ref.window(i * 0.01, N, 0.01)
+            tw.append(clock() - t0)
+        print(f"{'  (ref.window(t, N, dt) alone)':<34} {N:>3} {np.median(tw) / 1e3:9.2f}")
 
 
 def sim_table(cli, rounds, trajectory, config):
