@@ -106,3 +106,18 @@ def test_two_simulations_in_threads_beat_serial():
     """Two simulations in two threads finish in less than the serial time (2 cores)."""
     serial, parallel = parallel_speedup(_simulation)
     assert parallel < 0.8 * serial, (parallel, serial)
+
+
+def test_compare_equals_cli(cli, tmp_path):
+    cfg = tmp_path / "fast.yaml"
+    cfg.write_text(json.dumps(FAST))
+    r = cli("compare", "-t", "hover", "--controllers", "ommpc", "geometric", "--plant", "realistic",
+            "--seed", "3", "--config", str(cfg), "--json", "--no-figures", "-q",
+            "--out", str(tmp_path / "report"))
+    expected = json.loads(r.stdout)
+    got = ommpc.compare(["hover"], ["ommpc", "geometric"], plant="realistic", seed=3, config=FAST)
+    assert len(got) == len(expected) == 2
+    for g, e in zip(got, expected):
+        e.pop("log", None)
+        assert set(g) == set(e)
+        assert strip(g) == strip(e)
