@@ -133,3 +133,19 @@ def test_config_error_same_message_as_cli(cli, tmp_path):
     with pytest.raises(ommpc.ConfigError) as e:
         ommpc.sim.quadrotor("hover", config=str(f), log=False)
     assert str(e.value) in r.stderr, (str(e.value), r.stderr)
+
+
+def test_model_errors():
+    q = ommpc.models.Quadrotor()
+    x = q.state()
+    with pytest.raises(ommpc.NonFiniteError, match="^Quadrotor.step: u contains a non-finite value"):
+        q.step(x, [np.nan, 0, 0, 0], 0.01)
+    with pytest.raises(ommpc.NotOnManifoldError, match="Rotation::fromMatrix: matrix is not orthonormal"):
+        q.state(attitude=2 * np.eye(3))
+    with pytest.raises(ommpc.ConfigError, match="frame must be 'enu-flu' or 'ned-frd'"):
+        ommpc.models.Quadrotor(frame="nwu")
+    g = ommpc.models.GroundVehicle("hills")
+    with pytest.raises(ommpc.DomainError, match="^state: Surface::point"):
+        g.state(1e3, 0.0, 0.0)
+    with pytest.raises(ommpc.NonFiniteError, match="Angle::fromRadians"):
+        g.state(0.0, 0.0, np.inf)

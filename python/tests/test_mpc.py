@@ -99,7 +99,7 @@ def test_ground_vehicle_tracks():
     assert np.linalg.norm(x[:2] - xr[:2]) < 0.05
 
 
-def _steps(n=300):
+def _steps(n=1000):
     model = Quadrotor()
     ref = QuadrotorReference(ommpc.reference.trajectory("helix-flips"), model)
     mpc = QuadrotorMpc(model, horizon=40, u_min=model.input_lower_bound(), u_max=model.input_upper_bound())

@@ -91,7 +91,8 @@ def test_resolved_config():
 
 
 def _simulation():
-    ommpc.sim.quadrotor("hover", plant="ideal", config={"mpc": {"horizon": 20, "rate": 200}}, log=False)
+    cfg = {"mpc": {"horizon": 20, "rate": 200}, "sim": {"settle": 4.0}}
+    ommpc.sim.quadrotor("hover", plant="ideal", config=cfg, log=False)
 
 
 def test_gil_released_during_simulations():
