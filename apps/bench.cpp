@@ -66,14 +66,20 @@ int runBench(const BenchOptions& opt) {
       double rate;
       sim::PlantMode plant;
       const char* weights;
+      const char* linearize;
     };
     const Variant variants[] = {
-        {"controller/default", "midpoint", "auto", 20, 400.0, sim::PlantMode::Realistic, "default"},
-        {"controller/euler", "euler", "auto", 20, 400.0, sim::PlantMode::Realistic, "default"},
+        {"controller/default", "midpoint", "auto", 20, 400.0, sim::PlantMode::Realistic, "default",
+         "plan"},
+        {"controller/reference", "midpoint", "auto", 20, 400.0, sim::PlantMode::Realistic,
+         "default", "reference"},
+        {"controller/euler", "euler", "auto", 20, 400.0, sim::PlantMode::Realistic, "default",
+         "plan"},
         // the kinematic model at N = 20 does not hold the realistic plant: timed on the ideal one
         {"controller/kinematic", "midpoint", "kinematic", 20, 400.0, sim::PlantMode::Ideal,
-         "default"},
-        {"controller/paper", "euler", "kinematic", 8, 0.0, sim::PlantMode::Realistic, "paper"},
+         "default", "plan"},
+        {"controller/paper", "euler", "kinematic", 8, 0.0, sim::PlantMode::Realistic, "paper",
+         "reference"},
     };
     const auto traj = reference::makeTrajectory("helix-flips");
     for (const Variant& v : variants) {
@@ -84,6 +90,7 @@ int runBench(const BenchOptions& opt) {
       cfg.mpc.rate = v.rate;
       cfg.plant = v.plant;
       cfg.mpc.weights = v.weights;
+      cfg.mpc.linearize = v.linearize;
       const sim::QuadrotorSummary s = sim::runQuadrotorSimulation(cfg, traj);
       rows.push_back({std::string(v.name) + "/N=" + std::to_string(v.horizon), s.stepUsMedian,
                       s.stepUsP99, s.stepUsMax, 0.0, s.solverFailures + (s.diverged ? 1 : 0)});

@@ -106,11 +106,11 @@ int runCompare(const CompareOptions& opt) {
   if (opt.json) {
     std::cout << json;
   } else {
-    std::printf("%-13s %-22s %9s %9s %9s %9s %7s %9s\n", "controller", "trajectory", "pos_mean",
+    std::printf("%-15s %-21s %9s %9s %9s %9s %7s %9s\n", "controller", "trajectory", "pos_mean",
                 "pos_max", "att_mean", "att_max", "failed", "step_med");
     for (const auto& r : rows) {
       const auto& s = r.summary;
-      std::printf("%-13s %-22s %9.4f %9.4f %9.2f %9.2f %7s %9.1f\n", s.controller.c_str(),
+      std::printf("%-15s %-21s %9.4f %9.4f %9.2f %9.2f %7s %9.1f\n", s.controller.c_str(),
                   s.trajectory.c_str(), s.posErrMean, s.posErrMax, s.attErrMeanDeg, s.attErrMaxDeg,
                   r.failed() ? "yes" : "no", s.stepUsMedian);
     }

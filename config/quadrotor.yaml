@@ -21,11 +21,13 @@ mpc:
   thrust_min: 0.5          # m/s^2: bounds of the QP on a_T
   thrust_max: 39.0         # m/s^2 (about 4 g)
   rate_max: 12.0           # rad/s per body axis
+  linearize: plan          # plan (one real-time iteration about the shifted, rolled-out plan)
+                           # | reference (the paper's, along the reference) | auto (plan with a
+                           # state constraint or iterations > 1; reference otherwise)
   iterations: 1            # linearizations per control step: 1 (real-time iteration) or more
-                           # (SQP about the plan, docs/mpc.md; auto linearize then means plan)
+                           # (SQP about the plan, docs/mpc.md)
   line_search: true        # the SQP's backtracking on the nonlinear rollout (false: full steps)
   constraints:             # robot constraints of the MPC (docs/constraints.md); none by default
-    linearize: auto        # reference | plan | auto (plan when a state constraint is set)
     tilt_max: 0.0          # deg: angle between the thrust axis and up (0: none)
     speed_max: 0.0         # m/s: |v| (0: none)
     # floor: 0.0           # m: lowest altitude z (absent: none)

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../util/text.hpp"
 #include "ommpc/control/attitude_mpc.hpp"
 #include "ommpc/control/euler_mpc.hpp"
 #include "ommpc/control/geometric.hpp"
@@ -51,6 +52,16 @@ const std::vector<ComparisonController>& comparisonRegistry() {
       {"ommpc", "the on-manifold MPC of this library (configured by the mpc: section)",
        [](const QuadrotorSimConfig& cfg, const models::Quadrotor& model,
           const std::string& trajectory) { return makeOmmpcController(cfg, model, trajectory); }},
+      {"ommpc-reference",
+       "the on-manifold MPC linearized along the reference, the paper's linearization "
+       "(mpc.linearize: reference)",
+       [](const QuadrotorSimConfig& cfg, const models::Quadrotor& model,
+          const std::string& trajectory) {
+         QuadrotorSimConfig c = cfg;
+         c.mpc.linearize = "reference";
+         c.mpc.iterations = 1;
+         return makeOmmpcController(c, model, trajectory, "ommpc-reference");
+       }},
       {"ommpc-sqp",
        "the on-manifold MPC iterated about its plan: 3 SQP iterations per step with the line "
        "search (mpc.iterations when it is larger)",
@@ -58,7 +69,7 @@ const std::vector<ComparisonController>& comparisonRegistry() {
           const std::string& trajectory) {
          QuadrotorSimConfig c = cfg;
          c.mpc.iterations = std::max(c.mpc.iterations, kSqpIterations);
-         c.mpc.constraints.linearize = "plan";
+         c.mpc.linearize = "plan";
          return makeOmmpcController(c, model, trajectory, "ommpc-sqp");
        }},
       {"euler-mpc", "MPC on ZYX Euler angles (the paper's set-up)",
@@ -187,11 +198,7 @@ ReferenceDemand referenceDemand(const reference::QuadrotorReference& ref, const 
 std::string limitsMarkdown(const std::vector<ReferenceDemand>& demands,
                            const models::QuadrotorParams& limits,
                            const std::vector<ComparisonRow>& rows) {
-  const auto fixed = [](double x, int decimals) {
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
-    return std::string(buf);
-  };
+  const auto fixed = detail::formatFixed;
   std::ostringstream md;
   md << "## Actuator limits\n\nEach trajectory flown faster by the time scale s (thrust grows "
         "with s², body rates with s); the vehicle's limits stay (a_T ≤ "

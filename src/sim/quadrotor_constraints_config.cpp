@@ -48,11 +48,6 @@ bool QuadrotorConstraintConfig::anyState() const {
          !spheres.empty();
 }
 
-LinearizeAbout QuadrotorConstraintConfig::linearizeAbout() const {
-  if (linearize == "plan" || (linearize == "auto" && anyState())) return LinearizeAbout::Plan;
-  return LinearizeAbout::Reference;
-}
-
 Eigen::Vector4d QuadrotorConstraintConfig::rateLimit() const {
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double w = bodyRateRateMax > 0.0 ? bodyRateRateMax : inf;
@@ -61,8 +56,6 @@ Eigen::Vector4d QuadrotorConstraintConfig::rateLimit() const {
 
 void QuadrotorConstraintConfig::validate() const {
   const std::string at = "mpc.constraints.";
-  if (linearize != "auto" && linearize != "reference" && linearize != "plan")
-    throw ConfigError(at + "linearize must be auto, reference or plan");
   if (!(tiltMaxDeg >= 0.0 && tiltMaxDeg < 90.0))
     throw ConfigError(at + "tilt_max must lie in [0, 90) deg (0: none)");
   if (!(speedMax >= 0.0)) throw ConfigError(at + "speed_max must be >= 0 (0: none)");
@@ -85,7 +78,10 @@ void QuadrotorConstraintConfig::validate() const {
 }
 
 void QuadrotorConstraintConfig::read(const config::Reader& s) {
-  s.get("linearize", linearize, {"auto", "reference", "plan"});
+  if (s.has("linearize"))
+    s.fail("linearize",
+           "has moved to mpc.linearize (it chooses the linearization of the dynamics "
+           "and the cost too)");
   s.get("tilt_max", tiltMaxDeg, 0.0, 89.9);
   s.get("speed_max", speedMax, 0.0, 1000.0);
   if (s.get("floor", floor, -1e6, 1e6)) hasFloor = true;
@@ -106,7 +102,6 @@ void QuadrotorConstraintConfig::read(const config::Reader& s) {
 }
 
 void QuadrotorConstraintConfig::write(config::Writer& w) const {
-  w.set("linearize", linearize);
   w.set("tilt_max", tiltMaxDeg);
   w.set("speed_max", speedMax);
   if (hasFloor) w.set("floor", floor);

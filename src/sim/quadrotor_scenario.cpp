@@ -85,14 +85,23 @@ void QuadrotorMpcConfig::validate() const {
   if (!(thrustMin < thrustMax)) throw ConfigError("mpc.thrust_min must be below mpc.thrust_max");
   if (!(rateMax > 0.0)) throw ConfigError("mpc.rate_max must be positive");
   if (iterations < 1 || iterations > 100) throw ConfigError("mpc.iterations must be in [1, 100]");
-  if (iterations > 1 && constraints.linearize == "reference")
+  if (linearize != "auto" && linearize != "reference" && linearize != "plan")
+    throw ConfigError("mpc.linearize must be plan, reference or auto");
+  if (iterations > 1 && linearize == "reference")
     throw ConfigError(
         "mpc.iterations > 1 iterates the linearization about the plan; it needs "
-        "mpc.constraints.linearize: plan or auto, not reference");
+        "mpc.linearize: plan or auto, not reference");
   if (weights == "custom" &&
       ((q.array() <= 0.0).any() || (r.array() <= 0.0).any() || (p.array() <= 0.0).any())) {
     throw ConfigError("mpc.q, mpc.r and mpc.p must be positive with weights: custom");
   }
+}
+
+LinearizeAbout QuadrotorMpcConfig::linearizeAbout() const {
+  if (linearize == "plan") return LinearizeAbout::Plan;
+  if (linearize == "auto" && (iterations > 1 || constraints.anyState()))
+    return LinearizeAbout::Plan;
+  return LinearizeAbout::Reference;
 }
 
 void QuadrotorMpcConfig::read(const config::Reader& s) {
@@ -114,6 +123,7 @@ void QuadrotorMpcConfig::read(const config::Reader& s) {
   s.get("thrust_min", thrustMin, 0.0, 200.0);
   s.get("thrust_max", thrustMax, 0.1, 200.0);
   s.get("rate_max", rateMax, 0.1, 100.0);
+  s.get("linearize", linearize, {"plan", "reference", "auto"});
   s.get("iterations", iterations, 1, 100);
   s.get("line_search", lineSearch);
   if (s.has("constraints")) constraints.read(s.child("constraints"));
@@ -139,6 +149,7 @@ void QuadrotorMpcConfig::write(config::Writer& w) const {
   w.set("thrust_min", thrustMin);
   w.set("thrust_max", thrustMax);
   w.set("rate_max", rateMax);
+  w.set("linearize", linearize);
   w.set("iterations", iterations);
   w.set("line_search", lineSearch);
   constraints.write(w.child("constraints"));
@@ -200,9 +211,7 @@ void commonSettings(const QuadrotorMpcConfig& c, MpcSettings& ms) {
   ms.defect = c.defect ? DefectHandling::Exact : DefectHandling::Off;
   ms.discretization =
       c.discretization == "midpoint" ? Discretization::Midpoint : Discretization::Euler;
-  ms.linearizeAbout = c.iterations > 1 && c.constraints.linearize == "auto"
-                          ? LinearizeAbout::Plan
-                          : c.constraints.linearizeAbout();
+  ms.linearizeAbout = c.linearizeAbout();
   ms.sqp.maxIterations = c.iterations;
   ms.sqp.lineSearch = c.lineSearch;
   ms.uRateMax = c.constraints.rateLimit();

@@ -25,12 +25,7 @@ namespace ommpc::sim {
 namespace {
 
 using detail::formatNumber;
-
-std::string fixed(double x, int decimals) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
-  return buf;
-}
+const auto fixed = detail::formatFixed;
 
 // A point uniform in the ball of radius r.
 Eigen::Vector3d inBall(std::mt19937_64& rng, double r) {
@@ -42,17 +37,12 @@ Eigen::Vector3d inBall(std::mt19937_64& rng, double r) {
   return d / n * r * std::cbrt(u(rng));
 }
 
-// The configuration a recovery controller flies with: the floor as an MPC state constraint,
-// the reference-linearized ommpc forced to linearize along the reference.
+// The configuration a recovery controller flies with: the floor as an MPC state constraint.
 QuadrotorSimConfig trialConfig(const QuadrotorSimConfig& cfg, const std::string& controller) {
   QuadrotorSimConfig c = cfg;
   if (!c.mpc.constraints.hasFloor) {
     c.mpc.constraints.hasFloor = true;
     c.mpc.constraints.floor = 0.0;
-  }
-  if (controller == "ommpc-reference") {
-    c.mpc.constraints.linearize = "reference";
-    c.mpc.iterations = 1;
   }
   // the start is up to offset + a few metres of coasting from the target: not a divergence
   c.divergeDistance = std::max(c.divergeDistance, 20.0);
@@ -110,9 +100,7 @@ RecoveryStart recoveryStart(const RecoveryOptions& o, int trial) {
 }
 
 std::vector<std::string> recoveryControllers() {
-  std::vector<std::string> names = comparisonControllers();
-  names.insert(names.begin() + 1, "ommpc-reference");
-  return names;
+  return comparisonControllers();
 }
 
 RecoveryTrial runRecoveryTrial(const QuadrotorSimConfig& cfg0, const std::string& controller,
@@ -131,8 +119,7 @@ RecoveryTrial runRecoveryTrial(const QuadrotorSimConfig& cfg0, const std::string
   hp.duration = o.duration;
   const auto traj = std::make_shared<const reference::Hover>(hp);
   const reference::QuadrotorReference ref(traj, model);
-  const std::string name = controller == "ommpc-reference" ? "ommpc" : controller;
-  const auto ctrl = makeComparisonController(name, cfg, model, traj->name());
+  const auto ctrl = makeComparisonController(controller, cfg, model, traj->name());
   PlantState s0 = start.state;
   const double hoverThrust = cfg.plantParams.mass * cfg.plantParams.gravity / 4.0;
   s0.motorThrust = Eigen::Vector4d::Constant(hoverThrust);

@@ -145,6 +145,7 @@ std::vector<AblationVariant> ablationVariants(const QuadrotorMpcConfig& tuned) {
   m.discretization = "euler";
   m.model = "kinematic";
   m.weights = "paper";
+  m.linearize = "reference";
   v.push_back({"paper", "the paper: N = 8, dt = 10 ms, 100 Hz, x + dt f, kinematic model", m});
   m.rate = 400.0;
   v.push_back({"+ rate", "+ control at 400 Hz (prediction still dt = 10 ms, N = 8)", m});
@@ -160,7 +161,13 @@ std::vector<AblationVariant> ablationVariants(const QuadrotorMpcConfig& tuned) {
            "longer-horizon MPC diverge)",
        m});
   m = tuned;
+  m.linearize = "reference";
   v.push_back({"+ tuned weights", "+ the default weights of `ommpc tune`", m});
+  m = tuned;
+  v.push_back({"+ plan linearization",
+               "+ one real-time iteration about the shifted plan instead of the reference (the "
+               "default)",
+               m});
   return v;
 }
 

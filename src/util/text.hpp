@@ -17,6 +17,13 @@ inline std::string formatNumber(double x, int digits = 6) {
   return buf;
 }
 
+/// A number with a fixed count of decimals for a table: printf's %.<decimals>f.
+inline std::string formatFixed(double x, int decimals) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
+  return buf;
+}
+
 /// `s` without leading and trailing white space (std::isspace).
 inline std::string_view trim(std::string_view s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);

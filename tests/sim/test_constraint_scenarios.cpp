@@ -89,7 +89,7 @@ TEST(ConstraintScenarios, RoadLoopKeepsTheLateralAccelerationLimit) {
 
 TEST(ConstraintConfig, KeysReadBackAndBadValuesNameTheKey) {
   const std::string text =
-      "mpc:\n  constraints:\n    linearize: plan\n    tilt_max: 30\n    speed_max: 4\n"
+      "mpc:\n  linearize: auto\n  constraints:\n    tilt_max: 30\n    speed_max: 4\n"
       "    floor: 0.5\n    geofence_min: [-5, -5, 0]\n    geofence_max: [5, 5, 4]\n"
       "    cylinders: [1, 2, 0.3, -1, 0, 0.5]\n    spheres: [0, 0, 2, 0.4]\n    margin: 0.05\n"
       "    soft_weight: 2000\n    thrust_rate_max: 150\n    body_rate_rate_max: 80\n";
@@ -100,7 +100,13 @@ TEST(ConstraintConfig, KeysReadBackAndBadValuesNameTheKey) {
   EXPECT_DOUBLE_EQ(k.cylinders[1][2], 0.5);
   EXPECT_EQ(k.spheres.size(), 1u);
   EXPECT_TRUE(k.hasFloor && k.hasGeofence);
-  EXPECT_EQ(k.linearizeAbout(), LinearizeAbout::Plan);
+  EXPECT_EQ(c.mpc.linearizeAbout(), LinearizeAbout::Plan);  // auto with a state constraint
+  QuadrotorSimConfig plain;
+  EXPECT_EQ(plain.mpc.linearizeAbout(), LinearizeAbout::Plan);  // the default
+  plain.mpc.linearize = "auto";
+  EXPECT_EQ(plain.mpc.linearizeAbout(), LinearizeAbout::Reference);  // auto, no constraint
+  plain.mpc.iterations = 2;
+  EXPECT_EQ(plain.mpc.linearizeAbout(), LinearizeAbout::Plan);  // auto, SQP
   EXPECT_EQ(k.rateLimit(), Eigen::Vector4d(150, 80, 80, 80));
   // tilt, speed, geofence (floor folded in), two cylinders, one sphere
   EXPECT_EQ(k.build<models::Quadrotor>().size(), 6u);
@@ -128,7 +134,7 @@ TEST(ConstraintConfig, KeysReadBackAndBadValuesNameTheKey) {
   EXPECT_NE(error("    tilt_max: 95\n").find("tilt_max"), std::string::npos);
   EXPECT_NE(error("    soft_weight: -1\n").find("soft_weight"), std::string::npos);
   EXPECT_NE(error("    tilt: 30\n").find("tilt_max"), std::string::npos);  // did you mean
-  EXPECT_NE(error("    linearize: maybe\n").find("linearize"), std::string::npos);
+  EXPECT_NE(error("    linearize: plan\n").find("moved to mpc.linearize"), std::string::npos);
   EXPECT_NE(error("    cylinders: [1, 2, 0.3]\n").find("no error"), std::string::npos);
 }
 

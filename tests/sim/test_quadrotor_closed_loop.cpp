@@ -11,11 +11,13 @@
 #include <sstream>
 #include <string>
 
+#include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 
 #include "ommpc/reference/library.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/quadrotor_scenario.hpp"
+#include "ommpc/sim/study.hpp"
 
 namespace {
 
@@ -134,6 +136,25 @@ TEST(QuadrotorSimConfig, TheDefaultFileHoldsTheCompiledDefaults) {
   fromFile.write(a);
   QuadrotorSimConfig().write(b);
   EXPECT_EQ(a.str(), b.str());
+}
+
+TEST(QuadrotorSimConfig, ThePaperPresetIsTheAblationsPaperColumn) {
+  const auto dir =
+      std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "config";
+  const QuadrotorSimConfig paper = QuadrotorSimConfig::load((dir / "paper.yaml").string());
+  EXPECT_EQ(paper.mpc.linearizeAbout(), ommpc::LinearizeAbout::Reference);
+  const auto variants = ommpc::sim::ablationVariants(QuadrotorSimConfig().mpc);
+  ASSERT_FALSE(variants.empty());
+  EXPECT_EQ(variants.front().name, "paper");
+  ommpc::config::Writer a, b;
+  paper.mpc.write(a);
+  variants.front().mpc.write(b);
+  EXPECT_EQ(a.str(), b.str());
+  // and the ablation's last column is the default configuration
+  ommpc::config::Writer c, d;
+  variants.back().mpc.write(c);
+  QuadrotorSimConfig().mpc.write(d);
+  EXPECT_EQ(c.str(), d.str());
 }
 
 TEST(QuadrotorSimConfig, ResolvedConfigurationReadsBack) {

@@ -1,7 +1,8 @@
 // The comparison's ordering on the realistic plant: the default ommpc tracks the two flipping
 // trajectories with a lower mean position error than the geometric controller (by at least 20 %)
-// and an attitude error no higher, and the ablation's pieces each help on a flip; a trajectory
-// that ends in motion is reported.
+// and an attitude error no higher, the ablation's pieces each help on a flip, the default holds a
+// set-point step that the reference linearization diverges on, and a trajectory that ends in
+// motion is reported.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -32,7 +33,7 @@ TEST(TrackingOrder, OmmpcBeatsGeometricOnTheFlips) {
 TEST(TrackingOrder, RateAndModelEachHelpOnAFlip) {
   QuadrotorSimConfig cfg;
   const auto variants = ablationVariants(cfg.mpc);
-  ASSERT_EQ(variants.size(), 5u);
+  ASSERT_EQ(variants.size(), 6u);
   std::vector<double> err;
   for (const auto& v : variants) {
     QuadrotorSimConfig c = cfg;
@@ -43,6 +44,20 @@ TEST(TrackingOrder, RateAndModelEachHelpOnAFlip) {
   EXPECT_LT(err[2], err[1]);  // + midpoint
   EXPECT_LT(err[3], err[2]);  // + rate-loop model
   EXPECT_LT(err[4], err[3]);  // + tuned weights
+  // + plan linearization: it is for large errors; on a flip it must not cost accuracy
+  EXPECT_LT(err[5], 1.02 * err[4]);
+}
+
+// A 1 m set-point step is a large error: linearized along the reference the default MPC
+// diverges (the plan tilts past what the vehicle can turn back from); the default, one
+// real-time iteration about the plan, holds it.
+TEST(TrackingOrder, TheDefaultHoldsASetPointStep) {
+  const QuadrotorSimConfig cfg;
+  const auto plan = evaluateController(cfg, "ommpc", {"step"}, {1})[0];
+  const auto ref = evaluateController(cfg, "ommpc-reference", {"step"}, {1})[0];
+  EXPECT_EQ(plan.failedRuns, 0);
+  EXPECT_LT(plan.posErrMean, 0.3);
+  EXPECT_EQ(ref.failedRuns, 1);
 }
 
 TEST(TrackingOrder, IdealPlantFlipsTrackToTwoMillimetres) {

@@ -1,8 +1,8 @@
 mpc:
   horizon: 40
   dt: 0.025
+  linearize: plan
   constraints:
-    linearize: plan
     tilt_max: 35.0
     speed_max: 4.0
     floor: 0.2

@@ -21,9 +21,6 @@ class Writer;
 namespace ommpc::sim {
 
 struct QuadrotorConstraintConfig {
-  /// "reference" (the paper's linearization), "plan" (about the rolled-out plan) or "auto":
-  /// plan when any state constraint is set, reference otherwise.
-  std::string linearize = "auto";
   double tiltMaxDeg = 0.0;  ///< angle between thrust axis and up, deg (0: none)
   double speedMax = 0.0;    ///< |v|, m/s (0: none)
   bool hasFloor = false;    ///< key `floor`: the lowest altitude z, m (absent: none)
@@ -40,7 +37,6 @@ struct QuadrotorConstraintConfig {
   /// Any state constraint (tilt, speed, floor, geofence, obstacles).
   bool anyState() const;
   bool anyRateLimit() const { return thrustRateMax > 0.0 || bodyRateRateMax > 0.0; }
-  LinearizeAbout linearizeAbout() const;
   /// uRateMax of the MPC (+inf where there is no limit).
   Eigen::Vector4d rateLimit() const;
   void read(const config::Reader& section);

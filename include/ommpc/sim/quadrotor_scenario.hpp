@@ -67,9 +67,14 @@ struct QuadrotorMpcConfig {
   double thrustMin = 0.5;           ///< input bounds, m/s² and rad/s
   double thrustMax = 39.0;
   double rateMax = 12.0;
+  /// What the error system, the cost and the constraint rows are linearized about: "plan"
+  /// (the default: the previous plan shifted and rolled out from the estimate, one real-time
+  /// iteration per step, docs/mpc.md), "reference" (the paper's linearization along the
+  /// reference) or "auto" (plan when a state constraint is set or iterations > 1).
+  std::string linearize = "plan";
+  LinearizeAbout linearizeAbout() const;
   /// Iterations of the linearization per control step (SqpSettings::maxIterations): 1 is the
-  /// real-time iteration; > 1 (SQP) linearizes about the plan (constraints.linearize: auto
-  /// then means plan).
+  /// real-time iteration; > 1 (SQP) needs linearize plan or auto.
   int iterations = 1;
   bool lineSearch = true;  ///< the SQP's line search on the rollout's merit (false: full steps)
   /// Robot constraints and input-rate limits (section `constraints:`; none by default).
