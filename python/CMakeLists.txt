@@ -13,7 +13,9 @@ pybind11_add_module(_ommpc MODULE NO_EXTRAS  # no LTO: a faster link, and no LTO
   src/mpc_quadrotor.cpp
   src/mpc_ground_vehicle.cpp
   src/reference.cpp
+  src/robots.cpp
   src/sim.cpp
+  src/sim_robots.cpp
   src/testing.cpp)
 target_link_libraries(_ommpc PRIVATE ommpc::ommpc ommpc_build_flags)
 target_include_directories(_ommpc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

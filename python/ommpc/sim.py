@@ -26,7 +26,16 @@ _sim = _ommpc.sim
 
 ConfigLike = Union[None, Dict[str, Any], str, "os.PathLike[str]"]
 
-__all__ = ["SimResult", "quadrotor", "ugv", "compare", "controllers", "resolved_config"]
+__all__ = [
+    "SimResult",
+    "quadrotor",
+    "ugv",
+    "pendulum",
+    "slung_load",
+    "compare",
+    "controllers",
+    "resolved_config",
+]
 
 
 class SimResult(NamedTuple):
@@ -139,6 +148,42 @@ def ugv(
         os.fspath(surface), os.fspath(path), text, name, _plant(plant), seed, bool(log)
     )
     return SimResult(json.loads(summary), arrays)
+
+
+def pendulum(
+    *,
+    plant: Optional[str] = None,
+    seed: Optional[int] = None,
+    config: ConfigLike = None,
+    start_angle: Optional[float] = None,
+    log: bool = True,
+) -> SimResult:
+    """The 3-D pendulum on S2 x R3 through both poles, as ``ommpc sim pendulum [--plant]
+    [--seed] [--start-angle DEG] [--config] --json``; the log has one array per column of the
+    generic loop's CSV (t, the states, inputs and metrics)."""
+    text, name = _config_text(config)
+    summary, arrays = _sim._pendulum(text, name, _plant(plant), seed, start_angle, bool(log))
+    return SimResult(json.loads(summary), arrays)
+
+
+def slung_load(
+    controllers: Optional[Sequence[str]] = None,
+    *,
+    plant: Optional[str] = None,
+    seed: Optional[int] = None,
+    config: ConfigLike = None,
+    trajectory: Optional[str] = None,
+    log: bool = True,
+) -> List[SimResult]:
+    """The quadrotor with a slung load, one run per controller (default: all of
+    ``_ommpc.sim.slung_load_controllers()``), as ``ommpc sim slung-load --json``."""
+    if isinstance(controllers, str):
+        controllers = [controllers]
+    text, name = _config_text(config)
+    runs = _sim._slung_load(
+        list(controllers or []), text, name, _plant(plant), seed, trajectory or "", bool(log)
+    )
+    return [SimResult(json.loads(s), a) for s, a in runs]
 
 
 def compare(

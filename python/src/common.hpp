@@ -71,6 +71,8 @@ void bindMpcQuadrotor(pyb::module_& m);
 void bindMpcGroundVehicle(pyb::module_& m);
 void bindReference(pyb::module_& m);
 void bindSim(pyb::module_& m);
+void bindRobots(pyb::module_& m);
+void bindSimRobots(pyb::module_& m);
 void bindTesting(pyb::module_& m);
 
 }  // namespace ommpc::py

@@ -197,7 +197,8 @@ PYBIND11_MODULE(_ommpc, m) {
   m.attr("__version__") = ommpc::kVersionString;
   py::bindErrors(m);
   auto manifold = m.def_submodule("manifold", "SO(3), S2, SO(2) and surfaces z = F(x, y).");
-  auto models = m.def_submodule("models", "The robots: Quadrotor, GroundVehicle.");
+  auto models = m.def_submodule(
+      "models", "The robots (Quadrotor, GroundVehicle, Pendulum, SlungLoad) and their MPC.");
   auto reference = m.def_submodule("reference", "Trajectories, min-snap, paths.");
   auto sim = m.def_submodule("sim", "Closed-loop simulations (the CLI's sim commands).");
   auto testing = m.def_submodule("_testing", "C++ reference results for the test suite.");
@@ -205,7 +206,9 @@ PYBIND11_MODULE(_ommpc, m) {
   py::bindModels(models);
   py::bindMpcQuadrotor(models);
   py::bindMpcGroundVehicle(models);
+  py::bindRobots(models);
   py::bindReference(reference);
   py::bindSim(sim);
+  py::bindSimRobots(sim);
   py::bindTesting(testing);
 }
