@@ -47,6 +47,8 @@ void BM_ControllerStep(benchmark::State& state, const std::string& controller,
 
 BENCHMARK_CAPTURE(BM_ControllerStep, ommpc / polynomial, std::string("ommpc"),
                   std::string("polynomial"));
+BENCHMARK_CAPTURE(BM_ControllerStep, ommpc_reference / polynomial, std::string("ommpc-reference"),
+                  std::string("polynomial"));
 BENCHMARK_CAPTURE(BM_ControllerStep, euler_mpc / polynomial, std::string("euler-mpc"),
                   std::string("polynomial"));
 BENCHMARK_CAPTURE(BM_ControllerStep, attitude_mpc / polynomial, std::string("attitude-mpc"),

@@ -38,7 +38,7 @@ Eigen::Vector3d inBall(std::mt19937_64& rng, double r) {
 }
 
 // The configuration a recovery controller flies with: the floor as an MPC state constraint.
-QuadrotorSimConfig trialConfig(const QuadrotorSimConfig& cfg, const std::string& controller) {
+QuadrotorSimConfig trialConfig(const QuadrotorSimConfig& cfg) {
   QuadrotorSimConfig c = cfg;
   if (!c.mpc.constraints.hasFloor) {
     c.mpc.constraints.hasFloor = true;
@@ -111,7 +111,7 @@ RecoveryTrial runRecoveryTrial(const QuadrotorSimConfig& cfg0, const std::string
     throw ConfigError(
         "recovery: the study needs the realistic plant (the ideal plant has no body-rate state "
         "to start from)");
-  const QuadrotorSimConfig cfg = trialConfig(cfg0, controller);
+  const QuadrotorSimConfig cfg = trialConfig(cfg0);
   const RecoveryStart start = recoveryStart(o, trial);
   const models::Quadrotor model = vehicleModel(cfg);
   reference::Hover::Params hp;
