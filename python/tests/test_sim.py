@@ -122,3 +122,16 @@ def test_compare_equals_cli(cli, tmp_path):
         e.pop("log", None)
         assert set(g) == set(e)
         assert strip(g) == strip(e)
+
+
+def test_dataframe_is_optional():
+    res = ommpc.sim.quadrotor("hover", plant="ideal", config=FAST)
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match="needs pandas"):
+            res.dataframe()
+        return
+    df = res.dataframe()
+    assert len(df) == len(res.log["t"])
+    assert {"t", "p.x", "p.z", "q.w", "u.0", "pos_err"} <= set(df.columns)
