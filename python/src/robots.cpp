@@ -53,7 +53,29 @@ struct LoadTraits {
   }
 };
 
+struct RateLoopTraits {
+  static constexpr int kSize = 14;  // p, v (3 + 3), R (w, x, y, z), body rate w (3), thrust a_T
+  using Point = models::QuadrotorRateLoop::Point;
+  static Point from(const models::QuadrotorRateLoop&, const double* a, const char* what) {
+    Point x;
+    x.get<"p">() = Eigen::Vector3d(a[0], a[1], a[2]);
+    x.get<"v">() = Eigen::Vector3d(a[3], a[4], a[5]);
+    x.get<"R">() = rotationFromWxyz(a + 6, what);
+    x.get<"w">() = Eigen::Vector3d(a[10], a[11], a[12]);
+    x.get<"a">()[0] = a[13];
+    return x;
+  }
+  static void to(const Point& x, double* a) {
+    Eigen::Map<Eigen::Vector3d>{a} = x.get<"p">();
+    Eigen::Map<Eigen::Vector3d>{a + 3} = x.get<"v">();
+    rotationToWxyz(x.get<"R">(), a + 6);
+    Eigen::Map<Eigen::Vector3d>{a + 10} = x.get<"w">();
+    a[13] = x.get<"a">()[0];
+  }
+};
+
 using PendMpc = MpcWrapper<models::Pendulum, PendTraits>;
+using RateLoopMpc = MpcWrapper<models::QuadrotorRateLoop, RateLoopTraits>;
 using LoadMpc = MpcWrapper<models::SlungLoad, LoadTraits>;
 
 template <class Traits, class Model>
@@ -153,6 +175,36 @@ void bindRobots(pyb::module_& m) {
       .def_property_readonly_static("state_dim", [](pyb::object) { return 16; })
       .def_property_readonly_static("input_dim", [](pyb::object) { return 4; });
   bindCommon<LoadTraits, LoadModel>(load, "SlungLoad");
+
+  using RateModel = models::QuadrotorRateLoop;
+  pyb::class_<RateModel> rl(
+      m, "QuadrotorRateLoop",
+      "The quadrotor with its first-order rate loop and thrust lag (the model `ommpc sim "
+      "quadrotor` plans with on the realistic plant): states (14,) = p, v, quaternion (w, x, "
+      "y, z), body rate w (3), thrust a_T; inputs (4,) = commanded (a_T, body rates).");
+  rl.def(pyb::init([](const models::Quadrotor& q, double tauRate, double tauThrust) {
+           models::RateLoopParams p;
+           p.tauRate = tauRate;
+           p.tauThrust = tauThrust;
+           return RateModel(q, p);
+         }),
+         pyb::arg("quadrotor") = models::Quadrotor(), pyb::kw_only(), pyb::arg("tau_rate") = 0.03,
+         pyb::arg("tau_thrust") = 0.02)
+      .def_property_readonly_static("state_dim", [](pyb::object) { return 14; })
+      .def_property_readonly_static("input_dim", [](pyb::object) { return 4; });
+  bindCommon<RateLoopTraits, RateModel>(rl, "QuadrotorRateLoop");
+  const std::string rdoc = std::string("OnManifoldMpc for models.QuadrotorRateLoop: ") + kMpcDoc;
+  pyb::class_<RateLoopMpc>(m, "QuadrotorRateLoopMpc", rdoc.c_str())
+      .def(pyb::init([](const RateModel& model, OMMPC_PY_MPC_PARAMS) {
+             const MpcKwargs k = OMMPC_PY_MPC_COLLECT;
+             return std::make_unique<RateLoopMpc>(model, makeSettings<RateModel>(k));
+           }),
+           pyb::arg("model"),
+           OMMPC_PY_MPC_KWARGS(pyb::none(), pyb::none(), pyb::none(), pyb::none(), pyb::none()))
+      .def_property_readonly("horizon", &RateLoopMpc::horizon)
+      .def("step", &RateLoopMpc::step, pyb::arg("x"), pyb::arg("xd"), pyb::arg("ud"),
+           "One control step: x (14,), xd (N + 1, 14), ud (N, 4).")
+      .def("reset", &RateLoopMpc::reset);
 
   const std::string pdoc = std::string("OnManifoldMpc for models.Pendulum: ") + kMpcDoc;
   pyb::class_<PendMpc>(m, "PendulumMpc", pdoc.c_str())

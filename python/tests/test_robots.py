@@ -60,3 +60,23 @@ def test_slung_load_summaries_equal_cli(cli):
     assert len(got) == len(expected)
     for g, e in zip(got, expected):
         assert strip(g.summary) == strip(e)
+
+
+def test_rate_loop_model_lags_the_command():
+    quad = ommpc.models.Quadrotor()
+    model = ommpc.models.QuadrotorRateLoop(quad, tau_rate=0.05, tau_thrust=0.02)
+    x = np.zeros(14)
+    x[6] = 1.0
+    x[13] = 9.81
+    u = np.array([9.81, 1.0, 0.0, 0.0])
+    f = model.flow(x, u)
+    assert f[9] == pytest.approx(1.0 / 0.05)  # dw/dt = (w_cmd - w) / tau_rate
+    np.testing.assert_allclose(f[3:6], 0.0, atol=1e-12)  # hovering thrust
+    mpc = ommpc.models.QuadrotorRateLoopMpc(model, horizon=6, u_min=quad.input_lower_bound(),
+                                            u_max=quad.input_upper_bound())
+    xd = np.tile(x, (7, 1))
+    ud = np.tile([9.81, 0, 0, 0], (6, 1))
+    x0 = x.copy()
+    x0[2] = -0.1  # 10 cm low: climb
+    r = mpc.step(x0, xd, ud)
+    assert r.ok and r.u[0] > 9.81 and r.predicted.shape == (7, 14)
