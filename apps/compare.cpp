@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/io/files.hpp"
 #include "ommpc/reference/flatness.hpp"
@@ -24,7 +25,7 @@ int runCompare(const CompareOptions& opt) {
   sim::QuadrotorSimConfig cfg =
       opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
-  if (!opt.seed.empty()) cfg.seed = parseSeed(opt.seed, "--seed");
+  if (!opt.seed.empty()) cfg.seed = config::parseSeed(opt.seed, "--seed");
   std::vector<std::string> trajs = opt.trajectories;
   if (trajs.empty()) trajs = reference::trajectoryNames();
   // every name checked before anything flies (a typo fails early)

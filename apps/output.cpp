@@ -60,18 +60,4 @@ void runPlotScript(const OutputDir& out, const std::string& scriptName, const ch
                 "python3-matplotlib)");
 }
 
-unsigned long long parseSeed(const std::string& text, const std::string& option) {
-  unsigned long long v = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (text.empty() || ec != std::errc() || ptr != end) {
-    std::string shown;
-    for (const char ch : text.substr(0, 40))
-      shown += (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ? '?' : ch;
-    throw ConfigError(option + ": expected a seed in [0, 18446744073709551615], got '" + shown +
-                      (text.size() > 40 ? "…" : "") + "'");
-  }
-  return v;
-}
-
 }  // namespace ommpc::app

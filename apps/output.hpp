@@ -64,8 +64,4 @@ std::string jsonWith(const std::string& object, const std::string& key, const st
 void runPlotScript(const OutputDir& out, const std::string& scriptName, const char* script,
                    const std::vector<std::string>& args, const std::string& what);
 
-/// A seed given on the command line: decimal digits only, at most 2^64 - 1 (the range of
-/// sim.seed in a configuration file). ConfigError naming `option` otherwise.
-unsigned long long parseSeed(const std::string& text, const std::string& option);
-
 }  // namespace ommpc::app

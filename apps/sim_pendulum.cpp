@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "ommpc/config/reader.hpp"
 #include "ommpc/sim/pendulum.hpp"
 #include "output.hpp"
 #include "plot_scripts.hpp"
@@ -22,7 +23,7 @@ int runSimPendulum(const SimPendulumOptions& opt) {
     return kExitOk;
   }
   if (!opt.plant.empty()) cfg.plant = opt.plant;
-  if (!opt.seed.empty()) cfg.seed = parseSeed(opt.seed, "--seed");
+  if (!opt.seed.empty()) cfg.seed = config::parseSeed(opt.seed, "--seed");
   if (opt.startAngle) cfg.startAngleDeg = *opt.startAngle;
   cfg.validate();
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/quadrotor_scenario.hpp"
@@ -126,7 +127,7 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
   sim::QuadrotorSimConfig cfg =
       opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
-  if (!opt.seed.empty()) cfg.seed = parseSeed(opt.seed, "--seed");
+  if (!opt.seed.empty()) cfg.seed = config::parseSeed(opt.seed, "--seed");
   if (opt.scenario == "recovery") {
     if (!opt.trajectories.empty() || !opt.waypoints.empty())
       throw ConfigError("--scenario recovery flies its own starts: drop -t / --waypoints");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/sim/slung_load.hpp"
 #include "output.hpp"
@@ -26,7 +27,7 @@ int runSimSlungLoad(const SimSlungLoadOptions& opt) {
   }
   if (!opt.plant.empty()) cfg.plant = opt.plant;
   if (!opt.trajectory.empty()) cfg.trajectory = opt.trajectory;
-  if (!opt.seed.empty()) cfg.seed = parseSeed(opt.seed, "--seed");
+  if (!opt.seed.empty()) cfg.seed = config::parseSeed(opt.seed, "--seed");
   cfg.validate();
   const std::vector<std::string> controllers =
       opt.controllers.empty() ? sim::slungLoadControllers() : opt.controllers;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/path2d.hpp"
 #include "ommpc/sim/ugv_scenario.hpp"
@@ -46,7 +47,7 @@ int runSimUgv(const SimUgvOptions& opt) {
   sim::UgvSimConfig cfg =
       opt.config.empty() ? sim::UgvSimConfig{} : sim::UgvSimConfig::load(opt.config);
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
-  if (!opt.seed.empty()) cfg.seed = parseSeed(opt.seed, "--seed");
+  if (!opt.seed.empty()) cfg.seed = config::parseSeed(opt.seed, "--seed");
   if (opt.speed) cfg.speed = *opt.speed;  // range checked by the option (sim.speed's)
 
   const auto surface = sim::makeSurface(opt.surface, cfg.surfaceFiles);

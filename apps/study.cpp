@@ -31,7 +31,7 @@ sim::QuadrotorSimConfig studyConfig(const StudyOptions& opt) {
 std::vector<std::uint64_t> seedsOr(const StudyOptions& opt, std::vector<std::uint64_t> dflt) {
   if (opt.seeds.empty()) return dflt;
   std::vector<std::uint64_t> seeds;
-  for (const std::string& s : opt.seeds) seeds.push_back(parseSeed(s, "--seeds"));
+  for (const std::string& s : opt.seeds) seeds.push_back(config::parseSeed(s, "--seeds"));
   return seeds;
 }
 

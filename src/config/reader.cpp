@@ -37,6 +37,14 @@ using Impl = detail::ReaderState;
 
 namespace {
 
+// A non-negative 64-bit integer: an optional '+', then digits only (std::from_chars).
+bool parseUnsigned64(std::string_view s, std::uint64_t& x) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  const char* last = s.data() + s.size();
+  const auto r = std::from_chars(s.data(), last, x);
+  return !s.empty() && r.ec == std::errc() && r.ptr == last;
+}
+
 int lineOf(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
   return m.is_null() ? 0 : m.line + 1;
@@ -461,15 +469,7 @@ bool Reader::get(const std::string& key, std::uint64_t& value) const {
   const YAML::Node v = lookup(*impl_, key);
   if (!v.IsDefined()) return false;
   std::uint64_t x = 0;
-  bool ok = v.IsScalar();
-  if (ok) {
-    const std::string& s = v.Scalar();
-    const char* first = s.data();
-    const char* last = s.data() + s.size();
-    if (first != last && *first == '+') ++first;
-    const auto r = std::from_chars(first, last, x);
-    ok = first != last && r.ec == std::errc() && r.ptr == last;
-  }
+  const bool ok = v.IsScalar() && parseUnsigned64(v.Scalar(), x);
   if (!ok) typeError(*impl_, key, v, "a non-negative integer (64 bit)");
   value = x;
   return true;
@@ -599,6 +599,14 @@ void Reader::finish() const {
     }
   }
   for (const auto& c : impl.children) Reader(c).finish();
+}
+
+std::uint64_t parseSeed(std::string_view text, const std::string& where) {
+  std::uint64_t v = 0;
+  if (!parseUnsigned64(text, v))
+    throw ConfigError(where + ": expected a seed in [0, 18446744073709551615], got " +
+                      ommpc::detail::quote(text));
+  return v;
 }
 
 }  // namespace ommpc::config

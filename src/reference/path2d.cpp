@@ -99,7 +99,7 @@ Path2d::Path2d(std::vector<Eigen::Vector2d> waypoints, bool closed, std::string 
   double scale = 1.0;
   for (int i = 0; i < N; ++i) {
     if (!waypoints_[i].allFinite()) {
-      throw ConfigError(who + "waypoint " + std::to_string(i) + " is not finite (" +
+      throw ConfigError(who + waypointLabel(i) + " is not finite (" +
                         formatNumber(waypoints_[i].x()) + ", " + formatNumber(waypoints_[i].y()) +
                         ")");
     }
@@ -108,36 +108,42 @@ Path2d::Path2d(std::vector<Eigen::Vector2d> waypoints, bool closed, std::string 
   for (int i = 0; i + 1 < N + (closed_ ? 1 : 0); ++i) {
     const int j = (i + 1) % N;
     if ((waypoints_[j] - waypoints_[i]).norm() <= 1e-9 * scale) {
-      throw ConfigError(who + "waypoint " + std::to_string(j) + " (" +
-                        formatNumber(waypoints_[j].x()) + ", " + formatNumber(waypoints_[j].y()) +
-                        ") repeats waypoint " + std::to_string(i) +
+      throw ConfigError(who + waypointLabel(j) + " (" + formatNumber(waypoints_[j].x()) + ", " +
+                        formatNumber(waypoints_[j].y()) + ") repeats " + waypointLabel(i) +
                         (j == 0 ? " (a closed path closes itself: do not repeat the first)" : ""));
     }
   }
   if (!closed_ && N == 2) {  // natural quintic needs 3 points: a straight line through the middle
     waypoints_.insert(waypoints_.begin() + 1, 0.5 * (waypoints_[0] + waypoints_[1]));
+    midpointAdded_ = true;
   }
   solveSpline();
   int M = opt_.samplesPerSegment;
   while (true) {
     buildTable(M);
     double maxTurn = 0.0;
+    int worst = 0;  // the segment of the sharpest turn between two nodes
     for (std::size_t j = 1; j < table_.size(); ++j) {
-      maxTurn = std::max(maxTurn, std::abs(table_[j].psi - table_[j - 1].psi));
+      const double turn = std::abs(table_[j].psi - table_[j - 1].psi);
+      if (turn > maxTurn) {
+        maxTurn = turn;
+        worst =
+            std::min(static_cast<int>((j - 1) / static_cast<std::size_t>(M)), segmentCount() - 1);
+      }
     }
     if (maxTurn <= kMaxNodeTurn) break;
     if (M >= kMaxSamplesPerSegment) {
-      throw ConfigError(who +
-                        "the spline turns too sharply between waypoints (a loop or near-cusp); "
-                        "add waypoints or smooth the corners");
+      throw ConfigError(who + "the spline turns too sharply " + segmentLabel(worst) +
+                        " (a loop or near-cusp); add waypoints or smooth the corners");
     }
     M = std::min(2 * M, kMaxSamplesPerSegment);
     // The table is uniform (M nodes in every segment): bound its size, and the time to build
     // it, before growing it.
     if (static_cast<long long>(segmentCount()) * M + 1 > kMaxTableNodes) {
-      throw ConfigError(who + "the spline turns too sharply between some of its " +
-                        std::to_string(segmentCount()) + " segments: its arc-length table would " +
-                        "need more than " + std::to_string(kMaxTableNodes) +
+      throw ConfigError(who + "the spline turns too sharply " + segmentLabel(worst) +
+                        " (one of its " + std::to_string(segmentCount()) +
+                        " segments): its arc-length table would need more than " +
+                        std::to_string(kMaxTableNodes) +
                         " nodes (Path2d::kMaxTableNodes); smooth the sharpest corners or add "
                         "waypoints around them");
     }
@@ -247,6 +253,23 @@ double Path2d::arcX(int segment, double x0, double x1) const {
   return sum * w;
 }
 
+std::string Path2d::waypointLabel(int i) const {
+  const int n = static_cast<int>(waypoints_.size());
+  i = ((i % n) + n) % n;
+  if (midpointAdded_) {
+    if (i == 1) return "the midpoint of " + waypointLabel(0) + " and " + waypointLabel(2);
+    if (i == 2) i = 1;
+  }
+  const int original = n - (midpointAdded_ ? 1 : 0);
+  const auto& lines = opt_.sourceLines;
+  if (static_cast<int>(lines.size()) == original) return "line " + std::to_string(lines[i]);
+  return "waypoint " + std::to_string(i);
+}
+
+std::string Path2d::segmentLabel(int i) const {
+  return "between " + waypointLabel(i) + " and " + waypointLabel(i + 1);
+}
+
 void Path2d::buildTable(int perSegment) {
   perSegment_ = perSegment;
   const int S = segmentCount();
@@ -265,11 +288,8 @@ void Path2d::buildTable(int perSegment) {
     Eigen::Vector2d d1;
     derivativesX(seg, x, d1, nullptr, nullptr);
     if (!(d1.norm() / h > 1e-3)) {
-      throw ConfigError("path '" + name_ +
-                        "': the spline has a cusp (zero speed) between "
-                        "waypoints " +
-                        std::to_string(seg) + " and " + std::to_string((seg + 1) % N) +
-                        "; add or move waypoints");
+      throw ConfigError("path '" + name_ + "': the spline has a cusp (zero speed) " +
+                        segmentLabel(seg) + "; add or move waypoints");
     }
     const double a = std::atan2(d1.y(), d1.x());
     table_[j].du = d1.norm() / h;
@@ -283,11 +303,8 @@ void Path2d::buildTable(int perSegment) {
       for (int q = 0; q < 5; ++q) {
         const double sp = speedX(ps, px + dx * kGlX[q]) / segments_[ps].h;
         if (!(sp > 1e-3)) {
-          throw ConfigError("path '" + name_ +
-                            "': the spline has a cusp (zero speed) between "
-                            "waypoints " +
-                            std::to_string(ps) + " and " + std::to_string((ps + 1) % N) +
-                            "; add or move waypoints");
+          throw ConfigError("path '" + name_ + "': the spline has a cusp (zero speed) " +
+                            segmentLabel(ps) + "; add or move waypoints");
         }
       }
       const double ds = arcX(ps, px, px + dx);

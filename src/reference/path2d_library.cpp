@@ -246,9 +246,11 @@ Path2dPtr pathFromText(std::string_view text, const std::string& file,
                         " degrees need more waypoints around the corner");
     }
   }
+  Path2d::Options named = options;
+  named.sourceLines.assign(table.lines.begin(), table.lines.begin() + K);
   try {
     return std::make_shared<const Path2d>(std::move(w), closed,
-                                          std::filesystem::path(file).filename().string(), options);
+                                          std::filesystem::path(file).filename().string(), named);
   } catch (const ConfigError& e) {
     throw ConfigError(file + ": " + e.what());
   }

@@ -448,4 +448,29 @@ TEST(Writer, SettingAKeyAgainReplacesItInPlace) {
 }
 
 }  // namespace
+TEST(ParseSeed, ReadsWhatTheYamlReaderReadsAndQuotesTheRest) {
+  EXPECT_EQ(ommpc::config::parseSeed("12", "--seed"), 12u);
+  EXPECT_EQ(ommpc::config::parseSeed("+7", "--seed"), 7u);
+  EXPECT_EQ(ommpc::config::parseSeed("18446744073709551615", "--seed"),
+            std::numeric_limits<std::uint64_t>::max());
+  const auto error = [](const std::string& text) {
+    try {
+      (void)ommpc::config::parseSeed(text, "--seed");
+    } catch (const ommpc::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  for (const std::string bad : {"", "-1", "18446744073709551616", " 3", "3 ", "0x10", "1e3"})
+    EXPECT_NE(error(bad).find("--seed: expected a seed in [0, 18446744073709551615]"),
+              std::string::npos)
+        << bad;
+  // control bytes and quotes are escaped, long text is cut: the message is one printable line
+  const std::string m = error("4\x1b[31m'\n" + std::string(100, '9'));
+  EXPECT_NE(m.find("\\x1B[31m\\'\\n"), std::string::npos) << m;
+  EXPECT_EQ(m.find('\x1b'), std::string::npos) << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  EXPECT_NE(m.find("bytes)"), std::string::npos) << m;
+}
+
 }  // namespace ommpc::config

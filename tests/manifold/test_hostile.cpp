@@ -5,10 +5,12 @@
 #include <limits>
 #include <string>
 
+#include <unsupported/Eigen/AutoDiff>
 #include "ommpc/manifold/rn.hpp"
 #include "ommpc/manifold/s2.hpp"
 #include "ommpc/manifold/so2.hpp"
 #include "ommpc/manifold/so3.hpp"
+#include "ommpc/manifold/so3_generic.hpp"
 
 namespace ommpc {
 namespace {
@@ -39,10 +41,16 @@ TEST(ManifoldHostile, So3HugeTangentThrows) {
     expectNonFinite([&] { (void)so3::rightJacobianInverse(w); }, "so3::");
     expectNonFinite([&] { (void)so3.Gx(x, w); }, "so3::");
     expectNonFinite([&] { (void)so3.Gf(x, w); }, "so3::");
+    // the generic-scalar Exp that systems write f(x ⊞ δx, u) with, in double and in AutoDiff
+    expectNonFinite([&] { (void)so3::expMatrixT<double>(w); }, "so3::expMatrixT");
+    using AD = Eigen::AutoDiffScalar<Eigen::Vector3d>;
+    const Eigen::Matrix<AD, 3, 1> wa(AD(w.x(), 3, 0), AD(w.y(), 3, 1), AD(w.z(), 3, 2));
+    expectNonFinite([&] { (void)so3::expMatrixT<AD>(wa); }, "so3::expMatrixT");
   }
   // Non-finite input to the free functions too.
   const Eigen::Vector3d nan(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
   expectNonFinite([&] { (void)so3::expQuaternion(nan); }, "so3::exp");
+  expectNonFinite([&] { (void)so3::expMatrixT<double>(nan); }, "so3::expMatrixT");
 }
 
 TEST(ManifoldHostile, So3LargeButRepresentableTangentIsARotation) {
@@ -53,6 +61,9 @@ TEST(ManifoldHostile, So3LargeButRepresentableTangentIsARotation) {
     EXPECT_TRUE(y.quaternion().coeffs().allFinite()) << big;
     EXPECT_NEAR(y.quaternion().norm(), 1.0, 1e-12) << big;
     EXPECT_NO_THROW(so3.validate(y));
+    const Eigen::Matrix3d E = so3::expMatrixT<double>(w);  // the generic Exp too
+    EXPECT_TRUE(E.allFinite()) << big;
+    EXPECT_NEAR((E.transpose() * E - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12) << big;
   }
 }
 

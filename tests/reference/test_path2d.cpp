@@ -319,6 +319,20 @@ TEST(Path2d, ConstructorRejectsBadWaypoints) {
         Path2d(V{{0, 0}, {1, 0}, {2, 1}}, false, "p", o);
       },
       {"samplesPerSegment"});
+  // With the waypoints' source lines, the messages name lines instead of indices.
+  Path2d::Options lines;
+  lines.sourceLines = {3, 4, 9, 10};
+  expectConfigError(
+      [&] {
+        Path2d(V{{0, 0}, {1, 0}, {1, 0}, {2, 1}}, false, "p", lines);
+      },
+      {"line 9", "repeats line 4"});
+  lines.sourceLines = {3, 5, 6};
+  expectConfigError(
+      [&] {
+        Path2d(V{{0, 0}, {1, std::nan("")}, {2, 1}}, false, "p", lines);
+      },
+      {"line 5 is not finite"});
 }
 
 class PathFile : public ::testing::Test {

@@ -29,6 +29,7 @@
 #include <iosfwd>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ommpc::config {
@@ -150,5 +151,10 @@ class Writer {
   void writeBody(std::ostream& os, int indent) const;
   std::unique_ptr<Impl> impl_;
 };
+
+/// A seed from a command-line value: a non-negative 64-bit integer (an optional '+', no white
+/// space), read as the YAML reader reads `sim.seed`. Otherwise ConfigError "<where>: expected a
+/// seed in [0, 18446744073709551615], got '<text>'", the text quoted, escaped and truncated.
+std::uint64_t parseSeed(std::string_view text, const std::string& where);
 
 }  // namespace ommpc::config

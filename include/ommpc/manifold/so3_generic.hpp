@@ -5,6 +5,9 @@
 /// Taylor polynomial, which is exact in value and first derivative at δ = 0.
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
+
+#include "ommpc/errors.hpp"
 
 namespace ommpc::so3 {
 
@@ -21,6 +24,9 @@ Eigen::Matrix<T, 3, 3> expMatrixT(const Eigen::Matrix<T, 3, 1>& w) {
   using std::sin;
   using std::sqrt;
   const T t2 = w.squaredNorm();
+  // NaN, or |w|² overflows (|w| > ~1e154): no representable angle, never a NaN matrix
+  if (!(t2 <= T(std::numeric_limits<double>::max())))
+    detail::throwNonFiniteNorm("so3::expMatrixT: the rotation vector");
   const Eigen::Matrix<T, 3, 3> W = hatT(w);
   const Eigen::Matrix<T, 3, 3> I = Eigen::Matrix<T, 3, 3>::Identity();
   if (t2 < 1e-12) return I + W + T(0.5) * W * W;

@@ -49,14 +49,18 @@ class Path2d {
     /// Arc-length table nodes per spline segment (doubled automatically, up to 4096, while the
     /// tangent turns by more than 0.25 rad between nodes).
     int samplesPerSegment = 16;
+    /// For messages only: the line of each waypoint in the file it came from (readPathFile
+    /// sets it). Empty, or not one per waypoint: waypoints are named by index from 0.
+    std::vector<int> sourceLines;
     void validate() const;  ///< ConfigError
   };
 
   /// The spline through the waypoints. Open: ≥ 2 waypoints (with two, their midpoint is added
   /// and the path is the straight segment); closed: ≥ 3 (the last connects back to the first,
   /// which must not be repeated at the end). Throws ConfigError naming the
-  /// waypoint (index from 0) for a non-finite coordinate, two consecutive equal waypoints (also
-  /// last = first when closed), too few waypoints, or a spline with a cusp (zero speed).
+  /// waypoint (its line with Options::sourceLines, else its index from 0) for a non-finite
+  /// coordinate, two consecutive equal waypoints (also last = first when closed), too few
+  /// waypoints, or a spline with a cusp (zero speed).
   Path2d(std::vector<Eigen::Vector2d> waypoints, bool closed, std::string name,
          const Options& options);
   /// With the default Options.
@@ -116,11 +120,17 @@ class Path2d {
   double speedX(int segment, double x) const;            // |dc/dx|
   double arcX(int segment, double x0, double x1) const;  // ∫ |dc/dx| dx, Gauss–Legendre
   PathPoint pointAt(int segment, double x, double s, double psiNear) const;
+  // "line L" (Options::sourceLines) or "waypoint i" for waypoint i of waypoints_ (which has a
+  // midpoint inserted for a two-point open path).
+  std::string waypointLabel(int i) const;
+  // "between <a> and <b>": the two waypoints of segment i.
+  std::string segmentLabel(int i) const;
   // Normalized parameter x of arc length sn ∈ [0, L] (Newton), its table node and segment.
   double locate(double sn, std::size_t& node, int& segment) const;
 
   std::string name_;
   bool closed_ = false;
+  bool midpointAdded_ = false;  // a two-point open path: waypoints_[1] is their midpoint
   Options opt_;
   std::vector<Eigen::Vector2d> waypoints_;
   std::vector<Segment> segments_;
