@@ -153,6 +153,17 @@ TEST(HostilePath, AReversalIsRejectedWithItsLine) {
       << errorOf([&] { readPathFile(r); });
 }
 
+TEST(HostilePath, ASplineThatTurnsTooSharplyNamesTheLines) {
+  const test::HostileDir dir("sharp");
+  // a zigzag of 0.1 mm between 10 m chords: the chords turn by less than the reversal limit, the
+  // spline through them loops
+  const std::string p = dir.write("p.csv", "x,y\n0,0\n10,0\n10.0001,0.00002\n10.0002,0\n20,0\n");
+  const std::string msg = errorOf([&] { readPathFile(p); });
+  EXPECT_TRUE(contains(msg, p + ": ")) << msg;
+  EXPECT_TRUE(contains(msg, "turns too sharply between line ")) << msg;
+  EXPECT_FALSE(contains(msg, "waypoint ")) << msg;
+}
+
 TEST(HostilePath, HugeCoordinatesAreAClearError) {
   const test::HostileDir dir("far");
   const std::string p = dir.write("p.csv", "x,y\n0,0\n1e300,0\n2e300,1e300\n");
