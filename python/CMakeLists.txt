@@ -60,5 +60,7 @@ if(OMMPC_BUILD_TESTS)
   add_test(NAME python.pytest
            COMMAND ${OMMPC_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${OMMPC_PY_TEST_ENV}" TIMEOUT 300)
+  # RUN_SERIAL: the threads-beat-serial tests need both cores to themselves
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${OMMPC_PY_TEST_ENV}" TIMEOUT 300
+                                                RUN_SERIAL TRUE)
 endif()

@@ -47,6 +47,27 @@ def parallel_speedup(work):
     return serial, time.perf_counter() - t0
 
 
+def _cpu_times():
+    with open("/proc/stat") as f:
+        fields = [int(v) for v in f.readline().split()[1:]]
+    return sum(fields), fields[3] + fields[4]  # all, idle + iowait (jiffies)
+
+
+def idle_cores(span=0.5):
+    """How many cores were idle over the last ``span`` seconds (from /proc/stat; the 1-minute
+    load average lags by a minute)."""
+    try:
+        total0, idle0 = _cpu_times()
+        time.sleep(span)
+        total1, idle1 = _cpu_times()
+    except (OSError, ValueError, IndexError):
+        return 0.0
+    if total1 <= total0:
+        return 0.0
+    return (os.cpu_count() or 1) * (idle1 - idle0) / (total1 - total0)
+
+
 def machine_is_idle():
-    """At least two cores and a 1-minute load below 1 (a busy machine cannot show a speed-up)."""
-    return (os.cpu_count() or 1) >= 2 and os.getloadavg()[0] < 1.0
+    """At least two cores, 1.6 of them idle right now (a busy machine cannot show a speed-up;
+    CTest runs python.pytest alone, RUN_SERIAL)."""
+    return (os.cpu_count() or 1) >= 2 and idle_cores() >= 1.6

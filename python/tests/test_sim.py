@@ -102,9 +102,10 @@ def test_gil_released_during_simulations():
     assert gap < 0.25 * span, (gap, span)
 
 
-@pytest.mark.skipif(not machine_is_idle(), reason="needs two idle cores")
 def test_two_simulations_in_threads_beat_serial():
     """Two simulations in two threads finish in less than the serial time (2 cores)."""
+    if not machine_is_idle():
+        pytest.skip("needs two idle cores")
     serial, parallel = parallel_speedup(_simulation)
     assert parallel < 0.8 * serial, (parallel, serial)
 
