@@ -4,7 +4,8 @@
 # the line that imports it in each script, so each written script stands alone.
 file(GLOB scripts ${SRC_DIR}/*.py)
 file(READ ${SRC_DIR}/plot_common.py common)
-set(import_line "from plot_common import load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)")
+# the line `from plot_common import <names>  # noqa: E402  (inlined by apps/embed_scripts.cmake)`
+set(import_regex "from plot_common import [A-Za-z_, ]+  # noqa: E402  \\(inlined by apps/embed_scripts\\.cmake\\)")
 set(out "// Generated from apps/plots/*.py by apps/embed_scripts.cmake; do not edit.\n#pragma once\n")
 foreach(s IN LISTS scripts)
   get_filename_component(n ${s} NAME_WE)
@@ -20,9 +21,10 @@ foreach(s IN LISTS scripts)
     string(APPEND cname "${first}${rest}")
   endforeach()
   file(READ ${s} body)
-  string(FIND "${body}" "${import_line}" at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "${s}: the line '${import_line}' is missing")
+  string(REGEX MATCH "${import_regex}" import_line "${body}")
+  if(import_line STREQUAL "")
+    message(FATAL_ERROR "${s}: the line 'from plot_common import ...  # noqa: E402  (inlined by "
+                        "apps/embed_scripts.cmake)' is missing")
   endif()
   string(REPLACE "${import_line}" "${common}" body "${body}")
   string(APPEND out "inline constexpr const char* k${cname}Py = R\"PYSCRIPT(${body})PYSCRIPT\";\n")

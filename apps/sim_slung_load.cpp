@@ -74,10 +74,11 @@ int runSimSlungLoad(const SimSlungLoadOptions& opt) {
                 "swing deg", "N", "us", "");
     for (const sim::SlungLoadRun& run : runs) {
       const auto& r = run.loop;
+      const auto load = r.stats("load_err");
       std::printf("%-14s %8.4f %8.4f %8.4f %9.3f %9.3f %8.3f %8.1f %5d%s\n", r.controller.c_str(),
-                  r.stats("load_err").mean, r.stats("load_err").max, r.stats("quad_err").mean,
-                  r.stats("swing_err_deg").mean, run.residualSwingDeg, run.minTension,
-                  r.stats("step_us").median, r.solverFailures, r.diverged ? "  STOPPED" : "");
+                  load.mean, load.max, r.stats("quad_err").mean, r.stats("swing_err_deg").mean,
+                  run.residualSwingDeg, run.minTension, r.stats("step_us").median, r.solverFailures,
+                  r.diverged ? "  STOPPED" : "");
       if (r.diverged) std::printf("  stopped: %s\n", r.divergeReason.c_str());
     }
   }

@@ -6,6 +6,7 @@ tree, the import finds this file beside the script.
 """
 import csv
 import os
+import re
 
 import numpy as np
 
@@ -14,6 +15,18 @@ def save(fig, path, dpi=90):
     """Writes the figure through a temporary file: a PNG is complete or absent."""
     fig.savefig(path + ".tmp", dpi=dpi, format="png")
     os.replace(path + ".tmp", path)
+
+
+def config_value(log_path, key):
+    """The number `key: value` of the config.yaml that ommpc wrote beside the log (the first
+    line with that key, at any depth); None when the file or the key is missing."""
+    cfg = os.path.join(os.path.dirname(log_path), "config.yaml")
+    try:
+        with open(cfg) as f:
+            m = re.search(r"^\s*" + re.escape(key) + r":\s*([0-9.eE+-]+)", f.read(), re.M)
+    except OSError:
+        return None
+    return float(m.group(1)) if m else None
 
 
 def load(path):

@@ -15,7 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from plot_common import load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
+from plot_common import save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 plt.rcParams.update({"font.size": 12, "axes.titlesize": 13, "legend.fontsize": 10})
 COLORS = {"ommpc": "tab:blue", "ommpc-sqp": "tab:cyan", "euler-mpc": "tab:red",

@@ -5,7 +5,6 @@ writes LOG_tracking.png: the direction q on the sphere with the reference (both 
 the geodesic direction error on a log scale, the rate error, and the inputs with their bound.
 """
 import os
-import re
 import sys
 
 import matplotlib
@@ -13,19 +12,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from plot_common import load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
+from plot_common import config_value, load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 plt.rcParams.update({"font.size": 12, "axes.titlesize": 13, "legend.fontsize": 11})
-
-
-def input_bound(log_path):
-    cfg = os.path.join(os.path.dirname(log_path), "config.yaml")
-    try:
-        with open(cfg) as f:
-            m = re.search(r"^\s*accel_max:\s*([0-9.eE+-]+)", f.read(), re.M)
-            return float(m.group(1)) if m else None
-    except OSError:
-        return None
 
 
 def main():
@@ -76,7 +65,7 @@ def main():
     for j, c in enumerate(["tab:red", "tab:green", "tab:blue"]):
         ax.plot(t, d["u%d" % j], color=c, linewidth=1.2, label="$u_%d$" % j)
         ax.plot(t, d["ref_u%d" % j], color=c, linewidth=1.0, linestyle="--", alpha=0.7)
-    bound = input_bound(path)
+    bound = config_value(path, "accel_max")
     if bound is not None:
         for s in (-1, 1):
             ax.axhline(s * bound, color="0.3", linestyle=":", linewidth=1)

@@ -6,7 +6,6 @@ each controller's load, the load-aware quadrotor), the load position error, the 
 the cable from the vertical (each controller and the reference's), and the cable tension.
 """
 import os
-import re
 import sys
 
 import matplotlib
@@ -14,21 +13,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from plot_common import load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
+from plot_common import config_value, load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 plt.rcParams.update({"font.size": 12, "axes.titlesize": 13, "legend.fontsize": 11})
 COLOURS = {"ommpc": "tab:blue", "ommpc-unaware": "tab:red"}
 LABELS = {"ommpc": "ommpc (load-aware)", "ommpc-unaware": "ommpc-unaware (quadrotor only)"}
-
-
-def cable_length(log_path):
-    cfg = os.path.join(os.path.dirname(log_path), "config.yaml")
-    try:
-        with open(cfg) as f:
-            m = re.search(r"^\s*cable_length:\s*([0-9.eE+-]+)", f.read(), re.M)
-            return float(m.group(1)) if m else None
-    except OSError:
-        return None
 
 
 def controller_of(path):
@@ -49,7 +38,7 @@ def main():
     for name, d in runs:
         c = COLOURS.get(name, "tab:green")
         ax.plot(d["p0"], d["p1"], color=c, linewidth=1.6, label="load, " + LABELS.get(name, name))
-    L = cable_length(paths[0])
+    L = config_value(paths[0], "cable_length")
     for name, d in runs:
         if name == "ommpc" and L is not None:  # the quadrotor at p - L q
             ax.plot(d["p0"] - L * d["q0"], d["p1"] - L * d["q1"], color="tab:blue", alpha=0.35,

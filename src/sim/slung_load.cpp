@@ -410,6 +410,28 @@ std::string SlungLoadMetrics::diverged(std::span<const double> row) const {
 
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+// What both slung-load MPCs set alike: horizon, step, Q = diag(q) (P = terminalScale Q), R =
+// diag(rThrust, rRate ×3), the model's input box and the discretization.
+template <System Sys, int Dim>
+typename OnManifoldMpc<Sys>::Settings diagonalSettings(const Sys& model, int horizon, double dt,
+                                                       const Eigen::Matrix<double, Dim, 1>& q,
+                                                       double terminalScale, double rThrust,
+                                                       double rRate,
+                                                       const std::string& discretization) {
+  typename OnManifoldMpc<Sys>::Settings s;
+  s.horizon = horizon;
+  s.dt = dt;
+  s.Q = q.asDiagonal();
+  s.P = terminalScale * s.Q;
+  s.R = Eigen::Vector4d(rThrust, rRate, rRate, rRate).asDiagonal();
+  s.uMin = model.inputLowerBound();
+  s.uMax = model.inputUpperBound();
+  s.discretization = discretization == "euler" ? Discretization::Euler : Discretization::Midpoint;
+  return s;
+}
+}  // namespace
+
 struct UnawareController::Impl {
   double rho;
   models::Quadrotor quad;
@@ -417,21 +439,11 @@ struct UnawareController::Impl {
   OnManifoldMpc<models::Quadrotor> mpc;
   static OnManifoldMpc<models::Quadrotor>::Settings settings(const models::Quadrotor& quad,
                                                              const SlungLoadConfig& cfg) {
-    OnManifoldMpc<models::Quadrotor>::Settings s;
-    s.horizon = cfg.unawareHorizon;
-    s.dt = cfg.unawareDt;
     Eigen::Matrix<double, 9, 1> qd;
     qd << Eigen::Vector3d::Constant(cfg.unawareQPos), Eigen::Vector3d::Constant(cfg.unawareQVel),
         Eigen::Vector3d::Constant(cfg.unawareQAtt);
-    s.Q = qd.asDiagonal();
-    s.P = s.Q;
-    s.R = Eigen::Vector4d(cfg.unawareRThrust, cfg.unawareRRate, cfg.unawareRRate, cfg.unawareRRate)
-              .asDiagonal();
-    s.uMin = quad.inputLowerBound();
-    s.uMax = quad.inputUpperBound();
-    s.discretization =
-        cfg.discretization == "euler" ? Discretization::Euler : Discretization::Midpoint;
-    return s;
+    return diagonalSettings(quad, cfg.unawareHorizon, cfg.unawareDt, qd, 1.0, cfg.unawareRThrust,
+                            cfg.unawareRRate, cfg.discretization);
   }
   Impl(const SlungLoad& model, std::shared_ptr<const LoadPath> path, const SlungLoadConfig& cfg)
       : rho(model.massRatio()),
@@ -465,21 +477,12 @@ const std::vector<std::string>& slungLoadControllers() {
 
 OnManifoldMpc<SlungLoad>::Settings slungLoadMpcSettings(const SlungLoadConfig& cfg) {
   const SlungLoad model(cfg.modelParams());
-  OnManifoldMpc<SlungLoad>::Settings ms;
-  ms.horizon = cfg.horizon;
-  ms.dt = cfg.dt;
   Eigen::Matrix<double, 14, 1> qd;
   qd << Eigen::Vector3d::Constant(cfg.qPos), Eigen::Vector3d::Constant(cfg.qVel),
       Eigen::Vector3d::Constant(cfg.qAtt), Eigen::Vector2d::Constant(cfg.qCable),
       Eigen::Vector3d::Constant(cfg.qCableRate);
-  ms.Q = qd.asDiagonal();
-  ms.P = cfg.terminalScale * ms.Q;
-  ms.R = Eigen::Vector4d(cfg.rThrust, cfg.rRate, cfg.rRate, cfg.rRate).asDiagonal();
-  ms.uMin = model.inputLowerBound();
-  ms.uMax = model.inputUpperBound();
-  ms.discretization =
-      cfg.discretization == "euler" ? Discretization::Euler : Discretization::Midpoint;
-  return ms;
+  return diagonalSettings(model, cfg.horizon, cfg.dt, qd, cfg.terminalScale, cfg.rThrust, cfg.rRate,
+                          cfg.discretization);
 }
 
 // ---------------------------------------------------------------------------------------------
