@@ -100,6 +100,18 @@ def _config_text(config: ConfigLike):
     raise TypeError(f"config: expected a dict or a file path, got {type(config).__name__}")
 
 
+def _seed(seed) -> Optional[int]:
+    """None, or a seed in [0, 2**64 - 1] (as ``--seed`` takes): else ommpc.ConfigError."""
+    if seed is None:
+        return None
+    ok = isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_))
+    if ok and 0 <= int(seed) <= 2**64 - 1:
+        return int(seed)
+    raise _ommpc.ConfigError(
+        f"seed: expected a seed in [0, 18446744073709551615], got {seed!r:.60}"
+    )
+
+
 def _plant(plant: Optional[str]) -> str:
     if plant is None:
         return ""
@@ -127,7 +139,7 @@ def quadrotor(
     """
     text, name = _config_text(config)
     summary, arrays = _sim._quadrotor(
-        trajectory, text, name, _plant(plant), seed, os.fspath(waypoints or ""), bool(log)
+        os.fspath(trajectory) if isinstance(trajectory, os.PathLike) else trajectory, text, name, _plant(plant), _seed(seed), os.fspath(waypoints or ""), bool(log)
     )
     return SimResult(json.loads(summary), arrays)
 
@@ -145,7 +157,7 @@ def ugv(
     ``ommpc sim ugv --surface S --path P [--plant] [--seed] [--config] --json``."""
     text, name = _config_text(config)
     summary, arrays = _sim._ugv(
-        os.fspath(surface), os.fspath(path), text, name, _plant(plant), seed, bool(log)
+        os.fspath(surface), os.fspath(path), text, name, _plant(plant), _seed(seed), bool(log)
     )
     return SimResult(json.loads(summary), arrays)
 
@@ -161,8 +173,12 @@ def pendulum(
     """The 3-D pendulum on S2 x R3 through both poles, as ``ommpc sim pendulum [--plant]
     [--seed] [--start-angle DEG] [--config] --json``; the log has one array per column of the
     generic loop's CSV (t, the states, inputs and metrics)."""
+    if start_angle is not None:
+        if isinstance(start_angle, bool) or not isinstance(start_angle, (int, float, np.number)):
+            raise TypeError(f"start_angle: expected a number of degrees, got {start_angle!r:.60}")
+        start_angle = float(start_angle)
     text, name = _config_text(config)
-    summary, arrays = _sim._pendulum(text, name, _plant(plant), seed, start_angle, bool(log))
+    summary, arrays = _sim._pendulum(text, name, _plant(plant), _seed(seed), start_angle, bool(log))
     return SimResult(json.loads(summary), arrays)
 
 
@@ -181,7 +197,7 @@ def slung_load(
         controllers = [controllers]
     text, name = _config_text(config)
     runs = _sim._slung_load(
-        list(controllers or []), text, name, _plant(plant), seed, trajectory or "", bool(log)
+        list(controllers or []), text, name, _plant(plant), _seed(seed), trajectory or "", bool(log)
     )
     return [SimResult(json.loads(s), a) for s, a in runs]
 
@@ -206,7 +222,7 @@ def compare(
     trajs = [os.fspath(t) if isinstance(t, os.PathLike) else t for t in (trajectories or [])]
     text, name = _config_text(config)
     rows = _sim._compare(
-        trajs, list(controllers or []), text, name, _plant(plant), seed, bool(log)
+        trajs, list(controllers or []), text, name, _plant(plant), _seed(seed), bool(log)
     )
     out = []
     for summary, arrays in rows:

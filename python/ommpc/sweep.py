@@ -87,8 +87,8 @@ def load_spec(spec) -> Dict[str, Any]:
         "name": str(spec.get("name", "campaign")),
         "seed": int(spec.get("seed", 1)),
         "runs": int(spec.get("runs", 10)),
-        "trajectories": list(spec.get("trajectories") or ["helix-flips"]),
-        "controllers": list(spec.get("controllers") or ["ommpc"]),
+        "trajectories": _names(spec, "trajectories", "helix-flips"),
+        "controllers": _names(spec, "controllers", "ommpc"),
         "plant": str(spec.get("plant", "realistic")),
         "config": dict(spec.get("config") or {}),
         "parameters": dict(spec.get("parameters") or {}),
@@ -98,6 +98,16 @@ def load_spec(spec) -> Dict[str, Any]:
     for key, dist in out["parameters"].items():
         _check_distribution(key, dist)
     return out
+
+
+def _names(spec, key, default):
+    """A list of names; one name alone is a list of one (not its characters)."""
+    v = spec.get(key) or [default]
+    if isinstance(v, (str, os.PathLike)):
+        v = [v]
+    if not isinstance(v, (list, tuple)):
+        raise ValueError(f"spec: {key}: expected a name or a list of names, got {v!r:.60}")
+    return [os.fspath(x) if isinstance(x, os.PathLike) else str(x) for x in v]
 
 
 def _check_distribution(key, dist):
@@ -204,20 +214,54 @@ def run_row(row: Dict[str, Any], base_config: Dict[str, Any]) -> Dict[str, Any]:
 # Running
 
 
-def _read_partial(path):
+def _write_atomic(path, text):
+    """``text`` to ``path`` through a temporary file: complete or absent."""
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+_IDENTITY = ("run", "draw", "trajectory", "controller", "plant", "seed")
+
+
+def _matches(result, row):
+    """Whether ``result`` (a line of runs.jsonl) is the complete result of ``row``."""
+    if not isinstance(result, dict):
+        return False
+    if any(result.get(k) != row[k] for k in _IDENTITY):
+        return False
+    if any(result.get(f"param.{k}") != v for k, v in row["parameters"].items()):
+        return False
+    return all(k in result for k in METRICS) and "failed" in result and "error" in result
+
+
+def _read_partial(path, rows):
+    """The finished runs of ``path`` that are results of ``rows`` (anything else — a line cut by
+    a kill, a foreign or malformed line — is dropped and its run done again)."""
     done = {}
-    if os.path.exists(path):
-        with open(path, encoding="utf-8") as f:
-            for line in f:
-                line = line.strip()
-                if not line:
-                    continue
-                try:
-                    r = json.loads(line)
-                except json.JSONDecodeError:  # a line cut by a kill: that run is redone
-                    continue
-                done[r["run"]] = r
+    if not os.path.exists(path):
+        return done
+    by_run = {r["run"]: r for r in rows}
+    with open(path, encoding="utf-8", errors="replace") as f:
+        for line in f:
+            line = line.strip()
+            if not line:
+                continue
+            try:
+                r = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            run_id = r.get("run") if isinstance(r, dict) else None
+            if isinstance(run_id, int) and run_id in by_run and _matches(r, by_run[run_id]):
+                done[run_id] = r
     return done
+
+
+def _spec_text(spec):
+    return json.dumps(spec, sort_keys=True, indent=1)
 
 
 def run(
@@ -244,9 +288,23 @@ def run(
     out = out or f"ommpc-sweep-{spec['name']}"
     os.makedirs(out, exist_ok=True)
     partial = os.path.join(out, "runs.jsonl")
-    done = _read_partial(partial) if resume else {}
-    if not resume and os.path.exists(partial):
-        os.remove(partial)
+    spec_path = os.path.join(out, "spec.json")
+    if resume and os.path.exists(partial):
+        try:
+            with open(spec_path, encoding="utf-8") as f:
+                same = json.dumps(json.load(f), sort_keys=True) == json.dumps(spec, sort_keys=True)
+        except (OSError, ValueError):
+            same = False
+        if not same:
+            raise ValueError(
+                f"{partial}: written by another campaign spec (or without {spec_path}); "
+                "resume=False (--no-resume) starts over, or give another output directory"
+            )
+    done = _read_partial(partial, rows) if resume else {}
+    # the spec first (a resume checks it), then the finished runs alone, whole lines: a line
+    # cut by a kill is not glued to the next result
+    _write_atomic(spec_path, _spec_text(spec))
+    _write_atomic(partial, "".join(json.dumps(done[k]) + "\n" for k in sorted(done)))
     todo = [r for r in rows if r["run"] not in done]
     bar = _progress(len(rows), len(rows) - len(todo), progress)
     t0 = time.perf_counter()
@@ -375,8 +433,7 @@ def _write_outputs(out, rows, stats, spec, figures):
         w.writerows(stats)
     with open(os.path.join(out, "stats.md"), "w", encoding="utf-8") as f:
         f.write(stats_markdown(stats, spec))
-    with open(os.path.join(out, "spec.json"), "w", encoding="utf-8") as f:
-        json.dump(spec, f, indent=1)
+    _write_atomic(os.path.join(out, "spec.json"), _spec_text(spec))
     if figures:
         _figures(out, rows, spec)
 

@@ -204,10 +204,10 @@ PYBIND11_MODULE(_ommpc, m) {
   auto testing = m.def_submodule("_testing", "C++ reference results for the test suite.");
   py::bindManifold(manifold);
   py::bindModels(models);
+  py::bindReference(reference);  // before the MPCs: their step_reference signatures name it
   py::bindMpcQuadrotor(models);
   py::bindMpcGroundVehicle(models);
   py::bindRobots(models);
-  py::bindReference(reference);
   py::bindSim(sim);
   py::bindSimRobots(sim);
   py::bindTesting(testing);

@@ -111,7 +111,7 @@ class MpcWrapper {
     const auto xv = vectorArg(x, "x", kSize, hx);
     const ConstRowMap xdm = matrixArg(xd, "xd", -1, kSize, hxd, N + 1);
     const ConstRowMap udm = matrixArg(ud, "ud", -1, m, hud, N);
-    std::lock_guard<std::mutex> lock(mutex_);
+    const auto lock = lockWithoutGil();
     const Point x0 = Traits::from(mpc_->system(), xv.data(), "x");
     for (int k = 0; k <= N; ++k) xd_[k] = Traits::from(mpc_->system(), xdm.row(k).data(), "xd");
     for (int k = 0; k < N; ++k) ud_[k] = udm.row(k).transpose();
@@ -128,7 +128,7 @@ class MpcWrapper {
   std::unique_ptr<StepResult> stepReference(ArrayLike x, double t, const Ref& ref) {
     DArray hx;
     const auto xv = vectorArg(x, "x", kSize, hx);
-    std::lock_guard<std::mutex> lock(mutex_);
+    const auto lock = lockWithoutGil();
     const Point x0 = Traits::from(mpc_->system(), xv.data(), "x");
     const typename Mpc::Result* r;
     {
@@ -139,17 +139,25 @@ class MpcWrapper {
   }
 
   void reset() {
-    std::lock_guard<std::mutex> lock(mutex_);
+    const auto lock = lockWithoutGil();
     mpc_->reset();
   }
   void setPreviousInput(ArrayLike u) {
     DArray h;
     const Input uu = vectorArg(u, "u", m, h);
-    std::lock_guard<std::mutex> lock(mutex_);
+    const auto lock = lockWithoutGil();
     mpc_->setPreviousInput(uu);
   }
 
  private:
+  // The controller's lock, taken with the GIL released (and the GIL taken back after it): a
+  // thread that waited for the lock while holding the GIL would block the thread that holds
+  // the lock and wants the GIL back at the end of its solve (a deadlock).
+  std::unique_lock<std::mutex> lockWithoutGil() {
+    pyb::gil_scoped_release release;
+    return std::unique_lock<std::mutex>(mutex_);
+  }
+
   std::unique_ptr<StepResult> convert(const typename Mpc::Result& r) const {
     const int N = horizon();
     auto out = std::make_unique<StepResult>();

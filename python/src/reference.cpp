@@ -90,8 +90,12 @@ std::vector<std::optional<double>> optionalColumn(pyb::handle obj, const char* n
 template <class Ref>
 pyb::tuple window(const Ref& ref, double t0, int N, double dt, int xs, int us,
                   void (*toX)(const typename Ref::Point&, double*)) {
-  if (N < 1) throw ConfigError("window: N must be >= 1, got " + std::to_string(N));
+  constexpr int kMaxWindow = 1'000'000;  // stages: (N + 1) x size stays far from overflow
+  if (N < 1 || N > kMaxWindow)
+    throw ConfigError("window: N must be in [1, " + std::to_string(kMaxWindow) + "], got " +
+                      std::to_string(N));
   if (!(std::isfinite(dt) && dt > 0.0)) throw ConfigError("window: dt must be positive and finite");
+  if (!std::isfinite(t0)) throw NonFiniteError("window: t0 is not finite");
   double *xd, *ud;
   auto X = newArray(N + 1, xs, &xd);
   auto U = newArray(N, us, &ud);
@@ -99,8 +103,8 @@ pyb::tuple window(const Ref& ref, double t0, int N, double dt, int xs, int us,
     pyb::gil_scoped_release release;
     typename Ref::Point x;
     typename Ref::Input u;
-    for (int k = 0; k <= N; ++k) {
-      ref.sample(t0 + k * dt, x, u);
+    for (pyb::ssize_t k = 0; k <= N; ++k) {
+      ref.sample(t0 + static_cast<double>(k) * dt, x, u);
       toX(x, xd + k * xs);
       if (k < N)
         for (int i = 0; i < us; ++i) ud[k * us + i] = u[i];

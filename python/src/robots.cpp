@@ -204,6 +204,9 @@ void bindRobots(pyb::module_& m) {
       .def_property_readonly("horizon", &RateLoopMpc::horizon)
       .def("step", &RateLoopMpc::step, pyb::arg("x"), pyb::arg("xd"), pyb::arg("ud"),
            "One control step: x (14,), xd (N + 1, 14), ud (N, 4).")
+      .def_property_readonly("dt", [](const RateLoopMpc& c) { return c.mpc().settings().dt; })
+      .def("set_previous_input", &RateLoopMpc::setPreviousInput, pyb::arg("u"),
+           "The command in force before the first step (the reference of the input-rate limits).")
       .def("reset", &RateLoopMpc::reset);
 
   const std::string pdoc = std::string("OnManifoldMpc for models.Pendulum: ") + kMpcDoc;
@@ -217,6 +220,9 @@ void bindRobots(pyb::module_& m) {
       .def_property_readonly("horizon", &PendMpc::horizon)
       .def("step", &PendMpc::step, pyb::arg("x"), pyb::arg("xd"), pyb::arg("ud"),
            "One control step: x (6,), xd (N + 1, 6), ud (N, 3).")
+      .def_property_readonly("dt", [](const PendMpc& c) { return c.mpc().settings().dt; })
+      .def("set_previous_input", &PendMpc::setPreviousInput, pyb::arg("u"),
+           "The command in force before the first step (the reference of the input-rate limits).")
       .def("reset", &PendMpc::reset);
   const std::string ldoc = std::string("OnManifoldMpc for models.SlungLoad: ") + kMpcDoc;
   pyb::class_<LoadMpc>(m, "SlungLoadMpc", ldoc.c_str())
@@ -229,6 +235,9 @@ void bindRobots(pyb::module_& m) {
       .def_property_readonly("horizon", &LoadMpc::horizon)
       .def("step", &LoadMpc::step, pyb::arg("x"), pyb::arg("xd"), pyb::arg("ud"),
            "One control step: x (16,), xd (N + 1, 16), ud (N, 4).")
+      .def_property_readonly("dt", [](const LoadMpc& c) { return c.mpc().settings().dt; })
+      .def("set_previous_input", &LoadMpc::setPreviousInput, pyb::arg("u"),
+           "The command in force before the first step (the reference of the input-rate limits).")
       .def("reset", &LoadMpc::reset);
 }
 

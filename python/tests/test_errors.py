@@ -149,3 +149,27 @@ def test_model_errors():
         g.state(1e3, 0.0, 0.0)
     with pytest.raises(ommpc.NonFiniteError, match="Angle::fromRadians"):
         g.state(0.0, 0.0, np.inf)
+
+
+def test_bad_seeds_are_config_errors():
+    for bad in (-1, 2**64, "3", 3.5, True):
+        with pytest.raises(ommpc.ConfigError, match=r"seed: expected a seed in \[0, 18446744073709551615\]"):
+            ommpc.sim.quadrotor("hover", plant="ideal", seed=bad)
+    r = ommpc.sim.quadrotor("hover", plant="ideal", seed=2**64 - 1, log=False)  # the largest
+    assert r.summary["pos_err_mean_m"] >= 0.0
+
+
+def test_reference_window_bounds():
+    quad = ommpc.models.Quadrotor()
+    ref = ommpc.reference.QuadrotorReference(ommpc.reference.trajectory("hover"), quad)
+    with pytest.raises(ommpc.ConfigError, match="window: N must be in"):
+        ref.window(0.0, 2**31 - 1, 0.01)
+    with pytest.raises(ommpc.NonFiniteError, match="t0"):
+        ref.window(float("nan"), 8, 0.01)
+
+
+def test_an_alias_inside_its_own_anchor_is_a_config_error(tmp_path):
+    cfg = tmp_path / "cycle.yaml"
+    cfg.write_text("a: &x [*x]\n")
+    with pytest.raises(ommpc.ConfigError, match="nests deeper than 64 levels"):
+        ommpc.sim.quadrotor("hover", plant="ideal", config=str(cfg))

@@ -125,3 +125,32 @@ def test_two_controllers_in_threads_beat_serial():
         pytest.skip("needs two idle cores")
     serial, parallel = parallel_speedup(_steps())
     assert parallel < 0.8 * serial, (parallel, serial)
+
+
+def test_one_controller_shared_by_threads_does_not_deadlock():
+    """The controller's lock is taken with the GIL released: two threads stepping one MPC (and a
+    third resetting it) all finish (this hung before: a thread waiting for the lock held the GIL
+    that the thread holding the lock needed back). A hang here ends in CTest's timeout."""
+    import threading
+
+    quad = Quadrotor()
+    mpc = QuadrotorMpc(quad)
+    ref = QuadrotorReference(ommpc.reference.trajectory("helix-flips"), quad)
+    x, _ = ref.sample(0.0)
+    xd, ud = ref.window(0.0, mpc.horizon, 0.01)
+    results = []
+
+    def stepping():
+        for _ in range(300):
+            results.append(mpc.step(x, xd, ud).ok)
+
+    def resetting():
+        for _ in range(300):
+            mpc.reset()
+
+    threads = [threading.Thread(target=f) for f in (stepping, stepping, resetting)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(results) == 600 and all(results)

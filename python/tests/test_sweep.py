@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 import signal
 
 import pytest
@@ -93,8 +94,11 @@ def test_resume_runs_only_the_missing_rows(serial, tmp_path):
     with open(os.path.join(serial["out"], "runs.jsonl")) as f:
         lines = f.readlines()
     half = [ln for ln in lines if json.loads(ln)["run"] % 2 == 0]
+    shutil.copy(os.path.join(serial["out"], "spec.json"), tmp_path / "spec.json")
+    forged = dict(json.loads(half[0]), run=1, trajectory="EVIL")  # not run 1's result
     with open(tmp_path / "runs.jsonl", "w") as f:
         f.writelines(half)
+        f.write('5\n[1, 2]\n{"x": 1}\n{"run": 5}\n' + json.dumps(forged) + "\n")
         f.write('{"run": 3, "cut by a ki')  # a line a killed campaign left half-written
     seen = []
     res = sweep.run(SPEC, str(tmp_path), serial=True, figures=False, progress=False,
@@ -102,6 +106,26 @@ def test_resume_runs_only_the_missing_rows(serial, tmp_path):
     assert res["executed"] == 20
     assert sorted(seen) == list(range(1, 40, 2))
     assert same(res["rows"]) == same(serial["rows"])
+    # nothing left to do: the cut line was not glued to the next result
+    again = sweep.run(SPEC, str(tmp_path), serial=True, figures=False, progress=False)
+    assert again["executed"] == 0
+    assert same(again["rows"]) == same(serial["rows"])
+
+
+def test_resume_refuses_another_specs_results(serial, tmp_path):
+    out = tmp_path / "other"
+    shutil.copytree(serial["out"], out)
+    with pytest.raises(ValueError, match="another campaign spec"):
+        sweep.run(dict(SPEC, trajectories=["step"]), str(out), serial=True, figures=False,
+                  progress=False)
+    os.remove(out / "spec.json")  # results of unknown provenance
+    with pytest.raises(ValueError, match="another campaign spec"):
+        sweep.run(SPEC, str(out), serial=True, figures=False, progress=False)
+
+
+def test_a_single_name_is_one_name():
+    rows = sweep.expand(dict(runs=1, trajectories="hover", controllers="ommpc"))
+    assert [(r["trajectory"], r["controller"]) for r in rows] == [("hover", "ommpc")]
 
 
 def test_a_run_that_raises_is_recorded(tmp_path):

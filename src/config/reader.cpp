@@ -167,6 +167,15 @@ class DocumentCheck {
   }
   void visit(const YAML::Node& n) {
     count(n);
+    // An alias inside its own anchor (`a: &x [*x]`) is a cycle: without a bound the walk
+    // recurses until the stack overflows. No configuration nests anywhere near this deep.
+    constexpr std::size_t kMaxDepth = 64;
+    if (path_.size() > kMaxDepth) {
+      throw ConfigError(location(source_, lineOf(n)) + "the document nests deeper than " +
+                        std::to_string(kMaxDepth) + " levels at " +
+                        ommpc::detail::quote(pathText().substr(0, 60), 60) +
+                        " (an alias used inside its own anchor?)");
+    }
     if (n.IsSequence()) {
       std::size_t i = 0;
       for (auto it = n.begin(); it != n.end(); ++it, ++i) {

@@ -27,6 +27,20 @@ TEST(HostileYaml, ASecondDocumentIsAnError) {
   EXPECT_EQ(errorOf([] { Reader::loadString("# only a comment\n", "c.yaml"); }), "");
 }
 
+TEST(HostileYaml, AnAliasInsideItsOwnAnchorIsAnErrorNotACrash) {
+  // the cycle made the document check recurse until the stack overflowed (a segfault)
+  for (const char* text : {"a: &x [*x]\n", "a: &x {b: *x}\n", "a: &x [1, [2, *x]]\n"}) {
+    const std::string msg = errorOf([&] { Reader::loadString(text, "cycle.yaml"); });
+    EXPECT_TRUE(contains(msg, "cycle.yaml:")) << msg;
+    EXPECT_TRUE(contains(msg, "nests deeper than 64 levels")) << msg;
+  }
+  // a deep but finite document is read
+  std::string deep = "a: ";
+  for (int i = 0; i < 30; ++i) deep += "[";
+  for (int i = 0; i < 30; ++i) deep += "]";
+  EXPECT_EQ(errorOf([&] { Reader::loadString(deep + "\n", "deep.yaml"); }), "");
+}
+
 TEST(HostileYaml, EmptyListEntriesAreErrors) {
   const Reader r = Reader::loadString("q: [1, 2, ]\nw: [1, , 3]\ne: ['a,]', 2]\n", "l.yaml");
   Eigen::VectorXd v;
