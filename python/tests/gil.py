@@ -32,13 +32,16 @@ def longest_main_thread_stall(work):
     return gap, span["work"]
 
 
-def parallel_speedup(work):
-    """(serial time of two calls, time of the two in two threads)."""
+def parallel_speedup(work, other=None):
+    """(serial time of ``work`` and ``other`` (default: ``work`` again), time of the two in two
+    threads). Two calls on one object that serializes its calls (a controller's lock) cannot
+    overlap: give two objects' works."""
+    other = other or work
     t0 = time.perf_counter()
     work()
-    work()
+    other()
     serial = time.perf_counter() - t0
-    threads = [threading.Thread(target=work) for _ in range(2)]
+    threads = [threading.Thread(target=w) for w in (work, other)]
     t0 = time.perf_counter()
     for t in threads:
         t.start()

@@ -123,7 +123,8 @@ def test_two_controllers_in_threads_beat_serial():
     """Two MPCs stepping in two threads finish in less than the serial time (2 cores)."""
     if not machine_is_idle():
         pytest.skip("needs two idle cores")
-    serial, parallel = parallel_speedup(_steps())
+    # two controllers: one controller's steps are serialized by its lock
+    serial, parallel = parallel_speedup(_steps(), _steps())
     assert parallel < 0.8 * serial, (parallel, serial)
 
 

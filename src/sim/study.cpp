@@ -146,6 +146,7 @@ std::vector<AblationVariant> ablationVariants(const QuadrotorMpcConfig& tuned) {
   m.model = "kinematic";
   m.weights = "paper";
   m.linearize = "reference";
+  m.iterations = 1;  // the reference linearization is one QP per step
   v.push_back({"paper", "the paper: N = 8, dt = 10 ms, 100 Hz, x + dt f, kinematic model", m});
   m.rate = 400.0;
   v.push_back({"+ rate", "+ control at 400 Hz (prediction still dt = 10 ms, N = 8)", m});
@@ -162,6 +163,7 @@ std::vector<AblationVariant> ablationVariants(const QuadrotorMpcConfig& tuned) {
        m});
   m = tuned;
   m.linearize = "reference";
+  m.iterations = 1;
   v.push_back({"+ tuned weights", "+ the default weights of `ommpc tune`", m});
   m = tuned;
   v.push_back({"+ plan linearization",

@@ -155,6 +155,16 @@ TEST(QuadrotorSimConfig, ThePaperPresetIsTheAblationsPaperColumn) {
   variants.back().mpc.write(c);
   QuadrotorSimConfig().mpc.write(d);
   EXPECT_EQ(c.str(), d.str());
+  // from a configuration that iterates (mpc.iterations: 3), the reference-linearized columns
+  // are still valid configurations (one QP per step), the last keeps the iterations
+  QuadrotorSimConfig sqp;
+  sqp.mpc.iterations = 3;
+  const auto iterated = ommpc::sim::ablationVariants(sqp.mpc);
+  for (std::size_t i = 0; i + 1 < iterated.size(); ++i) {
+    EXPECT_NO_THROW(iterated[i].mpc.validate()) << iterated[i].name;
+    EXPECT_EQ(iterated[i].mpc.iterations, 1) << iterated[i].name;
+  }
+  EXPECT_EQ(iterated.back().mpc.iterations, 3);
 }
 
 TEST(QuadrotorSimConfig, ResolvedConfigurationReadsBack) {
