@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
-#include "output.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::vector<std::string> args{"ommpc"};
@@ -35,9 +35,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     for (const std::string* s : {&cli->simQuad.seed, &cli->simUgv.seed, &cli->compare.seed})
-      if (!s->empty()) ommpc::app::parseSeed(*s, "--seed");
+      if (!s->empty()) ommpc::config::parseSeed(*s, "--seed");
     for (const auto* o : {&cli->tune, &cli->ablation, &cli->study})
-      for (const std::string& s : o->seeds) ommpc::app::parseSeed(s, "--seeds");
+      for (const std::string& s : o->seeds) ommpc::config::parseSeed(s, "--seeds");
   } catch (const ommpc::ConfigError&) {
   }
   return 0;
