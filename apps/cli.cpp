@@ -41,6 +41,10 @@ void addSimOutputFlags(CLI::App* c, Opt& opt) {
   c->add_flag("--json", opt.json, "print the summary as JSON instead of a table");
   c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
 }
+// --replay: the 3-D replay page (apps/replay.cpp).
+void addReplayFlag(CLI::App* c, bool& flag, const std::string& help) {
+  c->add_flag("--replay", flag, help);
+}
 }  // namespace
 
 void addCheckCommand(CLI::App& app, CheckOptions& opt) {
@@ -89,6 +93,7 @@ void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt) {
   c->add_option("-o,--out", opt.out,
                 "write <trajectory>.csv logs, config.yaml (resolved) and summary.json here");
   addSimOutputFlags(c, opt);
+  addReplayFlag(c, opt.replay, "write replay.html (a 3-D replay of each flight) into --out");
 }
 
 void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt) {
@@ -109,6 +114,7 @@ void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt) {
   c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)");
   c->add_option("-o,--out", opt.out, "write the CSV log, config.yaml and summary.json here");
   addSimOutputFlags(c, opt);
+  addReplayFlag(c, opt.replay, "write replay.html (a 3-D replay on the surface) into --out");
 }
 
 void addSimPendulumCommand(CLI::App& sim, SimPendulumOptions& opt) {
@@ -176,6 +182,8 @@ void addCompareCommand(CLI::App& app, CompareOptions& opt) {
   c->add_flag("--no-figures", opt.noFigures,
               "skip the figures and the HTML page (no Python needed)");
   c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
+  addReplayFlag(c, opt.replay,
+                "write replay.html (every controller's flight in one 3-D scene) into --out");
 }
 
 namespace {

@@ -34,6 +34,7 @@ struct SimQuadrotorOptions {
   int trials = 1000;
   int figureTrial = 0;                   ///< recovery: the trial whose flights are logged and drawn
   std::vector<std::string> controllers;  ///< recovery: empty means every one
+  bool replay = false;                   ///< write replay.html (3-D replay) into the output dir
 };
 void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt);
 int runSimQuadrotor(const SimQuadrotorOptions& opt);
@@ -43,6 +44,7 @@ struct SimUgvOptions {
   std::optional<double> speed;  ///< absent: the configuration's
   std::string seed;
   bool plot = false, json = false, quiet = false;
+  bool replay = false;  ///< write replay.html (3-D replay) into the output dir
 };
 void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt);
 int runSimUgv(const SimUgvOptions& opt);
@@ -69,6 +71,7 @@ struct CompareOptions {
   std::string seed;
   std::vector<double> timeScales;  ///< the actuator-limit study: each trajectory at each scale
   bool json = false, noFigures = false, quiet = false;
+  bool replay = false;  ///< write replay.html (every controller in one 3-D scene) into the report
 };
 void addCompareCommand(CLI::App& app, CompareOptions& opt);
 int runCompare(const CompareOptions& opt);
