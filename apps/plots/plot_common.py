@@ -1,4 +1,5 @@
-"""Helpers every figure script uses: reading an ommpc CSV log and writing a PNG atomically.
+"""Helpers every figure script uses: reading an ommpc CSV log and its config.yaml, one style
+(fonts, line styles, controller colours, legends outside the data) and writing a PNG atomically.
 
 apps/embed_scripts.cmake puts this file in place of the `from plot_common import ...` line of
 each script it embeds, so the scripts ommpc writes beside the logs stand alone; from the source
@@ -8,25 +9,75 @@ import csv
 import os
 import re
 
+import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
+
+plt.rcParams.update({"font.size": 11, "axes.titlesize": 12, "axes.labelsize": 11,
+                     "legend.fontsize": 10, "xtick.labelsize": 10, "ytick.labelsize": 10,
+                     "axes.grid": True, "grid.alpha": 0.3, "lines.linewidth": 1.3})
+
+# One colour per controller, the same in every figure.
+CONTROLLER_COLOURS = {"ommpc": "tab:blue", "ommpc-sqp": "tab:cyan", "ommpc-reference": "tab:olive",
+                      "ommpc-unaware": "tab:red", "euler-mpc": "tab:red",
+                      "attitude-mpc": "tab:green", "geometric": "tab:purple"}
+SPARE_COLOURS = ["tab:orange", "tab:brown", "tab:pink", "tab:gray"]
+XYZ_COLOURS = ("tab:blue", "tab:orange", "tab:green")
+REF_STYLE = {"lw": 4.0, "alpha": 0.3, "solid_capstyle": "butt"}
+BOUND_STYLE = {"color": "0.25", "ls": "--", "lw": 1.0}
+
+
+def controller_colour(name, names=()):
+    """The colour of a controller: its own, or a spare one by its place in `names`."""
+    if name in CONTROLLER_COLOURS:
+        return CONTROLLER_COLOURS[name]
+    others = [n for n in names if n not in CONTROLLER_COLOURS]
+    i = others.index(name) if name in others else 0
+    return SPARE_COLOURS[i % len(SPARE_COLOURS)]
 
 
 def save(fig, path, dpi=90):
-    """Writes the figure through a temporary file: a PNG is complete or absent."""
-    fig.savefig(path + ".tmp", dpi=dpi, format="png")
+    """Writes the figure through a temporary file: a PNG is complete or absent. The bounding box
+    is fitted to the drawing, so legends placed outside the axes are kept."""
+    fig.savefig(path + ".tmp", dpi=dpi, format="png", bbox_inches="tight", pad_inches=0.15)
     os.replace(path + ".tmp", path)
 
 
-def config_value(log_path, key):
-    """The number `key: value` of the config.yaml that ommpc wrote beside the log (the first
-    line with that key, at any depth); None when the file or the key is missing."""
-    cfg = os.path.join(os.path.dirname(log_path), "config.yaml")
+def config_entry(path, key):
+    """The text of `key: value` in the config.yaml that ommpc wrote beside the log `path` (or in
+    the folder `path`). A dotted key (`mpc.thrust_max`, `plant.motor.thrust_max`) follows the
+    sections; a plain key is the first line with that key at any depth. None when the file or
+    the key is missing."""
+    folder = path if os.path.isdir(path) else os.path.dirname(path)
     try:
-        with open(cfg) as f:
-            m = re.search(r"^\s*" + re.escape(key) + r":\s*([0-9.eE+-]+)", f.read(), re.M)
+        with open(os.path.join(folder, "config.yaml")) as f:
+            lines = f.read().splitlines()
     except OSError:
         return None
-    return float(m.group(1)) if m else None
+    parts = key.split(".")
+    stack = []  # (indent, name) of the sections the line is in
+    for ln in lines:
+        m = re.match(r"^(\s*)([A-Za-z_][A-Za-z0-9_]*):\s*(.*?)\s*$", ln)
+        if not m:
+            continue
+        indent, name, value = len(m.group(1)), m.group(2), m.group(3)
+        while stack and stack[-1][0] >= indent:
+            stack.pop()
+        if (len(parts) == 1 and name == key) or [s for _, s in stack] + [name] == parts:
+            return value
+        stack.append((indent, name))
+    return None
+
+
+def config_value(path, key):
+    """The number at `key` of the config.yaml beside the log (see config_entry); None when the
+    file, the key or a number is missing."""
+    value = config_entry(path, key)
+    try:
+        return float(value) if value is not None else None
+    except ValueError:
+        return None
 
 
 def load(path):
@@ -37,3 +88,61 @@ def load(path):
         rows = [[float(x) for x in r] for r in reader if r]
     data = np.array(rows) if rows else np.zeros((0, len(header)))
     return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def plot_tracked(ax, t, state, ref, colour, label=None):
+    """A state and its reference that hide neither: the reference a wide translucent band, the
+    state a thin line over it."""
+    ax.plot(t, ref, color=colour, **REF_STYLE)
+    ax.plot(t, state, color=colour, lw=1.2, label=label)
+
+
+def draw_bounds(ax, bounds):
+    """Dashed horizontal lines at the bounds (value, label) whose value is not None, each
+    labelled at the right end, inside the axes."""
+    for v, text in bounds:
+        if v is not None:
+            ax.axhline(v, **BOUND_STYLE)
+            ax.annotate(text, xy=(1.0, v), xycoords=("axes fraction", "data"), xytext=(-3, 2),
+                        textcoords="offset points", ha="right", va="bottom", fontsize=9,
+                        color="0.25")
+
+
+def style_legend(bound=True, state="state / plant", ref="reference / command", colours=()):
+    """Proxy handles for a figure legend: the line styles (state thin, reference wide and
+    translucent, bound dashed), then a patch per (label, colour) in `colours`."""
+    h = [Line2D([], [], color="0.2", lw=1.2, label=state),
+         Line2D([], [], color="0.2", label=ref, **REF_STYLE)]
+    if bound:
+        h.append(Line2D([], [], label="bound", **BOUND_STYLE))
+    return h + [Line2D([], [], color=c, lw=6, label=lab) for lab, c in colours]
+
+
+def legend_right(ax, **kw):
+    """The legend of `ax` beside it, outside the data."""
+    return ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, **kw)
+
+
+def log_axis(ax, axis="y"):
+    """A log axis with plain numbers (1, 10, 100) as tick labels."""
+    a = ax.yaxis if axis == "y" else ax.xaxis
+    (ax.set_yscale if axis == "y" else ax.set_xscale)("log")
+    a.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    fmt = ScalarFormatter()
+    fmt.set_scientific(False)
+    a.set_major_formatter(fmt)
+    a.set_minor_formatter(NullFormatter())
+
+
+def equal_3d(ax, pts, pad=0.5, floor=0.1):
+    """Equal scale on the three axes of a 3-D plot around the 3 x n points `pts` (a circle must
+    look like one)."""
+    mid = 0.5 * (pts.max(axis=1) + pts.min(axis=1))
+    half = pad * max(float(np.max(pts.max(axis=1) - pts.min(axis=1))), floor)
+    ax.set_xlim(mid[0] - half, mid[0] + half)
+    ax.set_ylim(mid[1] - half, mid[1] + half)
+    ax.set_zlim(mid[2] - half, mid[2] + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
