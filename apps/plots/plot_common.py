@@ -80,6 +80,18 @@ def config_value(path, key):
         return None
 
 
+def config_bounds(path, *keys, symmetric=False):
+    """[(value, label)] of the bounds at `keys` of config.yaml (value None when missing), for
+    draw_bounds; `symmetric`: each key's value v gives v and -v."""
+    out = []
+    for key in keys:
+        v = config_value(path, key)
+        out.append((v, f"{key} {v:g}" if v is not None else key))
+        if symmetric and v is not None:
+            out.append((-v, f"−{v:g}"))
+    return out
+
+
 def load(path):
     """A CSV log with a header row as {column name: NumPy array} (empty arrays for no rows)."""
     with open(path, newline="") as f:
@@ -97,15 +109,32 @@ def plot_tracked(ax, t, state, ref, colour, label=None):
     ax.plot(t, state, color=colour, lw=1.2, label=label)
 
 
-def draw_bounds(ax, bounds):
+def draw_bounds(ax, bounds, data=None):
     """Dashed horizontal lines at the bounds (value, label) whose value is not None, each
-    labelled at the right end, inside the axes."""
+    labelled at the right end, inside the axes. With `data`, a bound far outside its range (by
+    more than the range) is not drawn, so as not to squash the data: a note beside the axes
+    says it is off the scale."""
+    far, drawn = [], []
+    lo, hi = (float(np.min(data)), float(np.max(data))) if data is not None and len(data) else (0, 0)
+    margin = hi - lo
     for v, text in bounds:
-        if v is not None:
-            ax.axhline(v, **BOUND_STYLE)
-            ax.annotate(text, xy=(1.0, v), xycoords=("axes fraction", "data"), xytext=(-3, 2),
-                        textcoords="offset points", ha="right", va="bottom", fontsize=9,
-                        color="0.25")
+        if v is None:
+            continue
+        if data is not None and len(data) and not lo - margin <= v <= hi + margin:
+            far.append(text)
+            continue
+        drawn.append(v)
+        ax.axhline(v, **BOUND_STYLE)
+        ax.annotate(text, xy=(1.0, v), xycoords=("axes fraction", "data"), xytext=(-3, 2),
+                    textcoords="offset points", ha="right", va="bottom", fontsize=9,
+                    color="0.25")
+    if drawn:  # room for the labels above the lines
+        y0, y1 = ax.get_ylim()
+        pad = 0.12 * (max(y1, *drawn) - min(y0, *drawn))
+        ax.set_ylim(min(y0, min(drawn) - pad), max(y1, max(drawn) + pad))
+    if far:
+        ax.text(1.01, 0.0, "off the scale:\n" + "\n".join(far), transform=ax.transAxes,
+                ha="left", va="bottom", fontsize=9, color="0.25")
 
 
 def style_legend(bound=True, state="state / plant", ref="reference / command", colours=()):

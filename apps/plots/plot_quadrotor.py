@@ -18,7 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from plot_common import XYZ_COLOURS, config_entry, config_value, draw_bounds, equal_3d, legend_right, load, log_axis, plot_tracked, save, style_legend  # noqa: E402  (inlined by apps/embed_scripts.cmake)
+from plot_common import XYZ_COLOURS, config_bounds, config_entry, config_value, draw_bounds, equal_3d, legend_right, load, log_axis, plot_tracked, save, style_legend  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 G = 9.81
 
@@ -28,15 +28,14 @@ def norm3(d, prefix):
 
 
 def input_bounds(path):
-    """(thrust min, thrust max, body-rate max) of the MPC from config.yaml, and the most the
-    realistic plant's four motors give (m/s^2), each None when not in the file."""
+    """The MPC's thrust bound from config.yaml and the most the realistic plant's four motors
+    give (m/s^2), each None when not in the file."""
     motors = None
     if config_entry(path, "sim.plant") == "realistic":
         per_motor, mass = config_value(path, "plant.motor.thrust_max"), config_value(path, "plant.mass")
         if per_motor is not None and mass:
             motors = 4.0 * per_motor / mass
-    return (config_value(path, "mpc.thrust_min"), config_value(path, "mpc.thrust_max"),
-            config_value(path, "mpc.rate_max"), motors)
+    return config_value(path, "mpc.thrust_max"), motors
 
 
 def path_panel(ax, d):
@@ -77,10 +76,9 @@ def position_panels(axs, d):
 
 def input_panels(axs, d, path):
     t = d["t"]
-    tmin, tmax, wmax, motors = input_bounds(path)
+    tmax, motors = input_bounds(path)
     plot_tracked(axs[0], t, d["thrust_actual"], d["u.a_T"], "tab:brown")
-    draw_bounds(axs[0], ((tmin, f"mpc.thrust_min {tmin:g}" if tmin is not None else ""),
-                         (tmax, f"mpc.thrust_max {tmax:g}" if tmax is not None else "")))
+    draw_bounds(axs[0], config_bounds(path, "mpc.thrust_min", "mpc.thrust_max"))
     if motors is not None:
         axs[0].axhline(motors, color="tab:red", ls=":", lw=1.2)
         axs[0].annotate(f"motors' max {motors:.1f}", xy=(0.0, motors),
@@ -93,10 +91,7 @@ def input_panels(axs, d, path):
     axs[0].set_title("thrust and body rates")
     for ax, c, col in zip(axs[1:], "xyz", XYZ_COLOURS):
         plot_tracked(ax, t, d["omega." + c], d["u.w" + c], col)
-        if wmax is not None:
-            draw_bounds(ax, ((wmax, f"mpc.rate_max {wmax:g}"), (-wmax, f"−{wmax:g}")))
-        peak = max(float(np.max(np.abs(d["omega." + c]), initial=0.0)), wmax or 0.0)
-        ax.set_ylim(-1.3 * peak - 1e-3, 1.3 * peak + 1e-3)
+        draw_bounds(ax, config_bounds(path, "mpc.rate_max", symmetric=True))
         ax.set_ylabel(rf"$\omega_{c}$ [rad/s]")
     axs[-1].set_xlabel("t [s]")
 
