@@ -12,7 +12,7 @@ import re
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.lines import Line2D
-from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, ScalarFormatter
 
 plt.rcParams.update({"font.size": 11, "axes.titlesize": 12, "axes.labelsize": 11,
                      "legend.fontsize": 10, "xtick.labelsize": 10, "ytick.labelsize": 10,
@@ -35,6 +35,19 @@ def controller_colour(name, names=()):
     others = [n for n in names if n not in CONTROLLER_COLOURS]
     i = others.index(name) if name in others else 0
     return SPARE_COLOURS[i % len(SPARE_COLOURS)]
+
+
+def controller_style(name, names=()):
+    """Line keywords of a controller, the same in every panel and figure: its colour; the
+    ommpc variants, which often fly the same path, told apart by width and dashes."""
+    style = {"color": controller_colour(name, names), "lw": 1.3}
+    if name == "ommpc":
+        style.update(lw=2.6, alpha=0.75)
+    elif name == "ommpc-sqp":
+        style.update(ls=(0, (5, 2)))
+    elif name == "ommpc-reference":
+        style.update(ls=(0, (1, 1.2)), lw=1.6)
+    return style
 
 
 def save(fig, path, dpi=90):
@@ -152,20 +165,29 @@ def legend_right(ax, **kw):
     return ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, **kw)
 
 
-def log_axis(ax, axis="y"):
-    """A log axis with plain numbers (1, 10, 100) as tick labels."""
+def log_axis(ax, axis="y", floor=None):
+    """A log axis with plain numbers (0.01, 1, 100) as tick labels, set after the data are
+    drawn; `floor`: the lowest value shown (a run's first samples start at 0 error)."""
     a = ax.yaxis if axis == "y" else ax.xaxis
     (ax.set_yscale if axis == "y" else ax.set_xscale)("log")
-    a.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
-    fmt = ScalarFormatter()
-    fmt.set_scientific(False)
-    a.set_major_formatter(fmt)
+    lim = ax.get_ylim if axis == "y" else ax.get_xlim
+    if floor is not None:
+        (ax.set_ylim if axis == "y" else ax.set_xlim)(max(lim()[0], floor), None)
+    lo, hi = lim()
+    narrow = hi < 30 * lo
+    a.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0) if hi < 3000 * lo else (1.0,)))
+    if narrow:
+        fmt = ScalarFormatter()
+        fmt.set_scientific(False)
+        a.set_major_formatter(fmt)
+    else:
+        a.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     a.set_minor_formatter(NullFormatter())
 
 
 def equal_3d(ax, pts, pad=0.5, floor=0.1):
     """Equal scale on the three axes of a 3-D plot around the 3 x n points `pts` (a circle must
-    look like one)."""
+    look like one); returns the box's (lower, upper) corners, for inside_box."""
     mid = 0.5 * (pts.max(axis=1) + pts.min(axis=1))
     half = pad * max(float(np.max(pts.max(axis=1) - pts.min(axis=1))), floor)
     ax.set_xlim(mid[0] - half, mid[0] + half)
@@ -175,3 +197,11 @@ def equal_3d(ax, pts, pad=0.5, floor=0.1):
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
+    return mid - half, mid + half
+
+
+def inside_box(xyz, box):
+    """The coordinates (x, y, z) with NaN where the point leaves the box (lower, upper): a 3-D
+    axes does not clip its lines at its limits."""
+    out = np.all([(c >= lo) & (c <= hi) for c, lo, hi in zip(xyz, *box)], axis=0)
+    return [np.where(out, c, np.nan) for c in xyz]

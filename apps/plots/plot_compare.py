@@ -3,12 +3,15 @@
 usage: python3 plot_compare.py REPORT_DIR [LOG.csv ...]
 reads the logs <controller>__<trajectory>.csv (given, or all of REPORT_DIR/logs) and
 REPORT_DIR/report.md, writes
-REPORT_DIR/<trajectory>.png (overlay of every controller: 3-D path, position error, attitude
-error) and REPORT_DIR/report.html (the report with the figures embedded as base64).
+REPORT_DIR/<trajectory>.png (overlay of every controller, one colour each in every panel and
+one legend beside the panels, a failed run marked as such from summary.json: 3-D path, position
+error, geodesic attitude error, both on log scales) and REPORT_DIR/report.html (the report
+with the figures embedded as base64).
 """
 import base64
 import glob
 import html
+import json
 import os
 import re
 import sys
@@ -18,11 +21,47 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from plot_common import load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
+from matplotlib.lines import Line2D  # noqa: E402
+from plot_common import REF_STYLE, controller_style, equal_3d, inside_box, load, log_axis, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
-COLORS = {"ommpc": "tab:blue", "ommpc-sqp": "tab:cyan", "euler-mpc": "tab:red",
-          "attitude-mpc": "tab:green",
-          "geometric": "tab:purple"}
+
+def failed_runs(out):
+    """{(controller, trajectory)} of the runs summary.json marks failed (empty without it)."""
+    try:
+        with open(os.path.join(out, "summary.json")) as f:
+            rows = json.load(f)
+    except (OSError, ValueError):
+        return set()
+    return {(r.get("controller"), r.get("trajectory")) for r in rows if r.get("failed")}
+
+
+def path_panel(ax, items):
+    ref = items[0][1]
+    ax.plot(ref["p_ref.x"], ref["p_ref.y"], ref["p_ref.z"], color="k", **REF_STYLE)
+    # equal scale around the reference; a path that leaves the box is cut there
+    box = equal_3d(ax, np.vstack([ref["p_ref." + c] for c in "xyz"]), pad=0.6, floor=0.2)
+    names = [c for c, _ in items]
+    for ctrl, d in items:
+        if len(d["t"]):
+            ax.plot(*inside_box([d["p." + c] for c in "xyz"], box), **controller_style(ctrl, names))
+    ax.set_title("3-D path (cut at the box)")
+
+
+def error_panels(a_pos, a_att, items):
+    names = [c for c, _ in items]
+    for ctrl, d in items:
+        if len(d["t"]):
+            st = controller_style(ctrl, names)
+            a_pos.plot(d["t"], np.maximum(d["pos_err"], 1e-5), **st)
+            a_att.plot(d["t"], np.maximum(d["att_err_deg"], 1e-3), **st)
+    log_axis(a_pos, floor=1e-4)
+    a_pos.set_xlabel("t [s]")
+    a_pos.set_ylabel("position error [m] (log scale)")
+    a_pos.set_title("position error")
+    log_axis(a_att, floor=1e-2)
+    a_att.set_xlabel("t [s]")
+    a_att.set_ylabel("attitude error [deg] (log scale)")
+    a_att.set_title(r"geodesic attitude error (angle of $R_{ref}^T R$)")
 
 
 def figures(out, logs):
@@ -30,40 +69,20 @@ def figures(out, logs):
     for f in logs or sorted(glob.glob(os.path.join(out, "logs", "*__*.csv"))):
         ctrl, traj = os.path.basename(f)[:-4].split("__", 1)
         runs.setdefault(traj, []).append((ctrl, load(f)))
+    failed = failed_runs(out)
     for traj, items in runs.items():
-        fig = plt.figure(figsize=(17, 5))
+        # ommpc first (its wide line under the others), then the order of the logs
+        items.sort(key=lambda it: it[0] != "ommpc")
+        fig = plt.figure(figsize=(15, 5.2))
+        gs = fig.add_gridspec(1, 3, width_ratios=[1.2, 1.0, 1.0], wspace=0.45)
+        path_panel(fig.add_subplot(gs[0], projection="3d"), items)
+        error_panels(fig.add_subplot(gs[1]), fig.add_subplot(gs[2]), items)
+        names = [c for c, _ in items]
+        handles = [Line2D([], [], color="k", label="reference", **REF_STYLE)]
+        handles += [Line2D([], [], label=c + (" (failed)" if (c, traj) in failed else ""),
+                           **controller_style(c, names)) for c in names]
+        fig.legend(handles=handles, loc="center left", bbox_to_anchor=(0.91, 0.5), frameon=False)
         fig.suptitle(traj)
-        ax = fig.add_subplot(1, 3, 1, projection="3d")
-        ref = items[0][1]
-        ax.plot(ref["p_ref.x"], ref["p_ref.y"], ref["p_ref.z"], "k--", lw=1.0, label="reference")
-        for ctrl, d in items:
-            if len(d["t"]):
-                ax.plot(d["p.x"], d["p.y"], d["p.z"], "-", color=COLORS.get(ctrl), lw=1.0, label=ctrl)
-        # equal scale on the three axes, around the reference
-        pts = np.vstack([ref["p_ref." + c] for c in "xyz"])
-        mid = 0.5 * (pts.max(axis=1) + pts.min(axis=1))
-        half = 0.6 * max(float(np.max(pts.max(axis=1) - pts.min(axis=1))), 0.2)
-        ax.set_xlim(mid[0] - half, mid[0] + half)
-        ax.set_ylim(mid[1] - half, mid[1] + half)
-        ax.set_zlim(mid[2] - half, mid[2] + half)
-        ax.set_box_aspect((1, 1, 1))
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-        ax.set_zlabel("z [m]")
-        ax.legend(loc="upper left", fontsize=8)
-        a2 = fig.add_subplot(1, 3, 2)
-        a3 = fig.add_subplot(1, 3, 3)
-        for ctrl, d in items:
-            if len(d["t"]):
-                a2.semilogy(d["t"], np.maximum(d["pos_err"], 1e-5), color=COLORS.get(ctrl), label=ctrl)
-                a3.plot(d["t"], d["att_err_deg"], color=COLORS.get(ctrl), label=ctrl)
-        a2.set_xlabel("t [s]")
-        a2.set_ylabel("position error [m] (log scale)")
-        a2.legend(fontsize=8)
-        a3.set_xlabel("t [s]")
-        a3.set_ylabel("attitude error [deg]")
-        a3.legend(fontsize=8)
-        fig.tight_layout()
         save(fig, os.path.join(out, traj + ".png"), dpi=80)
         plt.close(fig)
 
