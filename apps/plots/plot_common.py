@@ -141,7 +141,7 @@ def draw_bounds(ax, bounds, data=None):
         ax.annotate(text, xy=(1.0, v), xycoords=("axes fraction", "data"), xytext=(-3, 2),
                     textcoords="offset points", ha="right", va="bottom", fontsize=9,
                     color="0.25")
-    if drawn:  # room for the labels above the lines
+    if drawn and ax.get_yscale() == "linear":  # room for the labels above the lines
         y0, y1 = ax.get_ylim()
         pad = 0.12 * (max(y1, *drawn) - min(y0, *drawn))
         ax.set_ylim(min(y0, min(drawn) - pad), max(y1, max(drawn) + pad))

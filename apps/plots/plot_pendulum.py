@@ -2,7 +2,8 @@
 
 usage: python3 plot_pendulum.py LOG.csv   (config.yaml beside it gives the input bound)
 writes LOG_tracking.png: the direction q on the sphere with the reference (both poles marked),
-the geodesic direction error on a log scale, the rate error, and the inputs with their bound.
+the geodesic direction error on a log scale, the rate error, and the inputs (MPC thin, reference
+wide) against their bound.
 """
 import os
 import sys
@@ -12,9 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from plot_common import config_value, load, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
-
-plt.rcParams.update({"font.size": 12, "axes.titlesize": 13, "legend.fontsize": 11})
+from plot_common import config_bounds, draw_bounds, legend_right, load, log_axis, plot_tracked, save, style_legend  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 
 def main():
@@ -50,29 +49,26 @@ def main():
 
     ax = fig.add_subplot(gs[0, 1])
     ax.semilogy(t, np.maximum(d["angle_err_deg"], 1e-9), color="tab:blue")
-    ax.axhline(1.0, color="0.4", linestyle=":", linewidth=1)
-    ax.text(t[-1] if len(t) else 0, 1.2, "1°", ha="right", color="0.3")
+    log_axis(ax)
+    draw_bounds(ax, [(1.0, "1°")])
     ax.set_ylabel("direction error (deg)")
     ax.set_title("geodesic error of $q$")
-    ax.grid(True, which="both", alpha=0.3)
 
     ax = fig.add_subplot(gs[1, 1], sharex=ax)
     ax.semilogy(t, np.maximum(d["rate_err"], 1e-12), color="tab:green")
+    log_axis(ax)
     ax.set_ylabel(r"$|\omega - \omega^d|$ (rad/s)")
-    ax.grid(True, which="both", alpha=0.3)
+    ax.set_title("rate error")
 
     ax = fig.add_subplot(gs[2, 1], sharex=ax)
     for j, c in enumerate(["tab:red", "tab:green", "tab:blue"]):
-        ax.plot(t, d["u%d" % j], color=c, linewidth=1.2, label="$u_%d$" % j)
-        ax.plot(t, d["ref_u%d" % j], color=c, linewidth=1.0, linestyle="--", alpha=0.7)
-    bound = config_value(path, "accel_max")
-    if bound is not None:
-        for s in (-1, 1):
-            ax.axhline(s * bound, color="0.3", linestyle=":", linewidth=1)
+        plot_tracked(ax, t, d["u%d" % j], d["ref_u%d" % j], c, label="$u_%d$" % j)
+    draw_bounds(ax, config_bounds(path, "mpc.accel_max", symmetric=True))
     ax.set_ylabel(r"input $\dot\omega$ (rad/s$^2$)")
     ax.set_xlabel("t (s)")
-    ax.legend(loc="upper right", ncol=3, title="dashed: reference", framealpha=0.9)
-    ax.grid(True, alpha=0.3)
+    ax.set_title("inputs against the bound")
+    handles = ax.get_legend_handles_labels()[0] + style_legend(state="MPC", ref="reference")
+    legend_right(ax, handles=handles)
     save(fig, stem + "_tracking.png")
 
 
