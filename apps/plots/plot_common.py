@@ -19,10 +19,10 @@ plt.rcParams.update({"font.size": 11, "axes.titlesize": 12, "axes.labelsize": 11
                      "axes.grid": True, "grid.alpha": 0.3, "lines.linewidth": 1.3})
 
 # One colour per controller, the same in every figure.
-CONTROLLER_COLOURS = {"ommpc": "tab:blue", "ommpc-sqp": "tab:cyan", "ommpc-reference": "tab:olive",
+CONTROLLER_COLOURS = {"ommpc": "tab:blue", "ommpc-sqp": "tab:cyan", "ommpc-reference": "tab:orange",
                       "ommpc-unaware": "tab:red", "euler-mpc": "tab:red",
                       "attitude-mpc": "tab:green", "geometric": "tab:purple"}
-SPARE_COLOURS = ["tab:orange", "tab:brown", "tab:pink", "tab:gray"]
+SPARE_COLOURS = ["tab:olive", "tab:brown", "tab:pink", "tab:gray"]
 XYZ_COLOURS = ("tab:blue", "tab:orange", "tab:green")
 REF_STYLE = {"lw": 4.0, "alpha": 0.3, "solid_capstyle": "butt"}
 BOUND_STYLE = {"color": "0.25", "ls": "--", "lw": 1.0}
