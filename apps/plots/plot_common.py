@@ -185,7 +185,7 @@ def log_axis(ax, axis="y", floor=None):
     a.set_minor_formatter(NullFormatter())
 
 
-def equal_3d(ax, pts, pad=0.5, floor=0.1):
+def equal_box(ax, pts, pad=0.5, floor=0.1):
     """Equal scale on the three axes of a 3-D plot around the 3 x n points `pts` (a circle must
     look like one); returns the box's (lower, upper) corners, for inside_box."""
     mid = 0.5 * (pts.max(axis=1) + pts.min(axis=1))

@@ -22,7 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
-from plot_common import REF_STYLE, controller_style, equal_3d, inside_box, load, log_axis, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
+from plot_common import REF_STYLE, controller_style, equal_box, inside_box, load, log_axis, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 
 def failed_runs(out):
@@ -39,7 +39,7 @@ def path_panel(ax, items):
     ref = items[0][1]
     ax.plot(ref["p_ref.x"], ref["p_ref.y"], ref["p_ref.z"], color="k", **REF_STYLE)
     # equal scale around the reference; a path that leaves the box is cut there
-    box = equal_3d(ax, np.vstack([ref["p_ref." + c] for c in "xyz"]), pad=0.6, floor=0.2)
+    box = equal_box(ax, np.vstack([ref["p_ref." + c] for c in "xyz"]), pad=0.6, floor=0.2)
     names = [c for c, _ in items]
     for ctrl, d in items:
         if len(d["t"]):

@@ -18,7 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from plot_common import XYZ_COLOURS, config_bounds, config_entry, config_value, draw_bounds, equal_3d, legend_right, load, log_axis, plot_tracked, save, style_legend  # noqa: E402  (inlined by apps/embed_scripts.cmake)
+from plot_common import XYZ_COLOURS, config_bounds, config_entry, config_value, draw_bounds, equal_box, legend_right, load, log_axis, plot_tracked, save, style_legend  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 G = 9.81
 
@@ -42,7 +42,7 @@ def path_panel(ax, d):
     ax.plot(d["p_ref.x"], d["p_ref.y"], d["p_ref.z"], color="tab:red", lw=4.0, alpha=0.25,
             label="reference")
     ax.plot(d["p.x"], d["p.y"], d["p.z"], color="tab:blue", lw=1.0, label="flown")
-    equal_3d(ax, np.vstack([np.concatenate([d["p." + c], d["p_ref." + c]]) for c in "xyz"]))
+    equal_box(ax, np.vstack([np.concatenate([d["p." + c], d["p_ref." + c]]) for c in "xyz"]))
     ax.legend(loc="upper left", bbox_to_anchor=(0.0, 1.0))
     ax.set_title("3-D path")
 
