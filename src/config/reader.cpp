@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "../util/input.hpp"
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::config {
@@ -118,25 +119,6 @@ bool parseInteger(const std::string& text, long long& out) {
   if (first == last) return false;
   const auto r = std::from_chars(first, last, out);
   return r.ec == std::errc() && r.ptr == last;
-}
-
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-std::string lowerCase(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
 }
 
 /// One linear pass over the document: every mapping's keys are scalars and unique (a hash set
@@ -582,21 +564,11 @@ void Reader::finish() const {
         msg += " (this section takes no keys)";
       } else {
         msg += " (known: ";
-        std::string best;
-        std::size_t bestDistance = 0;
-        const std::string lowKey = lowerCase(key);
-        for (std::size_t i = 0; i < impl.requested.size(); ++i) {
+        for (std::size_t i = 0; i < impl.requested.size(); ++i)
           msg += (i ? ", " : "") + impl.requested[i];
-          const std::string& cand = impl.requested[i];
-          // Close matches only: an edit distance that is small for the length of the words
-          // (one edit in keys of up to 4 characters, two in longer ones), ignoring case.
-          const std::size_t allowed = std::min(key.size(), cand.size()) <= 4 ? 1 : 2;
-          const std::size_t d = editDistance(lowKey, lowerCase(cand));
-          if (d <= allowed && (best.empty() || d < bestDistance)) {
-            bestDistance = d;
-            best = cand;
-          }
-        }
+        // Close matches only (ommpc::detail::closestName: one edit in keys of up to 4
+        // characters, two in longer ones, ignoring case).
+        const std::string best = ommpc::detail::closestName(key, impl.requested);
         if (!best.empty()) {
           msg += "; did you mean '" + best + "'?";
         } else if (const std::string home = sectionOf(impl, key); !home.empty()) {

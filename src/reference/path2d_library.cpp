@@ -179,7 +179,8 @@ Path2dPtr makePath(const std::string& name) {
   if (name == "road-loop") return roadLoop();
   std::error_code ec;
   if (std::filesystem::is_regular_file(name, ec)) return readPathFile(name);
-  throw ConfigError("unknown path '" + name + "': not a file, and not one of " + join(pathNames()));
+  throw ConfigError("unknown path '" + name + "': not a file, and not one of " + join(pathNames()) +
+                    ommpc::detail::didYouMean(name, pathNames()));
 }
 
 namespace {

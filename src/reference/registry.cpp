@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "../util/text.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/library.hpp"
 #include "ommpc/reference/min_snap.hpp"
@@ -38,7 +39,8 @@ TrajectoryPtr makeTrajectory(const std::string& name, const TrajectoryOptions& o
     return readTrajectoryFile(name, fo);
   }
   throw ConfigError("unknown trajectory '" + name + "': not a file, and not one of " +
-                    joinNames(trajectoryNames()));
+                    joinNames(trajectoryNames()) +
+                    ommpc::detail::didYouMean(name, trajectoryNames()));
 }
 
 }  // namespace ommpc::reference

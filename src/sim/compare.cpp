@@ -100,7 +100,9 @@ const ComparisonController& findController(const std::string& name) {
     if (e.name == name) return e;
   std::string known;
   for (const auto& e : comparisonRegistry()) known += (known.empty() ? "" : ", ") + e.name;
-  throw ConfigError("unknown controller '" + name + "' (known: " + known + ")");
+  throw ConfigError("unknown controller '" + name + "'" +
+                    ommpc::detail::didYouMean(name, comparisonControllers()) + " (known: " + known +
+                    ")");
 }
 }  // namespace
 

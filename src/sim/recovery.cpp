@@ -192,8 +192,9 @@ std::vector<RecoverySummary> runRecoveryStudy(const QuadrotorSimConfig& cfg,
   const std::vector<std::string> known = recoveryControllers();
   for (const auto& c : controllers)
     if (std::find(known.begin(), known.end(), c) == known.end())
-      throw ConfigError("recovery: unknown controller '" + c +
-                        "' (known: " + reference::joinNames(known) + ")");
+      throw ConfigError("recovery: unknown controller '" + c + "'" +
+                        ommpc::detail::didYouMean(c, known) +
+                        " (known: " + reference::joinNames(known) + ")");
   const int nc = static_cast<int>(controllers.size());
   const int total = nc * o.trials;
   std::vector<std::vector<RecoveryTrial>> results(nc, std::vector<RecoveryTrial>(o.trials));
