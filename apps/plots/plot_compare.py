@@ -4,14 +4,13 @@ usage: python3 plot_compare.py REPORT_DIR [LOG.csv ...]
 reads the logs <controller>__<trajectory>.csv (given, or all of REPORT_DIR/logs) and
 REPORT_DIR/report.md, writes
 REPORT_DIR/<trajectory>.png (overlay of every controller, one colour each in every panel and
-one legend beside the panels, a failed run marked as such from summary.json: 3-D path, position
+one legend beside the panels, a failed run marked as such from report.md: 3-D path, position
 error, geodesic attitude error, both on log scales) and REPORT_DIR/report.html (the report
 with the figures embedded as base64).
 """
 import base64
 import glob
 import html
-import json
 import os
 import re
 import sys
@@ -25,14 +24,26 @@ from matplotlib.lines import Line2D  # noqa: E402
 from plot_common import REF_STYLE, controller_style, equal_box, inside_box, load, log_axis, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 
 
-def failed_runs(out):
-    """{(controller, trajectory)} of the runs summary.json marks failed (empty without it)."""
+def report_index(out):
+    """From report.md (written before the figures; summary.json only after them): {log name:
+    trajectory} from its figure lines `![trajectory](name.png)`, and {(controller, log name)} of
+    the runs its table marks failed. Both empty without the file."""
     try:
-        with open(os.path.join(out, "summary.json")) as f:
-            rows = json.load(f)
-    except (OSError, ValueError):
-        return set()
-    return {(r.get("controller"), r.get("trajectory")) for r in rows if r.get("failed")}
+        with open(os.path.join(out, "report.md"), encoding="utf-8") as f:
+            lines = f.read().splitlines()
+    except OSError:
+        return {}, set()
+    names = dict(m.groups() for m in (re.match(r"^!\[(.*)\]\((.*)\.png\)$", ln) for ln in lines) if m)
+    failed, col = set(), None
+    for ln in lines:
+        cells = [c.strip() for c in ln.strip().strip("|").split("|")] if ln.startswith("|") else []
+        if col is None and "failed" in cells and cells[:2] == ["controller", "trajectory"]:
+            col = cells.index("failed")
+        elif col is not None and len(cells) > col and "yes" in cells[col]:
+            failed.add((cells[0], names.get(cells[1], cells[1])))
+        elif col is not None and not cells:
+            break
+    return {v: k for k, v in names.items()}, failed
 
 
 def path_panel(ax, items):
@@ -69,7 +80,7 @@ def figures(out, logs):
     for f in logs or sorted(glob.glob(os.path.join(out, "logs", "*__*.csv"))):
         ctrl, traj = os.path.basename(f)[:-4].split("__", 1)
         runs.setdefault(traj, []).append((ctrl, load(f)))
-    failed = failed_runs(out)
+    titles, failed = report_index(out)
     for traj, items in runs.items():
         # ommpc first (its wide line under the others), then the order of the logs
         items.sort(key=lambda it: it[0] != "ommpc")
@@ -82,7 +93,7 @@ def figures(out, logs):
         handles += [Line2D([], [], label=c + (" (failed)" if (c, traj) in failed else ""),
                            **controller_style(c, names)) for c in names]
         fig.legend(handles=handles, loc="center left", bbox_to_anchor=(0.91, 0.5), frameon=False)
-        fig.suptitle(traj)
+        fig.suptitle(titles.get(traj, traj))
         save(fig, os.path.join(out, traj + ".png"), dpi=80)
         plt.close(fig)
 
