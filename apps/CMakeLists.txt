@@ -26,6 +26,60 @@ if(OMMPC_BUILD_TESTS)
 endif()
 
 if(OMMPC_BUILD_TESTS)
+# The 3-D replay page (--replay, docs/replay.md): web/src/replay.js and three.js bundled by
+# web/build.mjs (node + esbuild from web/node_modules, installed by scripts/setup.sh; nothing is
+# downloaded here) into replay.bundle.js in the build directory, embedded into the binary as
+# string literals (embed_replay.cmake). Without node or web/node_modules the binary is built
+# without it and --replay says to run scripts/setup.sh.
+set(OMMPC_WEB_DIR ${PROJECT_SOURCE_DIR}/web)
+find_program(OMMPC_NODE NAMES node nodejs)
+set(OMMPC_REPLAY_BUNDLE "")
+if(OMMPC_NODE AND EXISTS ${OMMPC_WEB_DIR}/node_modules/three/package.json
+   AND EXISTS ${OMMPC_WEB_DIR}/node_modules/esbuild/package.json)
+  set(OMMPC_REPLAY_BUNDLE ${CMAKE_CURRENT_BINARY_DIR}/replay.bundle.js)
+  file(GLOB OMMPC_WEB_SOURCES CONFIGURE_DEPENDS ${OMMPC_WEB_DIR}/src/*.js)
+  set(web_stamp "")
+  if(EXISTS ${OMMPC_WEB_DIR}/node_modules/.package-lock.json)  # rewritten by npm ci
+    set(web_stamp ${OMMPC_WEB_DIR}/node_modules/.package-lock.json)
+  endif()
+  add_custom_command(
+    OUTPUT ${OMMPC_REPLAY_BUNDLE}
+    COMMAND ${OMMPC_NODE} ${OMMPC_WEB_DIR}/build.mjs ${OMMPC_REPLAY_BUNDLE}
+    WORKING_DIRECTORY ${OMMPC_WEB_DIR}
+    DEPENDS ${OMMPC_WEB_SOURCES} ${OMMPC_WEB_DIR}/build.mjs ${OMMPC_WEB_DIR}/package-lock.json
+            ${web_stamp}
+    COMMENT "Bundling the 3-D replay viewer (web/, three.js)")
+else()
+  message(STATUS "ommpc: no node or no web/node_modules: the command line is built without the "
+                 "3-D replay viewer (--replay); run scripts/setup.sh, then cmake again")
+endif()
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/replay_bundle.cpp
+  COMMAND ${CMAKE_COMMAND} "-DBUNDLE=${OMMPC_REPLAY_BUNDLE}"
+          -DOUT_FILE=${CMAKE_CURRENT_BINARY_DIR}/replay_bundle.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_replay.cmake
+  DEPENDS ${OMMPC_REPLAY_BUNDLE} ${CMAKE_CURRENT_SOURCE_DIR}/embed_replay.cmake
+  COMMENT "Embedding the 3-D replay viewer")
+file(GLOB OMMPC_REPLAY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/replay/*.cpp)
+add_library(ommpc_replay STATIC ${OMMPC_REPLAY_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/replay_bundle.cpp)
+target_include_directories(ommpc_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ommpc_replay PUBLIC ommpc::ommpc PRIVATE nlohmann_json::nlohmann_json
+                                                              ommpc_build_flags)
+target_link_libraries(ommpc_cli PRIVATE ommpc_replay)
+if(OMMPC_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  add_executable(test_replay_writer ${PROJECT_SOURCE_DIR}/tests/replay/replay_writer.cpp)
+  target_link_libraries(test_replay_writer PRIVATE ommpc_replay GTest::gtest GTest::gtest_main
+                        nlohmann_json::nlohmann_json ommpc_build_flags)
+  add_test(NAME replay.writer COMMAND test_replay_writer)
+  # The page in a real browser (headless Chromium): frames and poses against the CSV log, a
+  # screenshot that is not blank. Skips (77) only when no browser is installed.
+  add_test(NAME replay.browser
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/replay/replay_browser.py
+                   $<TARGET_FILE:ommpc_cli> ${CMAKE_BINARY_DIR}/replay_browser)
+  set_tests_properties(replay.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
+
   set(cli_data ${PROJECT_SOURCE_DIR}/tests/cli)
   add_test(NAME cli.sim_quadrotor_json
            COMMAND ommpc_cli sim quadrotor -t hover,polynomial --plant ideal --json -q)

@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.hpp"
@@ -19,9 +22,34 @@
 #include "output.hpp"
 #include "plot_scripts.hpp"
 
+#include "replay/replay.hpp"
 namespace ommpc::app {
 
 int runCompare(const CompareOptions& opt) {
+namespace {
+
+// The replays linked from report.html too (when its generator did not link them already).
+void linkReplays(const OutputDir& out,
+                 const std::vector<std::pair<std::string, std::string>>& replays) {
+  const std::string path = out.path("report.html");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;  // no report.html (its generator failed: said elsewhere)
+  std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string list;
+  for (const auto& [name, file] : replays)
+    if (html.find("href=\"" + file + "\"") == std::string::npos)
+      list += "<li><a href=\"" + replay::htmlEscape(file) + "\">" + replay::htmlEscape(name) +
+              "</a></li>";
+  if (list.empty()) return;
+  const std::string section =
+      "<h2>3-D replay</h2><p>Every controller's flight in one scene.</p><ul>" + list + "</ul>";
+  const std::size_t at = html.rfind("</body>");
+  html.insert(at == std::string::npos ? html.size() : at, section);
+  out.write("report.html", html);
+}
+
+}  // namespace
+
   sim::QuadrotorSimConfig cfg =
       opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
@@ -54,6 +82,9 @@ int runCompare(const CompareOptions& opt) {
   }
   reference::QuadrotorReference::Options refOptions;
   refOptions.checkLimits = !scaled;
+  if (opt.replay) replay::requireBundle();  // before anything flies
+  cfg.logPrediction = opt.replay;           // each MPC's horizon in the logs, for the replay
+  std::vector<std::pair<std::string, std::string>> replays;  // (trajectory, file)
   std::vector<sim::ReferenceDemand> demands;
 
   OutputDir out(
@@ -70,6 +101,7 @@ int runCompare(const CompareOptions& opt) {
     const std::string stem = out.uniqueName(traj->name(), "");
     for (const auto& cname : ctrls) {
       if (tty) std::fprintf(stderr, "\r%-14s on %-24s", cname.c_str(), traj->name().c_str());
+    std::vector<std::vector<sim::QuadrotorLogRow>> caseLogs;  // --replay: every controller's
       const auto ctrl = sim::makeComparisonController(cname, cfg, model, traj->name());
       std::vector<sim::QuadrotorLogRow> log;
       sim::ComparisonRow row;
@@ -82,8 +114,23 @@ int runCompare(const CompareOptions& opt) {
       objects.push_back(jsonWith(sim::comparisonJson(row), "log", name));
       rows.push_back(std::move(row));
     }
+      if (opt.replay) caseLogs.push_back(std::move(log));
   }
   if (tty) std::fprintf(stderr, "\r%60s\r", "");
+    if (opt.replay) {  // every controller on this trajectory in one scene: <stem>-replay.html
+      replay::QuadrotorInfo info;
+      info.trajectory = traj->name();
+      info.plant = toString(cfg.plant);
+      info.thrustMin = cfg.mpc.thrustMin;
+      info.thrustMax = cfg.mpc.thrustMax;
+      info.rateMax = cfg.mpc.rateMax;
+      info.gravity = model.params().gravity;
+      std::vector<replay::QuadrotorRun> runs;
+      for (std::size_t i = 0; i < ctrls.size(); ++i) runs.push_back({ctrls[i], &caseLogs[i]});
+      const std::string file = stem + "-replay.html";
+      out.write(file, replay::quadrotorPage(info, runs));
+      replays.emplace_back(traj->name(), file);
+    }
 
   const std::string json = jsonArray(objects);
   std::ostringstream c;
@@ -105,6 +152,12 @@ int runCompare(const CompareOptions& opt) {
   }
   out.write("report.md", report);
   if (opt.json) {
+  if (!replays.empty()) {
+    report +=
+        "\n## 3-D replay\n\nEvery controller's flight in one scene (open in a browser; "
+        "docs/replay.md):\n\n";
+    for (const auto& [name, file] : replays) report += "* [" + name + "](" + file + ")\n";
+  }
     std::cout << json;
   } else {
     std::printf("%-15s %-21s %9s %9s %9s %9s %7s %9s\n", "controller", "trajectory", "pos_mean",
@@ -138,3 +191,4 @@ int runCompare(const CompareOptions& opt) {
 }
 
 }  // namespace ommpc::app
+  if (!opt.noFigures && !replays.empty()) linkReplays(out, replays);

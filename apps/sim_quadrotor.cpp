@@ -17,6 +17,7 @@
 #include "output.hpp"
 #include "plot_scripts.hpp"
 
+#include "replay/replay.hpp"
 namespace ommpc::app {
 
 namespace {
@@ -146,11 +147,12 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
   topt.waypointFile = opt.waypoints;
   // every trajectory is resolved (files read, splines solved) before anything flies or is written
   std::vector<reference::TrajectoryPtr> trajectories;
+    if (opt.replay) throw ConfigError("--replay: not available with --scenario recovery");
   for (const std::string& name : opt.trajectories)
     trajectories.push_back(reference::makeTrajectory(name, topt));
 
   OutputDir out;
-  if (!opt.out.empty() || opt.plot)
+  if (!opt.out.empty() || opt.plot || opt.replay)
     out = OutputDir(opt.out.empty() ? "ommpc-out" : opt.out, {"summary.json", "config.yaml"});
 
   const bool tty = !opt.quiet && isatty(STDERR_FILENO);
@@ -166,9 +168,12 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
         sim::runQuadrotorSimulation(cfg, traj, out.enabled() ? &log : nullptr, progress);
     if (tty) std::fprintf(stderr, "\r%60s\r", "");
     anyDiverged = anyDiverged || s.diverged;
+  if (opt.replay) replay::requireBundle();  // before anything flies
+  cfg.logPrediction = opt.replay;           // the MPC's horizon in the log, for the replay
     warnAbout(s);
     std::string object = sim::quadrotorSummaryJson(s);
     if (out.enabled()) {
+  std::vector<std::string> replayFiles;
       const std::string name = out.uniqueName(traj->name(), ".csv");
       std::ostringstream os;
       sim::writeCsvLog(os, log);
@@ -191,7 +196,22 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
       runPlotScript(out, "plot_quadrotor.py", kPlotQuadrotorPy, {f}, f);
     if (!opt.json) std::printf("figures written to %s\n", out.dir().c_str());
   }
+      if (opt.replay) {  // <stem>-replay.html beside <stem>.csv
+        replay::QuadrotorInfo info;
+        info.trajectory = s.trajectory;
+        info.plant = s.plant;
+        info.controlRate = 1.0 / cfg.mpc.period();
+        info.thrustMin = cfg.mpc.thrustMin;
+        info.thrustMax = cfg.mpc.thrustMax;
+        info.rateMax = cfg.mpc.rateMax;
+        info.gravity = sim::vehicleModel(cfg).params().gravity;
+        const std::string stem = name.substr(0, name.size() - 4);
+        replayFiles.push_back(
+            out.write(stem + "-replay.html", replay::quadrotorPage(info, {{s.controller, &log}})));
+      }
   return anyDiverged ? kExitDiverged : kExitOk;
 }
 
 }  // namespace ommpc::app
+  if (!opt.json)
+    for (const std::string& f : replayFiles) std::printf("replay written to %s\n", f.c_str());

@@ -15,6 +15,7 @@
 #include "output.hpp"
 #include "plot_scripts.hpp"
 
+#include "replay/replay.hpp"
 namespace ommpc::app {
 
 namespace {
@@ -53,7 +54,8 @@ int runSimUgv(const SimUgvOptions& opt) {
   const auto surface = sim::makeSurface(opt.surface, cfg.surfaceFiles);
   const auto path = sim::makeUgvPath(opt.path);
   OutputDir out;
-  if (!opt.out.empty() || opt.plot)
+  if (!opt.out.empty() || opt.plot || opt.replay)
+  if (opt.replay) replay::requireBundle();  // before anything drives
     out = OutputDir(opt.out.empty() ? "ommpc-out" : opt.out, {"summary.json", "config.yaml"});
   const bool tty = !opt.quiet && isatty(STDERR_FILENO);
   std::vector<sim::UgvLogRow> log;
@@ -66,7 +68,7 @@ int runSimUgv(const SimUgvOptions& opt) {
       sim::runUgvSimulation(cfg, surface, path, out.enabled() ? &log : nullptr, progress);
   if (tty) std::fprintf(stderr, "\r%70s\r", "");
   std::string json = sim::ugvSummaryJson(s);
-  std::string logFile;
+  std::string logFile, replayFile;
   if (out.enabled()) {
     const std::string stem = out.uniqueName(s.path + "_on_" + s.surface, "");
     std::ostringstream os;
@@ -74,6 +76,16 @@ int runSimUgv(const SimUgvOptions& opt) {
     logFile = out.write(stem + ".csv", os.str());
     out.write(stem + "_surface.csv", surfaceCsv(*surface, log));
     json = jsonWith(json, "log", stem + ".csv");
+    if (opt.replay) {  // <stem>-replay.html beside <stem>.csv
+      replay::UgvInfo info;
+      info.path = s.path;
+      info.surface = s.surface;
+      info.plant = s.plant;
+      info.speedMin = cfg.mpc.speedMin;
+      info.speedMax = cfg.mpc.speedMax;
+      info.yawRateMax = cfg.mpc.yawRateMax;
+      replayFile = out.write(stem + "-replay.html", replay::ugvPage(info, log, *surface));
+    }
   }
   json = jsonPretty(json);
   if (opt.json) {
@@ -99,3 +111,4 @@ int runSimUgv(const SimUgvOptions& opt) {
 }
 
 }  // namespace ommpc::app
+  if (!replayFile.empty() && !opt.json) std::printf("replay written to %s\n", replayFile.c_str());

@@ -283,6 +283,11 @@ void EulerMpc::reset() {
   impl_->anchor.reset();
 }
 
+void EulerMpc::predictedPositions(std::vector<Eigen::Vector3d>& out) const {
+  out.clear();
+  for (const auto& x : impl_->mpc.lastResult().predicted) out.push_back(x.get<"p">());
+}
+
 ControlOutput EulerMpc::step(double t, const models::Quadrotor::Point& x,
                              const reference::QuadrotorReference& ref) {
   if (!std::isfinite(t)) throw NonFiniteError("EulerMpc::step: time is not finite");

@@ -26,6 +26,12 @@ ControlOutput output(const qp::Status status, const char* message, int iteration
   return out;
 }
 
+template <class Result>
+void positionsOf(const Result& r, std::vector<Eigen::Vector3d>& out) {
+  out.clear();
+  for (const auto& x : r.predicted) out.push_back(x.template get<"p">());
+}
+
 }  // namespace
 
 OmmpcController::OmmpcController(const models::Quadrotor& model, const Mpc::Settings& settings,
@@ -36,6 +42,14 @@ ControlOutput OmmpcController::step(double t, const models::Quadrotor::Point& x,
                                     const reference::QuadrotorReference& ref) {
   const Mpc::Result& r = mpc_.step(x, t, ref);
   return output(r.status, r.message, r.iterations, r.u);
+}
+
+void OmmpcController::predictedPositions(std::vector<Eigen::Vector3d>& out) const {
+  positionsOf(mpc_.lastResult(), out);
+}
+
+void OmmpcRateLoopController::predictedPositions(std::vector<Eigen::Vector3d>& out) const {
+  positionsOf(mpc_.lastResult(), out);
 }
 
 OmmpcRateLoopController::OmmpcRateLoopController(const Model& model, const Mpc::Settings& settings,

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <ostream>
 #include <sstream>
+#include <utility>
 
 #include "closed_loop_util.hpp"
 #include "ommpc/config/reader.hpp"
@@ -432,7 +433,8 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
       row.stepUs = lastUs;
       row.iterations = out.iterations;
       row.status = out.ok ? 0 : 1;
-      log->push_back(row);
+      if (cfg.logPrediction) ctrl.predictedPositions(row.predicted);
+      log->push_back(std::move(row));
     }
     const Eigen::Vector3d w1 = plant.trueState().omega;
     rollInt += 0.5 * kMetricPeriod * (w0.x() + w1.x());

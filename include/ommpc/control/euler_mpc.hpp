@@ -198,6 +198,7 @@ class EulerMpc final : public QuadrotorController {
   ControlOutput step(double t, const models::Quadrotor::Point& x,
                      const reference::QuadrotorReference& ref) override;
   void reset() override;
+  void predictedPositions(std::vector<Eigen::Vector3d>& out) const override;
 
   const Params& params() const { return params_; }
   const EulerQuadrotor& model() const;

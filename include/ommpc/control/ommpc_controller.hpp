@@ -29,6 +29,7 @@ class OmmpcController final : public QuadrotorController {
   ControlOutput step(double t, const models::Quadrotor::Point& x,
                      const reference::QuadrotorReference& ref) override;
   void reset() override { mpc_.reset(); }
+  void predictedPositions(std::vector<Eigen::Vector3d>& out) const override;
   const Mpc& mpc() const { return mpc_; }
 
  private:
@@ -50,6 +51,7 @@ class OmmpcRateLoopController final : public QuadrotorController {
   void reset() override;
   bool compensatesLatency() const override { return true; }
   void setCommandLatency(double seconds) override;
+  void predictedPositions(std::vector<Eigen::Vector3d>& out) const override;
   const Mpc& mpc() const { return mpc_; }
   /// The lag states (ω̂, â_T) at the last measurement time and the full state predicted to the
   /// time the command acts.

@@ -10,8 +10,10 @@
 /// Controllers whose design has an inner loop (an attitude loop under an MPC that commands
 /// attitude) run that loop inside step() at their own rate and recompute the outer loop every
 /// few calls.
+#include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "ommpc/models/quadrotor.hpp"
 #include "ommpc/reference/flatness.hpp"
@@ -47,6 +49,10 @@ class QuadrotorController {
   /// estimate predicted over L with the kinematic model at t + L.
   virtual bool compensatesLatency() const { return false; }
   virtual void setCommandLatency(double /*seconds*/) {}
+  /// The positions the last step predicted over its horizon (a model-predictive controller's
+  /// plan, k = 0..N), for display (the 3-D replay); empty for a controller without a prediction.
+  /// Called between steps, outside the timed step; `out` is overwritten.
+  virtual void predictedPositions(std::vector<Eigen::Vector3d>& out) const { out.clear(); }
 };
 
 using QuadrotorControllerPtr = std::unique_ptr<QuadrotorController>;

@@ -97,6 +97,9 @@ struct QuadrotorSimConfig {
   QuadrotorPlantParams plantParams{};
   QuadrotorMpcConfig mpc{};
   /// Defaults, then the file's values (every key validated; ConfigError names file and key).
+  /// Record the controller's predicted positions in each log row (QuadrotorLogRow::predicted,
+  /// for the 3-D replay). Not a configuration key: set by `--replay`; off, no run pays for it.
+  bool logPrediction = false;
   static QuadrotorSimConfig load(const std::string& path);
   void read(const config::Reader& root);
   void write(std::ostream& os) const;  ///< the resolved configuration as YAML
@@ -114,6 +117,9 @@ struct QuadrotorLogRow {
   int iterations = 0;
   int status = 0;  ///< 0: the controller's last step succeeded, 1: it reported a failure
 };
+  /// The controller's predicted positions after its last step (k = 0..N), with
+  /// QuadrotorSimConfig::logPrediction only; not in the CSV log.
+  std::vector<Eigen::Vector3d> predicted;
 
 /// The summary printed by `ommpc sim quadrotor` (JSON keys in quadrotorSummaryJson).
 struct QuadrotorSummary {
