@@ -57,7 +57,7 @@ def error_panels(ax_pos, ax_att, d):
     att = d["att_err_deg"]
     ax_att.plot(t, att, color="k", lw=1.2)
     if len(att) and np.max(att) > 30.0 * max(float(np.median(att)), 1e-9):
-        ax_att.set_yscale("log")  # a few large errors (a flip lost) beside small ones
+        log_axis(ax_att, floor=1e-3)  # a few large errors (a step, a flip lost) beside small ones
     ax_att.set_ylabel(r"angle of $R_{ref}^T R$ [deg]")
     ax_att.set_xlabel("t [s]")
     ax_att.set_title(f"geodesic attitude error (mean {np.mean(att):.2f}°, max {np.max(att):.2f}°)")
