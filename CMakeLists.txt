@@ -101,6 +101,25 @@ endif()
 
 include(cmake/install.cmake)
 
+# The HDF5 log (src/hdf5/, `ommpc sim ... --hdf5`, docs/logs.md): built when CMake finds the HDF5 C
+# library (Debian's libhdf5-dev, installed by scripts/setup.sh); internal to the command line,
+# its tests and benchmarks (the installed library does not depend on HDF5).
+if(OMMPC_LAYERS STREQUAL "all" AND (OMMPC_BUILD_BENCH OR OMMPC_BUILD_APPS OR OMMPC_BUILD_TESTS))
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(OMMPC_HDF5 QUIET IMPORTED_TARGET hdf5)
+  endif()
+  if(OMMPC_HDF5_FOUND)
+    add_library(ommpc_hdf5 STATIC ${PROJECT_SOURCE_DIR}/src/hdf5/hdf5_log.cpp)
+    set_target_properties(ommpc_hdf5 PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_include_directories(ommpc_hdf5 PUBLIC ${PROJECT_SOURCE_DIR}/src/hdf5)
+    target_compile_definitions(ommpc_hdf5 PUBLIC OMMPC_HAVE_HDF5=1)
+    target_link_libraries(ommpc_hdf5 PUBLIC ommpc_io PkgConfig::OMMPC_HDF5 PRIVATE ommpc_build_flags)
+  else()
+    message(STATUS "HDF5 not found: no --hdf5 logs (install libhdf5-dev)")
+  endif()
+endif()
+
 if(OMMPC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

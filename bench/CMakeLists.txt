@@ -8,7 +8,7 @@ foreach(src IN LISTS OMMPC_BENCH_SOURCES)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ommpc::ommpc benchmark::benchmark benchmark::benchmark_main
                                         $<TARGET_NAME_IF_EXISTS:ommpc_benchcases>
-                                        ommpc_build_flags)
+                                        $<TARGET_NAME_IF_EXISTS:ommpc_hdf5> ommpc_build_flags)
 endforeach()
 
 # A short smoke run of the manifold benchmarks as part of the tests (not a measurement).
