@@ -128,12 +128,13 @@ def draw_bounds(ax, bounds, data=None):
     more than the range) is not drawn, so as not to squash the data: a note beside the axes
     says it is off the scale."""
     far, drawn = [], []
-    lo, hi = (float(np.min(data)), float(np.max(data))) if data is not None and len(data) else (0, 0)
+    has = data is not None and len(data) > 0
+    lo, hi = (float(np.min(data)), float(np.max(data))) if has else (0.0, 0.0)
     margin = hi - lo
     for v, text in bounds:
         if v is None:
             continue
-        if data is not None and len(data) and not lo - margin <= v <= hi + margin:
+        if has and not lo - margin <= v <= hi + margin:
             far.append(text)
             continue
         drawn.append(v)

@@ -33,7 +33,8 @@ def report_index(out):
             lines = f.read().splitlines()
     except OSError:
         return {}, set()
-    names = dict(m.groups() for m in (re.match(r"^!\[(.*)\]\((.*)\.png\)$", ln) for ln in lines) if m)
+    figs = (re.match(r"^!\[(.*)\]\((.*)\.png\)$", ln) for ln in lines)
+    names = dict(m.groups() for m in figs if m)
     failed, col = set(), None
     for ln in lines:
         cells = [c.strip() for c in ln.strip().strip("|").split("|")] if ln.startswith("|") else []

@@ -18,7 +18,8 @@ import numpy as np  # noqa: E402
 from plot_common import controller_style, log_axis, save  # noqa: E402  (inlined by apps/embed_scripts.cmake)
 from matplotlib.lines import Line2D  # noqa: E402
 
-METRICS = (("pos_err_mean_m", "mean position error [m]"), ("pos_err_max_m", "max position error [m]"))
+METRICS = (("pos_err_mean_m", "mean position error [m]"),
+           ("pos_err_max_m", "max position error [m]"))
 
 
 def series(rows, traj, ctrl, key):
@@ -53,7 +54,8 @@ def main():
         ax.set_xlabel("time scale s")
     for ax in axes[:, 0]:
         log_axis(ax)
-    handles = [Line2D([], [], marker="o", ms=4, label=c, **controller_style(c, ctrls)) for c in ctrls]
+    handles = [Line2D([], [], marker="o", ms=4, label=c, **controller_style(c, ctrls))
+               for c in ctrls]
     handles.append(Line2D([], [], marker="x", color="k", ms=10, mew=2, ls="", label="failed"))
     fig.legend(handles=handles, loc="center left", bbox_to_anchor=(1.0, 0.5), frameon=False)
     fig.suptitle("position error against the time scale (log scale); × a failed run")

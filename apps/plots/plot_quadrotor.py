@@ -32,7 +32,8 @@ def input_bounds(path):
     give (m/s^2), each None when not in the file."""
     motors = None
     if config_entry(path, "sim.plant") == "realistic":
-        per_motor, mass = config_value(path, "plant.motor.thrust_max"), config_value(path, "plant.mass")
+        per_motor = config_value(path, "plant.motor.thrust_max")
+        mass = config_value(path, "plant.mass")
         if per_motor is not None and mass:
             motors = 4.0 * per_motor / mass
     return config_value(path, "mpc.thrust_max"), motors
@@ -60,7 +61,8 @@ def error_panels(ax_pos, ax_att, d):
         log_axis(ax_att, floor=1e-3)  # a few large errors (a step, a flip lost) beside small ones
     ax_att.set_ylabel(r"angle of $R_{ref}^T R$ [deg]")
     ax_att.set_xlabel("t [s]")
-    ax_att.set_title(f"geodesic attitude error (mean {np.mean(att):.2f}°, max {np.max(att):.2f}°)")
+    ax_att.set_title(f"geodesic attitude error (mean {np.mean(att):.2f}°, "
+                     f"max {np.max(att):.2f}°)")
 
 
 def position_panels(axs, d):

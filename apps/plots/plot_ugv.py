@@ -67,7 +67,7 @@ def main():
     t = d["t"]
     fig = plt.figure(figsize=(15, 8.5))
     gs = fig.add_gridspec(4, 2, width_ratios=[1.0, 0.95], hspace=0.55, wspace=0.3)
-    fig.suptitle(os.path.basename(stem).replace("_on_", " on ") + r": on-manifold MPC on S × SO(2)")
+    fig.suptitle(os.path.basename(stem).replace("_on_", " on ") + ": on-manifold MPC on S × SO(2)")
     surface_panel(fig.add_subplot(gs[:, 0], projection="3d", computed_zorder=False), d, stem)
     axs = [fig.add_subplot(gs[0, 1])]
     axs += [fig.add_subplot(gs[k, 1], sharex=axs[0]) for k in (1, 2, 3)]
