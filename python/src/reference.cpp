@@ -28,11 +28,28 @@ pyb::dict flatDict(const FlatOutput& f) {
   return d;
 }
 
-// The flat outputs at many times: a dict of arrays (k, 3) and (k,).
-pyb::dict sampleFlat(const Trajectory& tr, ArrayLike times) {
+// A time or an arc length: NonFiniteError naming it when it is NaN or infinite (the C++
+// references clamp such a value to an end, which would hide the caller's mistake).
+double finiteArg(double v, const char* what) {
+  if (!std::isfinite(v)) throw NonFiniteError(std::string(what) + " is not finite");
+  return v;
+}
+
+// The 1-D array of times t: ValueError for another shape, NonFiniteError naming the first entry
+// that is NaN or infinite.
+DArray timesArg(pyb::handle times) {
   DArray h = asDoubleArray(times, "t");
   if (h.ndim() != 1)
     throw pyb::value_error("t: expected a 1-D array of times, got " + shapeString(h));
+  for (pyb::ssize_t i = 0; i < h.shape(0); ++i)
+    if (!std::isfinite(h.data()[i]))
+      throw NonFiniteError("t[" + std::to_string(i) + "] is not finite");
+  return h;
+}
+
+// The flat outputs at many times: a dict of arrays (k, 3) and (k,).
+pyb::dict sampleFlat(const Trajectory& tr, ArrayLike times) {
+  DArray h = timesArg(times);
   const pyb::ssize_t k = h.shape(0);
   double *p, *v, *a, *j, *s, *psi, *psiDot;
   auto P = newArray(k, 3, &p), V = newArray(k, 3, &v), A = newArray(k, 3, &a),
@@ -116,9 +133,7 @@ pyb::tuple window(const Ref& ref, double t0, int N, double dt, int xs, int us,
 template <class Ref>
 pyb::tuple sampleMany(const Ref& ref, pyb::handle times, int xs, int us,
                       void (*toX)(const typename Ref::Point&, double*)) {
-  DArray h = asDoubleArray(times, "t");
-  if (h.ndim() != 1)
-    throw pyb::value_error("t: expected a 1-D array of times, got " + shapeString(h));
+  DArray h = timesArg(times);
   const pyb::ssize_t k = h.shape(0);
   double *xd, *ud;
   auto X = newArray(k, xs, &xd);
@@ -145,7 +160,10 @@ void bindTrajectories(pyb::module_& m) {
       .def_property_readonly("name", &Trajectory::name)
       .def_property_readonly("duration", &Trajectory::duration, "s")
       .def(
-          "evaluate", [](const Trajectory& t, double time) { return flatDict(t.evaluate(time)); },
+          "evaluate",
+          [](const Trajectory& t, double time) {
+            return flatDict(t.evaluate(finiteArg(time, "Trajectory.evaluate: t")));
+          },
           pyb::arg("t"), "The flat output at t: dict p, v, a, j, s (3,), heading, heading_rate.")
       .def("sample", &sampleFlat, pyb::arg("t"),
            "The flat outputs at the times t (k,): dict of arrays p, v, a, j, s (k, 3), heading, "
@@ -253,7 +271,7 @@ void bindTrajectories(pyb::module_& m) {
           [](const reference::QuadrotorReference& r, double t) {
             QuadPoint x;
             models::Quadrotor::Input u;
-            r.sample(t, x, u);
+            r.sample(finiteArg(t, "QuadrotorReference.sample: t"), x, u);
             double* d;
             auto X = newVector(10, &d);
             quadPointTo(x, d);
@@ -293,7 +311,7 @@ void bindPaths(pyb::module_& m) {
       .def(
           "evaluate",
           [](const Path2d& p, double s) {
-            const auto e = p.evaluate(s);
+            const auto e = p.evaluate(finiteArg(s, "Path2d.evaluate: s"));
             pyb::dict d;
             d["s"] = e.s;
             d["position"] = Eigen::Vector2d(e.position);
@@ -334,7 +352,7 @@ void bindPaths(pyb::module_& m) {
           [](const reference::GroundVehicleReference& r, double t) {
             UgvPoint x;
             models::GroundVehicle::Input u;
-            r.sample(t, x, u);
+            r.sample(finiteArg(t, "GroundVehicleReference.sample: t"), x, u);
             double* d;
             auto X = newVector(3, &d);
             ugvPointTo(x, d);

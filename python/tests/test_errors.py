@@ -173,3 +173,25 @@ def test_an_alias_inside_its_own_anchor_is_a_config_error(tmp_path):
     cfg.write_text("a: &x [*x]\n")
     with pytest.raises(ommpc.ConfigError, match="nests deeper than 64 levels"):
         ommpc.sim.quadrotor("hover", plant="ideal", config=str(cfg))
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+def test_non_finite_times_and_arc_lengths(bad):
+    # the C++ references clamp time to [0, duration]; a NaN must not quietly become the start
+    from ommpc import models, reference
+    traj = reference.trajectory("helix-flips")
+    ref = reference.QuadrotorReference(traj)
+    path = reference.path("figure-eight")
+    ugv = reference.GroundVehicleReference(path, models.GroundVehicle("plane"), 1.0)
+    cases = [
+        (lambda: traj.evaluate(bad), r"Trajectory\.evaluate: t is not finite"),
+        (lambda: traj.sample([0.0, 1.0, bad]), r"t\[2\] is not finite"),
+        (lambda: ref.sample(bad), r"QuadrotorReference\.sample: t is not finite"),
+        (lambda: ref.sample_many(np.array([bad])), r"t\[0\] is not finite"),
+        (lambda: path.evaluate(bad), r"Path2d\.evaluate: s is not finite"),
+        (lambda: ugv.sample(bad), r"GroundVehicleReference\.sample: t is not finite"),
+    ]
+    for call, message in cases:
+        with pytest.raises(ommpc.NonFiniteError, match=message):
+            call()
+    assert np.allclose(traj.evaluate(1.0)["p"], traj.sample([1.0])["p"][0])  # finite still works
