@@ -466,35 +466,53 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
   return s;
 }
 
+io::ColumnTable quadrotorLogTable(const std::vector<QuadrotorLogRow>& rows) {
+  io::ColumnTable tab;
+  const std::size_t n = rows.size();
+  const auto col = [&](const char* name, const char* unit, auto get, bool integer = false) {
+    io::Column& c = tab.add(name, unit, n, integer);
+    for (const auto& r : rows) c.values.push_back(static_cast<double>(get(r)));
+  };
+  const auto vec3 = [&](const std::string& name, const char* unit, auto get) {
+    for (int i = 0; i < 3; ++i)
+      col((name + "." + "xyz"[i]).c_str(), unit,
+          [&](const QuadrotorLogRow& r) { return get(r)[i]; });
+  };
+  const auto quat = [&](const std::string& name, auto get) {
+    col((name + ".qw").c_str(), "1", [&](const QuadrotorLogRow& r) { return get(r).w(); });
+    col((name + ".qx").c_str(), "1", [&](const QuadrotorLogRow& r) { return get(r).x(); });
+    col((name + ".qy").c_str(), "1", [&](const QuadrotorLogRow& r) { return get(r).y(); });
+    col((name + ".qz").c_str(), "1", [&](const QuadrotorLogRow& r) { return get(r).z(); });
+  };
+  const auto input = [&](const std::string& name, auto get) {
+    col((name + ".a_T").c_str(), "m/s^2", [&](const QuadrotorLogRow& r) { return get(r)[0]; });
+    for (int i = 1; i < 4; ++i)
+      col((name + ".w" + "xyz"[i - 1]).c_str(), "rad/s",
+          [&](const QuadrotorLogRow& r) { return get(r)[i]; });
+  };
+  col("t", "s", [](const QuadrotorLogRow& r) { return r.t; });
+  vec3("p", "m", [](const QuadrotorLogRow& r) { return r.p; });
+  vec3("p_ref", "m", [](const QuadrotorLogRow& r) { return r.pRef; });
+  vec3("v", "m/s", [](const QuadrotorLogRow& r) { return r.v; });
+  vec3("v_ref", "m/s", [](const QuadrotorLogRow& r) { return r.vRef; });
+  quat("R", [](const QuadrotorLogRow& r) { return r.q; });
+  quat("R_ref", [](const QuadrotorLogRow& r) { return r.qRef; });
+  vec3("omega", "rad/s", [](const QuadrotorLogRow& r) { return r.omega; });
+  input("u", [](const QuadrotorLogRow& r) { return r.u; });
+  input("u_ref", [](const QuadrotorLogRow& r) { return r.uRef; });
+  col("thrust_actual", "m/s^2", [](const QuadrotorLogRow& r) { return r.thrustActual; });
+  col("pos_err", "m", [](const QuadrotorLogRow& r) { return r.posErr; });
+  col("att_err_deg", "deg", [](const QuadrotorLogRow& r) { return r.attErrDeg; });
+  col("solve_us", "us", [](const QuadrotorLogRow& r) { return r.stepUs; });
+  col(
+      "iterations", "", [](const QuadrotorLogRow& r) { return r.iterations; }, true);
+  col(
+      "status", "", [](const QuadrotorLogRow& r) { return r.status; }, true);
+  return tab;
+}
+
 void writeCsvLog(std::ostream& os, const std::vector<QuadrotorLogRow>& rows) {
-  os << "t,p.x,p.y,p.z,p_ref.x,p_ref.y,p_ref.z,v.x,v.y,v.z,v_ref.x,v_ref.y,v_ref.z,"
-        "R.qw,R.qx,R.qy,R.qz,R_ref.qw,R_ref.qx,R_ref.qy,R_ref.qz,omega.x,omega.y,omega.z,"
-        "u.a_T,u.wx,u.wy,u.wz,u_ref.a_T,u_ref.wx,u_ref.wy,u_ref.wz,thrust_actual,pos_err,"
-        "att_err_deg,solve_us,iterations,status\n";
-  os << std::setprecision(9);
-  const auto v3 = [&](const Eigen::Vector3d& v) {
-    os << ',' << v.x() << ',' << v.y() << ',' << v.z();
-  };
-  const auto q4 = [&](const Eigen::Quaterniond& q) {
-    os << ',' << q.w() << ',' << q.x() << ',' << q.y() << ',' << q.z();
-  };
-  const auto u4 = [&](const Eigen::Vector4d& u) {
-    os << ',' << u[0] << ',' << u[1] << ',' << u[2] << ',' << u[3];
-  };
-  for (const auto& r : rows) {
-    os << r.t;
-    v3(r.p);
-    v3(r.pRef);
-    v3(r.v);
-    v3(r.vRef);
-    q4(r.q);
-    q4(r.qRef);
-    v3(r.omega);
-    u4(r.u);
-    u4(r.uRef);
-    os << ',' << r.thrustActual << ',' << r.posErr << ',' << r.attErrDeg << ',' << r.stepUs << ','
-       << r.iterations << ',' << r.status << '\n';
-  }
+  quadrotorLogTable(rows).writeCsv(os);
 }
 
 std::string quadrotorSummaryJson(const QuadrotorSummary& s) {

@@ -11,6 +11,7 @@
 #include <span>
 #include <sstream>
 
+#include "../util/text.hpp"
 #include "closed_loop_util.hpp"
 #include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
@@ -139,7 +140,8 @@ std::shared_ptr<const SurfaceFunction> makeSurface(const std::string& name,
   if (!std::filesystem::is_regular_file(name, ec)) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw ConfigError("unknown surface '" + name + "': not a file, and not one of " + list);
+    throw ConfigError("unknown surface '" + name + "': not a file, and not one of " + list +
+                      ommpc::detail::didYouMean(name, names));
   }
   std::string ext = std::filesystem::path(name).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -362,17 +364,38 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
   return s;
 }
 
+io::ColumnTable ugvLogTable(const std::vector<UgvLogRow>& rows) {
+  io::ColumnTable tab;
+  const auto col = [&](const char* name, const char* unit, auto get, bool integer = false) {
+    io::Column& c = tab.add(name, unit, rows.size(), integer);
+    for (const auto& r : rows) c.values.push_back(static_cast<double>(get(r)));
+  };
+  col("t", "s", [](const UgvLogRow& r) { return r.t; });
+  for (int i = 0; i < 3; ++i)
+    col((std::string("p.") + "xyz"[i]).c_str(), "m", [i](const UgvLogRow& r) { return r.p[i]; });
+  for (int i = 0; i < 3; ++i)
+    col((std::string("p_ref.") + "xyz"[i]).c_str(), "m",
+        [i](const UgvLogRow& r) { return r.pRef[i]; });
+  col("yaw", "rad", [](const UgvLogRow& r) { return r.yaw; });
+  col("yaw_ref", "rad", [](const UgvLogRow& r) { return r.yawRef; });
+  col("speed", "m/s", [](const UgvLogRow& r) { return r.speed; });
+  col("u.v_x", "m/s", [](const UgvLogRow& r) { return r.u[0]; });
+  col("u.w_z", "rad/s", [](const UgvLogRow& r) { return r.u[1]; });
+  col("u_ref.v_x", "m/s", [](const UgvLogRow& r) { return r.uRef[0]; });
+  col("u_ref.w_z", "rad/s", [](const UgvLogRow& r) { return r.uRef[1]; });
+  col("pos_err", "m", [](const UgvLogRow& r) { return r.posErr; });
+  col("yaw_err_deg", "deg", [](const UgvLogRow& r) { return r.yawErrDeg; });
+  col("speed_err", "m/s", [](const UgvLogRow& r) { return r.speedErr; });
+  col("solve_us", "us", [](const UgvLogRow& r) { return r.stepUs; });
+  col(
+      "iterations", "", [](const UgvLogRow& r) { return r.iterations; }, true);
+  col(
+      "status", "", [](const UgvLogRow& r) { return r.status; }, true);
+  return tab;
+}
+
 void writeUgvCsvLog(std::ostream& os, const std::vector<UgvLogRow>& rows) {
-  os << "t,p.x,p.y,p.z,p_ref.x,p_ref.y,p_ref.z,yaw,yaw_ref,speed,u.v_x,u.w_z,u_ref.v_x,u_ref.w_z,"
-        "pos_err,yaw_err_deg,speed_err,solve_us,iterations,status\n";
-  os << std::setprecision(9);
-  for (const auto& r : rows) {
-    os << r.t << ',' << r.p.x() << ',' << r.p.y() << ',' << r.p.z() << ',' << r.pRef.x() << ','
-       << r.pRef.y() << ',' << r.pRef.z() << ',' << r.yaw << ',' << r.yawRef << ',' << r.speed
-       << ',' << r.u[0] << ',' << r.u[1] << ',' << r.uRef[0] << ',' << r.uRef[1] << ',' << r.posErr
-       << ',' << r.yawErrDeg << ',' << r.speedErr << ',' << r.stepUs << ',' << r.iterations << ','
-       << r.status << '\n';
-  }
+  ugvLogTable(rows).writeCsv(os);
 }
 
 std::string ugvSummaryJson(const UgvSummary& s) {

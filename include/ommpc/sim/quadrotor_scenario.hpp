@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ommpc/control/quadrotor_controller.hpp"
+#include "ommpc/io/columns.hpp"
 #include "ommpc/models/quadrotor.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/reference/trajectory.hpp"
@@ -96,10 +97,10 @@ struct QuadrotorSimConfig {
   double divergeDistance = 5.0;  ///< position error that ends a run as diverged, m
   QuadrotorPlantParams plantParams{};
   QuadrotorMpcConfig mpc{};
-  /// Defaults, then the file's values (every key validated; ConfigError names file and key).
   /// Record the controller's predicted positions in each log row (QuadrotorLogRow::predicted,
   /// for the 3-D replay). Not a configuration key: set by `--replay`; off, no run pays for it.
   bool logPrediction = false;
+  /// Defaults, then the file's values (every key validated; ConfigError names file and key).
   static QuadrotorSimConfig load(const std::string& path);
   void read(const config::Reader& root);
   void write(std::ostream& os) const;  ///< the resolved configuration as YAML
@@ -116,10 +117,10 @@ struct QuadrotorLogRow {
   double stepUs = 0;
   int iterations = 0;
   int status = 0;  ///< 0: the controller's last step succeeded, 1: it reported a failure
-};
   /// The controller's predicted positions after its last step (k = 0..N), with
   /// QuadrotorSimConfig::logPrediction only; not in the CSV log.
   std::vector<Eigen::Vector3d> predicted;
+};
 
 /// The summary printed by `ommpc sim quadrotor` (JSON keys in quadrotorSummaryJson).
 struct QuadrotorSummary {
@@ -190,6 +191,8 @@ QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
 
 /// The CSV log: one header line, one row per control period.
 void writeCsvLog(std::ostream& os, const std::vector<QuadrotorLogRow>& rows);
+/// The log's columns with their units (docs/logs.md): what writeCsvLog writes, and the HDF5 log.
+io::ColumnTable quadrotorLogTable(const std::vector<QuadrotorLogRow>& rows);
 /// The summary as one JSON object (stable keys, documented in docs/cli.md).
 std::string quadrotorSummaryJson(const QuadrotorSummary& s);
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "ommpc/io/columns.hpp"
 #include "ommpc/manifold/surface.hpp"
 #include "ommpc/reference/path2d.hpp"
 #include "ommpc/sim/ugv_plant.hpp"
@@ -114,6 +115,9 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
                             const std::function<void(double)>& progress = {});
 
 void writeUgvCsvLog(std::ostream& os, const std::vector<UgvLogRow>& rows);
+/// The log's columns with their units (docs/logs.md): what writeUgvCsvLog writes, and the HDF5
+/// log.
+io::ColumnTable ugvLogTable(const std::vector<UgvLogRow>& rows);
 std::string ugvSummaryJson(const UgvSummary& s);
 
 }  // namespace ommpc::sim
