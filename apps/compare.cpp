@@ -28,24 +28,48 @@ namespace ommpc::app {
 int runCompare(const CompareOptions& opt) {
 namespace {
 
-// The replays linked from report.html too (when its generator did not link them already).
+// The replays as links in report.html: its generator (plot_compare.py) shows report.md's
+// "[name](file)" as text (HTML-escaped, ' as &#x27;); that text becomes a link, and a replay not
+// mentioned at all gets one in a section of its own.
 void linkReplays(const OutputDir& out,
                  const std::vector<std::pair<std::string, std::string>>& replays) {
   const std::string path = out.path("report.html");
   std::ifstream in(path, std::ios::binary);
   if (!in) return;  // no report.html (its generator failed: said elsewhere)
   std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto esc = [](const std::string& s) {
+    std::string e = replay::htmlEscape(s), o;
+    for (const char c : e) {
+      if (c == '\'')
+        o += "&#x27;";
+      else
+        o.push_back(c);
+    }
+    return o;
+  };
   std::string list;
-  for (const auto& [name, file] : replays)
-    if (html.find("href=\"" + file + "\"") == std::string::npos)
-      list += "<li><a href=\"" + replay::htmlEscape(file) + "\">" + replay::htmlEscape(name) +
-              "</a></li>";
-  if (list.empty()) return;
-  const std::string section =
-      "<h2>3-D replay</h2><p>Every controller's flight in one scene.</p><ul>" + list + "</ul>";
-  const std::size_t at = html.rfind("</body>");
-  html.insert(at == std::string::npos ? html.size() : at, section);
-  out.write("report.html", html);
+  bool changed = false;
+  for (const auto& [name, file] : replays) {
+    // appended piecewise: "<literal>" + std::string&& trips g++ 12's -Wrestrict
+    std::string link("<a href=\""), text("[");
+    link.append(esc(file)).append("\">").append(esc(name)).append("</a>");
+    text.append(esc(name)).append("](").append(esc(file)).append(")");
+    const std::size_t at = html.find(text);
+    if (at != std::string::npos) {
+      html.replace(at, text.size(), link);
+      changed = true;
+    } else if (html.find("href=\"" + esc(file) + "\"") == std::string::npos) {
+      list += "<li>" + link + "</li>";
+    }
+  }
+  if (!list.empty()) {
+    const std::string section =
+        "<h2>3-D replay</h2><p>Every controller's flight in one scene.</p><ul>" + list + "</ul>";
+    const std::size_t at = html.rfind("</body>");
+    html.insert(at == std::string::npos ? html.size() : at, section);
+    changed = true;
+  }
+  if (changed) out.write("report.html", html);
 }
 
 }  // namespace

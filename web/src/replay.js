@@ -190,10 +190,14 @@ class Plot {
     const pad = 0.06 * (hi - lo);
     lo -= spec.zero && lo === 0 ? 0 : pad;
     hi += pad;
+    const labels = [];
+    spec.series.forEach((s, k) => { if (s.label) labels.push([s.label, this.seriesColor(s, k), s.dashed]); });
+    if (spec.bounds) labels.push(['bound', '#c0392b', true]);
+    const legend = labels.length > 1 || (labels.length === 1 && spec.bounds);
     const x0 = 52;
     const x1 = w - 10;
     const y0 = h - 24;
-    const y1 = 22;
+    const y1 = legend ? 38 : 24;
     const t0 = 0;
     const t1 = Math.max(this.tEnd, 1e-6);
     this.frame = { x0, x1, y0, y1, t0, t1, lo, hi };
@@ -270,22 +274,20 @@ class Plot {
     g.font = 'bold 12px system-ui,sans-serif';
     g.fillStyle = '#1d2430';
     const title = spec.unit ? `${spec.title} (${spec.unit})` : spec.title;
-    g.fillText(title, x0, 10);
-    let lx = x0 + g.measureText(title).width + 14;
+    g.fillText(title, 8, 10);
     g.font = '11px system-ui,sans-serif';
-    const labels = [];
-    spec.series.forEach((s, k) => { if (s.label) labels.push([s.label, this.seriesColor(s, k), s.dashed]); });
-    if (spec.bounds) labels.push(['bound', '#c0392b', true]);
-    if (labels.length > 1 || (labels.length === 1 && spec.bounds)) {
+    if (legend) {
+      let lx = x0;
+      const ly = 26;
       for (const [label, color, dashed] of labels) {
         const tw = g.measureText(label).width;
         if (lx + 22 + tw > w) break;
         g.strokeStyle = color;
         g.lineWidth = 2;
         g.setLineDash(dashed ? [4, 3] : []);
-        g.beginPath(); g.moveTo(lx, 10); g.lineTo(lx + 16, 10); g.stroke();
+        g.beginPath(); g.moveTo(lx, ly); g.lineTo(lx + 16, ly); g.stroke();
         g.fillStyle = '#1d2430';
-        g.fillText(label, lx + 19, 10);
+        g.fillText(label, lx + 19, ly);
         lx += 28 + tw;
       }
       g.setLineDash([]);
@@ -314,7 +316,9 @@ function quadrotorModel(color, ghost) {
   const mat = ghost
     ? new THREE.MeshBasicMaterial({ color: 0x8a94a6, transparent: true, opacity: 0.28, depthWrite: false })
     : new THREE.MeshStandardMaterial({ color, roughness: 0.55, metalness: 0.1 });
-  const front = ghost ? mat : new THREE.MeshStandardMaterial({ color: 0xe03030, roughness: 0.5 });
+  // the front arms (body x) in a light tint of the vehicle's colour: the heading at a glance
+  const front = ghost ? mat : new THREE.MeshStandardMaterial({
+    color: new THREE.Color(color).lerp(new THREE.Color(0xffffff), 0.6), roughness: 0.5 });
   const rotorMat = ghost ? mat : new THREE.MeshStandardMaterial({ color: 0x30343b, transparent: true,
     opacity: 0.55, roughness: 0.4 });
   g.add(new THREE.Mesh(new THREE.BoxGeometry(0.28, 0.2, 0.1), mat));
@@ -470,7 +474,7 @@ function start() {
   const size = box.getSize(new THREE.Vector3());
   const center = box.getCenter(new THREE.Vector3());
   const extent = Math.max(size.x, size.y, size.z, 1);
-  const vscale = ugv ? Math.min(Math.max(extent * 0.03, 0.5), 3) : Math.min(Math.max(extent * 0.06, 0.25), 1.2);
+  const vscale = ugv ? Math.min(Math.max(extent * 0.035, 0.5), 3) : Math.min(Math.max(extent * 0.075, 0.3), 1.5);
 
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(0xf3f5f8);
@@ -610,7 +614,7 @@ function start() {
         v.arrow.setDirection(zAxis);
         const g = data.gravity || 9.81;
         const thrust = v.thrust ? v.thrust[i] : g;
-        const len = Math.max(0.15, Math.min(3, thrust / g)) * vscale * 1.1;
+        const len = Math.max(0.15, Math.min(2.5, thrust / g)) * vscale * 0.8;
         v.arrow.setLength(len, 0.22 * vscale, 0.12 * vscale);
       }
       if (v.horizon) {
@@ -648,7 +652,7 @@ function start() {
     if (on) {
       const p = followed().obj.position;
       const d = camera.position.clone().sub(controls.target);
-      d.setLength(Math.min(d.length(), vscale * 14));
+      d.setLength(Math.min(d.length(), vscale * 6));
       controls.target.copy(p);
       camera.position.copy(p).add(d);
       lastFollow.copy(p);
@@ -661,7 +665,11 @@ function start() {
     renderer.setSize(w, h, false);
     camera.aspect = w / h;
     camera.updateProjectionMatrix();
-    for (const p of plots) p.layout(tEnd);
+    const ph = Math.max(150, Math.floor((plotsDiv.clientHeight - 14) / Math.max(1, plots.length)) - 8);
+    for (const p of plots) {
+      p.canvas.style.height = `${ph}px`;
+      p.layout(tEnd);
+    }
   }
 
   function render() {
