@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "ommpc/surfaces/analytic.hpp"
 #include "replay/replay.hpp"
 
 namespace {
@@ -73,6 +74,42 @@ TEST(ReplayData, QuadrotorFramesPosesAndHorizon) {
   ASSERT_EQ(v.at("pred").at(1).size(), 6u);
   EXPECT_DOUBLE_EQ(v.at("pred").at(1).at(3).get<double>(), 1.5);
   EXPECT_EQ(j.at("plots").size(), 4u);
+}
+
+TEST(ReplayData, GroundVehicleOnTheSurface) {
+  const auto surface = ommpc::surfaces::makeAnalyticSurface("hills");
+  std::vector<ommpc::sim::UgvLogRow> log(4);
+  for (int k = 0; k < 4; ++k) {
+    auto& r = log[k];
+    r.t = 0.02 * k;
+    const Eigen::Vector2d xy(0.5 * k, 0.2 * k);
+    r.p = Eigen::Vector3d(xy.x(), xy.y(), surface->height(xy));
+    r.pRef = r.p;
+    r.yaw = r.yawRef = 0.4;
+    r.u = r.uRef = Eigen::Vector2d(2.4, 0.0);
+  }
+  ommpc::app::replay::UgvInfo info;
+  info.path = "line";
+  info.surface = "hills";
+  info.plant = "ideal";
+  const std::string html = ommpc::app::replay::ugvPage(info, log, *surface);
+  const std::string open = "<script type=\"application/json\" id=\"ommpc-data\">";
+  const std::size_t a = html.find(open), b = html.find("</script>", a);
+  ASSERT_NE(a, std::string::npos);
+  const auto j = nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
+  EXPECT_EQ(j.at("kind"), "ugv");
+  const auto& s = j.at("surface");
+  EXPECT_EQ(s.at("z").size(), s.at("nx").get<std::size_t>() * s.at("ny").get<std::size_t>());
+  const auto& q = j.at("vehicles").at(0).at("q");  // x, y, z, w: body z along the normal
+  const Eigen::Quaterniond Q(q.at(15).get<double>(), q.at(12).get<double>(), q.at(13).get<double>(),
+                             q.at(14).get<double>());
+  EXPECT_NEAR(Q.norm(), 1.0, 1e-5);
+  const Eigen::Vector2d g = surface->evaluate(Eigen::Vector2d(1.5, 0.6)).gradient;
+  const Eigen::Vector3d n = Eigen::Vector3d(-g.x(), -g.y(), 1.0).normalized();
+  EXPECT_NEAR((Q.normalized() * Eigen::Vector3d::UnitZ() - n).norm(), 0.0, 1e-5);
+  EXPECT_GT((Q.normalized() * Eigen::Vector3d::UnitX())
+                .dot(Eigen::Vector3d(std::cos(0.4), std::sin(0.4), 0)),
+            0.9);
 }
 
 }  // namespace
