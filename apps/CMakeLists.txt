@@ -8,24 +8,24 @@ add_custom_command(
           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_scripts.cmake
   DEPENDS ${OMMPC_PLOT_SCRIPTS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_scripts.cmake
   COMMENT "Embedding plot scripts")
-add_executable(ommpc_cli ${OMMPC_APP_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/plot_scripts.hpp)
-target_include_directories(ommpc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+# The commit and build type for `ommpc --version`: regenerated at every build, rewritten only
+# when they change (apps/build_info.cmake).
+set(OMMPC_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_target(ommpc_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${PROJECT_SOURCE_DIR} -DOUT_FILE=${OMMPC_BUILD_INFO}
+          -DBUILD_TYPE=$<CONFIG> -P ${CMAKE_CURRENT_SOURCE_DIR}/build_info.cmake
+  BYPRODUCTS ${OMMPC_BUILD_INFO}
+  VERBATIM)
+add_executable(ommpc_cli ${OMMPC_APP_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/plot_scripts.hpp
+                         ${OMMPC_BUILD_INFO})
+add_dependencies(ommpc_cli ommpc_build_info)
+target_include_directories(ommpc_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(ommpc_cli PROPERTIES OUTPUT_NAME ommpc RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(ommpc_cli PRIVATE ommpc::ommpc CLI11::CLI11 nlohmann_json::nlohmann_json ommpc_build_flags
-                                        $<TARGET_NAME_IF_EXISTS:ommpc_benchcases>)
+                                        $<TARGET_NAME_IF_EXISTS:ommpc_benchcases>
+                                        $<TARGET_NAME_IF_EXISTS:ommpc_hdf5>)
 install(TARGETS ommpc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-if(OMMPC_BUILD_TESTS)
-  add_test(NAME cli.check COMMAND ommpc_cli check --samples 200)
-  set_tests_properties(cli.check PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed")
-  add_test(NAME cli.bench_json COMMAND ommpc_cli bench --json --qps 20 --steps 50)
-  set_tests_properties(cli.bench_json PROPERTIES PASS_REGULAR_EXPRESSION
-    "\"case\": \"qp-family/N=8/cold\".*\"case\": \"qp-family/N=40/warm\".*\"case\": \"quadrotor-step/N=20\".*\"case\": \"quadrotor-step/N=40\".*\"case\": \"ugv-size-step/N=45\",[ \n]+\"median_us\": [0-9.]+,[ \n]+\"p99_us\": [0-9.]+,[ \n]+\"max_us\": [0-9.]+,[ \n]+\"iters_mean\": [0-9.]+,[ \n]+\"failures\": 0")
-  add_test(NAME cli.bad_option COMMAND ommpc_cli bench --qps -3)
-  set_tests_properties(cli.bad_option PROPERTIES WILL_FAIL TRUE)
-endif()
-
-if(OMMPC_BUILD_TESTS)
 # The 3-D replay page (--replay, docs/replay.md): web/src/replay.js and three.js bundled by
 # web/build.mjs (node + esbuild from web/node_modules, installed by scripts/setup.sh; nothing is
 # downloaded here) into replay.bundle.js in the build directory, embedded into the binary as
@@ -80,6 +80,24 @@ if(OMMPC_BUILD_TESTS)
   set_tests_properties(replay.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
 
+if(OMMPC_BUILD_TESTS)
+  add_test(NAME cli.check COMMAND ommpc_cli check --samples 200)
+  set_tests_properties(cli.check PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed")
+  add_test(NAME cli.bench_json COMMAND ommpc_cli bench --json --qps 20 --steps 50)
+  set_tests_properties(cli.bench_json PROPERTIES PASS_REGULAR_EXPRESSION
+    "\"case\": \"qp-family/N=8/cold\".*\"case\": \"qp-family/N=40/warm\".*\"case\": \"quadrotor-step/N=20\".*\"case\": \"quadrotor-step/N=40\".*\"case\": \"ugv-size-step/N=45\",[ \n]+\"median_us\": [0-9.]+,[ \n]+\"p99_us\": [0-9.]+,[ \n]+\"max_us\": [0-9.]+,[ \n]+\"iters_mean\": [0-9.]+,[ \n]+\"failures\": 0")
+  add_test(NAME cli.bad_option COMMAND ommpc_cli bench --qps -3)
+  set_tests_properties(cli.bad_option PROPERTIES WILL_FAIL TRUE)
+  # The conventions of the command line (docs/cli.md): usage on a bare ommpc (exit 2), help,
+  # did you mean, --version, defaults and examples in every --help, usage errors exit 2, the
+  # completion scripts sourced by bash (and zsh when installed), the tables in 100 columns.
+  add_test(NAME cli.conventions COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/conventions.sh
+                                        $<TARGET_FILE:ommpc_cli>)
+  set_tests_properties(cli.conventions PROPERTIES PASS_REGULAR_EXPRESSION "all CLI convention checks passed"
+                                                  FAIL_REGULAR_EXPRESSION "FAIL:" TIMEOUT 900)
+endif()
+
+if(OMMPC_BUILD_TESTS)
   set(cli_data ${PROJECT_SOURCE_DIR}/tests/cli)
   add_test(NAME cli.sim_quadrotor_json
            COMMAND ommpc_cli sim quadrotor -t hover,polynomial --plant ideal --json -q)

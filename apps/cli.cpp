@@ -1,20 +1,166 @@
 // The options of every verb of `ommpc` (the only translation units that include CLI11, header-only
-// and ~8 s of compile time per file: this one and main.cpp).
+// and ~8 s of compile time per file: this one and main.cpp), the help's layout, the usage
+// errors' "did you mean" and the completion scripts.
 #include "cli.hpp"
 
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <sstream>
 #include <string>
 
+#include "../src/util/input.hpp"
+#include "../src/util/text.hpp"
+#include "ommpc/reference/path2d.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/compare.hpp"
 #include "ommpc/sim/recovery.hpp"
 #include "ommpc/sim/slung_load.hpp"
 #include "ommpc/sim/ugv_scenario.hpp"
-#include "ommpc/version.hpp"
+#include "ommpc/surfaces/analytic.hpp"
 
 namespace ommpc::app {
 
+std::size_t helpWidth() {
+  std::size_t width = 0;
+  if (const char* env = std::getenv("COLUMNS")) {
+    char* end = nullptr;
+    const long v = std::strtol(env, &end, 10);
+    if (end != env && *end == '\0' && v > 0) width = static_cast<std::size_t>(v);
+  }
+  if (width == 0) {
+    for (int fd : {STDOUT_FILENO, STDERR_FILENO}) {
+      winsize ws{};
+      if (::isatty(fd) && ::ioctl(fd, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0) {
+        width = ws.ws_col;
+        break;
+      }
+    }
+  }
+  if (width == 0) width = 80;
+  return std::clamp<std::size_t>(width, 40, 100);
+}
+
 namespace {
+
+// Whether `o` takes a value (CLI11's help and version flags report a type size but no type).
+bool takesValue(const CLI::Option* o) {
+  return o->get_type_size() != 0 && !o->get_type_name().empty();
+}
+
+// `text` wrapped at spaces to lines of at most `width` characters (a longer word stays whole);
+// its line breaks kept.
+std::string wrapText(const std::string& text, std::size_t width) {
+  std::string out;
+  std::istringstream lines(text);
+  std::string line;
+  bool first = true;
+  while (std::getline(lines, line)) {
+    if (!first) out += '\n';
+    first = false;
+    std::size_t col = 0;
+    std::istringstream words(line);
+    std::string w;
+    while (words >> w) {
+      if (col > 0 && col + 1 + w.size() > width) {
+        out += '\n';
+        col = 0;
+      } else if (col > 0) {
+        out += ' ';
+        ++col;
+      }
+      out += w;
+      col += w.size();
+    }
+  }
+  return out;
+}
+
+// The help's layout: descriptions wrapped to the terminal, the value's name (FILE, DIR, N) next
+// to the option, its constraint and default in the description ("[default: 1000]").
+class HelpFormatter : public CLI::Formatter {
+ public:
+  explicit HelpFormatter(std::size_t width) : width_(width) {
+    column_width(width >= 90 ? 34 : 30);
+    label("SUBCOMMAND", "COMMAND");
+    label("SUBCOMMANDS", "COMMANDS");
+  }
+
+  std::string make_option_opts(const CLI::Option* opt) const override {
+    if (!opt->get_option_text().empty()) return " " + opt->get_option_text();
+    std::string out;
+    if (opt->get_type_size() != 0) {
+      out += " " + valueName(opt);
+      if (opt->get_expected_max() == CLI::detail::expected_max_vector_size) out += ",...";
+      if (opt->get_required()) out += " (required)";
+    }
+    return out;
+  }
+
+  std::string make_option_desc(const CLI::Option* opt) const override {
+    std::string desc = opt->get_description();
+    if (takesValue(opt)) {
+      const std::string tn = opt->get_type_name();
+      const std::size_t colon = tn.find(':');
+      std::string lab = valueName(opt), constraint;
+      if (colon != std::string::npos) constraint = tn.substr(colon + 1);
+      std::string asList = constraint;  // "{ideal,realistic}" -> "ideal|realistic"
+      asList.erase(
+          std::remove_if(asList.begin(), asList.end(), [](char c) { return c == '{' || c == '}'; }),
+          asList.end());
+      std::replace(asList.begin(), asList.end(), ',', '|');
+      if (!constraint.empty() && constraint != lab && asList != lab) {
+        // the constraint before a default written in the description
+        const std::size_t at = desc.find(" [default:");
+        desc.insert(at == std::string::npos ? desc.size() : at, " (" + constraint + ")");
+      }
+      const std::string def = opt->get_default_str();
+      if (!def.empty() && def != "[]" && def != "{}" && desc.find("[default:") == std::string::npos)
+        desc += " [default: " + def + "]";
+    }
+    // a short "[default: ...]" is not broken across lines
+    const char kKeep = '\x1f';
+    for (std::size_t at = desc.find("[default:"); at != std::string::npos;
+         at = desc.find("[default:", at + 1)) {
+      const std::size_t end = desc.find(']', at);
+      if (end == std::string::npos || end - at > 30) continue;  // a long one may break
+      for (std::size_t i = at; i < end; ++i)
+        if (desc[i] == ' ') desc[i] = kKeep;
+    }
+    std::string wrapped = wrapText(desc, descWidth());
+    std::replace(wrapped.begin(), wrapped.end(), kKeep, ' ');
+    return wrapped;
+  }
+
+  std::string make_subcommand(const CLI::App* sub) const override {
+    std::stringstream out;
+    CLI::detail::format_help(out, sub->get_display_name(true),
+                             wrapText(sub->get_description(), descWidth()), get_column_width());
+    return out.str();
+  }
+
+  std::string make_description(const CLI::App* app) const override {
+    const std::string d = CLI::Formatter::make_description(app);
+    return d.empty() ? d : wrapText(d, width_) + "\n";
+  }
+
+ private:
+  std::size_t descWidth() const {
+    return std::max<std::size_t>(20, width_ > get_column_width() ? width_ - get_column_width() : 0);
+  }
+  static std::string valueName(const CLI::Option* opt) {
+    const std::string tn = opt->get_type_name();
+    return tn.substr(0, tn.find(':'));
+  }
+  std::size_t width_;
+};
+
 // A finite number in [lo, hi] (CLI::Range lets NaN through).
 CLI::Validator finiteRange(double lo, double hi) {
   return CLI::Validator(
@@ -26,14 +172,36 @@ CLI::Validator finiteRange(double lo, double hi) {
                  ", " + CLI::detail::to_string(hi) + "]";
         return {};
       },
-      "NUMBER in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
+      "in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
 }
+
+const std::vector<std::string> kPlants{"ideal", "realistic"};
+const CLI::Range kPositiveInt(1, std::numeric_limits<int>::max());
 
 // Options shared by the closed-loop verbs (sim quadrotor, sim ugv, compare).
 template <class Opt>
-void addPlantOption(CLI::App* c, Opt& opt) {
-  c->add_option("--plant", opt.plant, "plant model (overrides sim.plant)")
-      ->check(CLI::IsMember({"ideal", "realistic"}));
+void addPlantOption(Cli& cli, CLI::App* c, Opt& opt, const char* builtIn = "realistic") {
+  CLI::Option* o =
+      c->add_option("--plant", opt.plant,
+                    std::string("plant model [default: the configuration's sim.plant (built in: ") +
+                        builtIn + ")]")
+          ->type_name("ideal|realistic")
+          ->check(CLI::IsMember(kPlants));
+  cli.values[o] = kPlants;
+}
+template <class Opt>
+void addSeedOption(CLI::App* c, Opt& opt, const std::string& help) {
+  c->add_option("--seed", opt.seed, help + " [default: the configuration's sim.seed]")
+      ->type_name("N");
+}
+template <class Opt>
+void addConfigOption(CLI::App* c, Opt& opt, const std::string& help) {
+  c->add_option("-c,--config", opt.config, help + " [default: the built-in configuration]")
+      ->type_name("FILE")
+      ->check(CLI::ExistingFile);
+}
+void addWideFlag(CLI::App* c, bool& wide) {
+  c->add_flag("--wide", wide, "every column of the summary table (the default fits 100 columns)");
 }
 template <class Opt>
 void addSimOutputFlags(CLI::App* c, Opt& opt) {
@@ -45,137 +213,216 @@ void addSimOutputFlags(CLI::App* c, Opt& opt) {
 void addReplayFlag(CLI::App* c, bool& flag, const std::string& help) {
   c->add_flag("--replay", flag, help);
 }
-}  // namespace
+// --hdf5: each log also as an HDF5 file (src/hdf5/, docs/logs.md).
+void addHdf5Flag(CLI::App* c, bool& flag) {
+  c->add_flag("--hdf5", flag,
+              "also write each log as <stem>.h5 (HDF5, one dataset per column, with units; "
+              "docs/logs.md)");
+}
+CLI::Option* addOut(CLI::App* c, std::string& out, const std::string& help,
+                    const std::string& type = "DIR") {
+  return c->add_option("-o,--out", out, help)->type_name(type);
+}
 
 void addCheckCommand(CLI::App& app, CheckOptions& opt) {
   CLI::App* c = app.add_subcommand(
       "check", "check the manifold axioms and the Jacobians G_x, G_f against finite differences");
-  c->add_option("--samples", opt.samples, "random points per manifold")->check(CLI::PositiveNumber);
-  c->add_option("--seed", opt.seed, "random seed");
+  c->add_option("--samples", opt.samples, "random points per manifold")
+      ->type_name("N")
+      ->check(kPositiveInt);
+  c->add_option("--seed", opt.seed, "random seed")->type_name("N");
+  c->footer(
+      "Examples:\n"
+      "  ommpc check\n"
+      "  ommpc check --samples 200 --seed 7");
 }
 
 void addBenchCommand(CLI::App& app, BenchOptions& opt) {
   CLI::App* c = app.add_subcommand(
       "bench", "time the QP solver on the standard family and full control steps, on this machine");
   c->add_flag("--json", opt.json, "print a JSON array instead of a table");
-  c->add_option("--qps", opt.qps, "QPs per qp-family case")->check(CLI::PositiveNumber);
-  c->add_option("--steps", opt.steps, "control steps per step case")->check(CLI::PositiveNumber);
+  c->add_option("--qps", opt.qps, "QPs per qp-family case")->type_name("N")->check(kPositiveInt);
+  c->add_option("--steps", opt.steps, "control steps per step case")
+      ->type_name("N")
+      ->check(kPositiveInt);
+  c->footer(
+      "Examples:\n"
+      "  ommpc bench\n"
+      "  ommpc bench --qps 200 --steps 1000 --json > bench.json");
 }
 
-void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt) {
+void addSimQuadrotorCommand(Cli& cli, CLI::App& sim, SimQuadrotorOptions& opt) {
   CLI::App* c = sim.add_subcommand(
       "quadrotor",
       "fly trajectories with the on-manifold MPC (100 Hz, N = 8) on a simulated quadrotor");
-  c->add_option("-t,--trajectory", opt.trajectories,
-                "library names (" + reference::joinNames(reference::trajectoryNames()) +
-                    ") or CSV trajectory files; several allowed (comma-separated or repeated)")
-      ->delimiter(',');
-  c->add_option("--scenario", opt.scenario,
-                "recovery: random starts (any attitude, rates, velocity) that must reach hover "
-                "above a floor, every controller on the same trials (instead of -t)")
-      ->check(CLI::IsMember({"recovery"}));
+  CLI::Option* t =
+      c->add_option("-t,--trajectory", opt.trajectories,
+                    "library names (" + reference::joinNames(reference::trajectoryNames()) +
+                        ") or CSV trajectory files; several allowed (comma-separated or repeated)")
+          ->type_name("NAME|FILE")
+          ->delimiter(',');
+  cli.values[t] = reference::trajectoryNames();
+  CLI::Option* sc =
+      c->add_option("--scenario", opt.scenario,
+                    "recovery: random starts (any attitude, rates, velocity) that must reach "
+                    "hover above a floor, every controller on the same trials (instead of -t)")
+          ->type_name("recovery")
+          ->check(CLI::IsMember({"recovery"}));
+  cli.values[sc] = {"recovery"};
   c->add_option("--trials", opt.trials, "recovery: number of seeded trials")
+      ->type_name("N")
       ->check(CLI::Range(1, 1000000));
   c->add_option("--figure-trial", opt.figureTrial,
-                "recovery: the trial whose flights --out logs and --plot draws (default 0, an "
-                "inverted start)")
+                "recovery: the trial whose flights --out logs and --plot draws (0 is an inverted "
+                "start)")
+      ->type_name("N")
       ->check(CLI::Range(0, 999999));
-  c->add_option("--controllers", opt.controllers,
-                "recovery: controllers (" + reference::joinNames(sim::recoveryControllers()) +
-                    "; default: all)")
-      ->delimiter(',');
-  c->add_option("--waypoints", opt.waypoints, "waypoint CSV file for the min-snap trajectory")
+  CLI::Option* ctl =
+      c->add_option("--controllers", opt.controllers,
+                    "recovery: controllers (" + reference::joinNames(sim::recoveryControllers()) +
+                        ") [default: all]")
+          ->type_name("NAME")
+          ->delimiter(',');
+  cli.values[ctl] = sim::recoveryControllers();
+  c->add_option("--waypoints", opt.waypoints,
+                "waypoint CSV file for the min-snap trajectory [default: the built-in waypoints]")
+      ->type_name("FILE")
       ->check(CLI::ExistingFile);
-  c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim)")
-      ->check(CLI::ExistingFile);
-  addPlantOption(c, opt);
-  c->add_option("--seed", opt.seed, "random seed of the plant's noise (overrides sim.seed)");
-  c->add_option("-o,--out", opt.out,
-                "write <trajectory>.csv logs, config.yaml (resolved) and summary.json here");
+  addConfigOption(c, opt, "YAML configuration (sections plant, mpc, sim)");
+  addPlantOption(cli, c, opt);
+  addSeedOption(c, opt, "random seed of the plant's noise");
+  addOut(c, opt.out,
+         "write <trajectory>.csv logs, config.yaml (resolved) and summary.json here [default: "
+         "no files]");
   addSimOutputFlags(c, opt);
   addReplayFlag(c, opt.replay, "write replay.html (a 3-D replay of each flight) into --out");
+  addHdf5Flag(c, opt.hdf5);
+  addWideFlag(c, opt.wide);
+  c->footer(
+      "Examples:\n"
+      "  ommpc sim quadrotor -t helix-flips\n"
+      "  ommpc sim quadrotor -t hover,polynomial --plant ideal --json -q\n"
+      "  ommpc sim quadrotor -t helix-flips -o out --plot --replay\n"
+      "  ommpc sim quadrotor --scenario recovery --trials 100 --controllers ommpc-sqp");
 }
 
-void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt) {
+void addSimUgvCommand(Cli& cli, CLI::App& sim, SimUgvOptions& opt) {
   CLI::App* c = sim.add_subcommand(
       "ugv", "drive a ground vehicle on a curved surface with the on-manifold MPC (50 Hz, N = 45)");
-  c->add_option(
-       "-s,--surface", opt.surface,
-       "plane, slope, hills, saddle, road, or a file: elevation grid (.csv, .pgm) or point "
-       "cloud (.ply, .xyz)")
-      ->required();
-  c->add_option("-p,--path", opt.path, "figure-eight, s-curve, road-loop, or a CSV path file")
-      ->required();
-  c->add_option("--speed", opt.speed, "longitudinal speed v_x^d, m/s (overrides sim.speed)")
+  CLI::Option* s = c->add_option("-s,--surface", opt.surface,
+                                 "plane, slope, hills, saddle, road, or a file: elevation grid "
+                                 "(.csv, .pgm) or point cloud (.ply, .xyz)")
+                       ->type_name("NAME|FILE")
+                       ->required();
+  cli.values[s] = surfaces::analyticSurfaceNames();
+  CLI::Option* p =
+      c->add_option("-p,--path", opt.path, "figure-eight, s-curve, road-loop, or a CSV path file")
+          ->type_name("NAME|FILE")
+          ->required();
+  cli.values[p] = reference::pathNames();
+  c->add_option("--speed", opt.speed,
+                "longitudinal speed v_x^d, m/s [default: the configuration's sim.speed]")
+      ->type_name("M/S")
       ->check(finiteRange(sim::UgvSimConfig::kSpeedMin, sim::UgvSimConfig::kSpeedMax));
-  c->add_option("-c,--config", opt.config, "YAML configuration (sections plant, mpc, sim, surface)")
-      ->check(CLI::ExistingFile);
-  addPlantOption(c, opt);
-  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)");
-  c->add_option("-o,--out", opt.out, "write the CSV log, config.yaml and summary.json here");
+  addConfigOption(c, opt, "YAML configuration (sections plant, mpc, sim, surface)");
+  addPlantOption(cli, c, opt);
+  addSeedOption(c, opt, "random seed");
+  addOut(c, opt.out, "write the CSV log, config.yaml and summary.json here [default: no files]");
   addSimOutputFlags(c, opt);
   addReplayFlag(c, opt.replay, "write replay.html (a 3-D replay on the surface) into --out");
+  addHdf5Flag(c, opt.hdf5);
+  addWideFlag(c, opt.wide);
+  c->footer(
+      "Examples:\n"
+      "  ommpc sim ugv -s hills -p figure-eight\n"
+      "  ommpc sim ugv -s road -p s-curve --plant ideal -o out --plot\n"
+      "  ommpc sim ugv -s terrain.ply -p path.csv --speed 1.5");
 }
 
-void addSimPendulumCommand(CLI::App& sim, SimPendulumOptions& opt) {
+void addSimPendulumCommand(Cli& cli, CLI::App& sim, SimPendulumOptions& opt) {
   CLI::App* c = sim.add_subcommand("pendulum",
                                    "point a 3-D pendulum (S2 x R3) through both poles with the "
                                    "on-manifold MPC (100 Hz, N = 30)");
   c->add_option("--start-angle", opt.startAngle,
-                "initial error from the reference, deg (overrides sim.start_angle_deg)")
+                "initial error from the reference, deg [default: the configuration's "
+                "sim.start_angle_deg]")
+      ->type_name("DEG")
       ->check(finiteRange(0.0, 180.0));
-  c->add_option("-c,--config", opt.config,
-                "YAML configuration (sections sim, model, reference, mpc, plant; see --keys)")
-      ->check(CLI::ExistingFile);
-  addPlantOption(c, opt);
-  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)");
-  c->add_option("-o,--out", opt.out, "write the CSV log, config.yaml and summary.json here");
+  addConfigOption(c, opt,
+                  "YAML configuration (sections sim, model, reference, mpc, plant; see --keys)");
+  addPlantOption(cli, c, opt, "ideal");
+  addSeedOption(c, opt, "random seed");
+  addOut(c, opt.out, "write the CSV log, config.yaml and summary.json here [default: no files]");
   c->add_flag("--keys", opt.keys, "list the configuration keys with defaults and ranges, and exit");
   addSimOutputFlags(c, opt);
+  addWideFlag(c, opt.wide);
+  c->footer(
+      "Examples:\n"
+      "  ommpc sim pendulum --start-angle 179\n"
+      "  ommpc sim pendulum --keys\n"
+      "  ommpc sim pendulum --plant realistic -o out --plot");
 }
 
-void addSimSlungLoadCommand(CLI::App& sim, SimSlungLoadOptions& opt) {
+void addSimSlungLoadCommand(Cli& cli, CLI::App& sim, SimSlungLoadOptions& opt) {
   CLI::App* c = sim.add_subcommand(
       "slung-load",
       "carry a cable-suspended load (R3 x R3 x SO3 x S2 x R3) with the load-aware on-manifold "
       "MPC and the plain quadrotor MPC that ignores the load (100 Hz)");
-  c->add_option("-t,--trajectory", opt.trajectory,
-                "figure-eight or transfer (overrides sim.trajectory)")
-      ->check(CLI::IsMember({"figure-eight", "transfer"}));
-  c->add_option("--controllers", opt.controllers,
-                reference::joinNames(sim::slungLoadControllers()) + " (default: both)")
-      ->delimiter(',')
-      ->check(CLI::IsMember(sim::slungLoadControllers()));
-  c->add_option("-c,--config", opt.config,
-                "YAML configuration (sections sim, model, reference, mpc, unaware, plant; see "
-                "--keys)")
-      ->check(CLI::ExistingFile);
-  addPlantOption(c, opt);
-  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)");
-  c->add_option("-o,--out", opt.out,
-                "write slung-load-<controller>.csv, config.yaml and summary.json here");
+  CLI::Option* t =
+      c->add_option("-t,--trajectory", opt.trajectory,
+                    "the load's trajectory [default: the configuration's sim.trajectory]")
+          ->type_name("figure-eight|transfer")
+          ->check(CLI::IsMember({"figure-eight", "transfer"}));
+  cli.values[t] = {"figure-eight", "transfer"};
+  CLI::Option* ctl =
+      c->add_option("--controllers", opt.controllers,
+                    reference::joinNames(sim::slungLoadControllers()) + " [default: both]")
+          ->type_name("NAME")
+          ->delimiter(',')
+          ->check(CLI::IsMember(sim::slungLoadControllers()));
+  cli.values[ctl] = sim::slungLoadControllers();
+  addConfigOption(c, opt,
+                  "YAML configuration (sections sim, model, reference, mpc, unaware, plant; see "
+                  "--keys)");
+  addPlantOption(cli, c, opt, "ideal");
+  addSeedOption(c, opt, "random seed");
+  addOut(c, opt.out,
+         "write slung-load-<controller>.csv, config.yaml and summary.json here [default: no "
+         "files]");
   c->add_flag("--keys", opt.keys, "list the configuration keys with defaults and ranges, and exit");
   addSimOutputFlags(c, opt);
+  addWideFlag(c, opt.wide);
+  c->footer(
+      "Examples:\n"
+      "  ommpc sim slung-load -t transfer\n"
+      "  ommpc sim slung-load --controllers ommpc --plant realistic -o out --plot");
 }
 
-void addCompareCommand(CLI::App& app, CompareOptions& opt) {
+void addCompareCommand(Cli& cli, CLI::App& app, CompareOptions& opt) {
   CLI::App* c = app.add_subcommand(
       "compare", "fly every controller on every trajectory and write a report (Markdown + HTML)");
-  c->add_option("-t,--trajectories", opt.trajectories,
-                "library names or CSV trajectory files (default: the whole library)")
-      ->delimiter(',');
-  c->add_option("--controllers", opt.controllers,
-                reference::joinNames(sim::comparisonControllers()) + " (default: all)")
-      ->delimiter(',');
-  c->add_option("-c,--config", opt.config, "YAML configuration (as for sim quadrotor)")
-      ->check(CLI::ExistingFile);
-  addPlantOption(c, opt);
-  c->add_option("--seed", opt.seed, "random seed (overrides sim.seed)");
-  c->add_option("-o,--out", opt.out, "report directory (report.md, report.html, figures, logs)");
+  CLI::Option* t = c->add_option("-t,--trajectories", opt.trajectories,
+                                 "library names or CSV trajectory files [default: the whole "
+                                 "library]")
+                       ->type_name("NAME|FILE")
+                       ->delimiter(',');
+  cli.values[t] = reference::trajectoryNames();
+  CLI::Option* ctl =
+      c->add_option("--controllers", opt.controllers,
+                    reference::joinNames(sim::comparisonControllers()) + " [default: all]")
+          ->type_name("NAME")
+          ->delimiter(',');
+  cli.values[ctl] = sim::comparisonControllers();
+  addConfigOption(c, opt, "YAML configuration (as for sim quadrotor)");
+  addPlantOption(cli, c, opt);
+  addSeedOption(c, opt, "random seed");
+  addOut(c, opt.out,
+         "report directory (report.md, report.html, figures, logs) [default: ommpc-report]");
   c->add_option("--time-scale", opt.timeScales,
                 "the actuator-limit study: fly each trajectory this many times faster, for each "
                 "scale given (e.g. 1.0,1.2,1.4,1.6); the reference's limit check is off and the "
-                "report says how far each scaled trajectory exceeds the limits")
+                "report says how far each scaled trajectory exceeds the limits [default: none]")
+      ->type_name("S")
       ->delimiter(',')
       ->check(finiteRange(0.25, 4.0));
   c->add_flag("--json", opt.json, "print the table as a JSON array");
@@ -184,46 +431,73 @@ void addCompareCommand(CLI::App& app, CompareOptions& opt) {
   c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
   addReplayFlag(c, opt.replay,
                 "write replay.html (every controller's flight in one 3-D scene) into --out");
+  addHdf5Flag(c, opt.hdf5);
+  addWideFlag(c, opt.wide);
+  c->footer(
+      "Examples:\n"
+      "  ommpc compare\n"
+      "  ommpc compare -t helix-flips,hover --controllers ommpc,geometric -o report\n"
+      "  ommpc compare -t helix-flips --time-scale 1.0,1.2,1.4 --no-figures");
 }
 
-namespace {
-void addStudyOptions(CLI::App* c, StudyOptions& opt, const char* seedsHelp) {
-  c->add_option("-t,--trajectories", opt.trajectories,
-                "library names or CSV trajectory files (default: the five tracking trajectories)")
-      ->delimiter(',');
-  c->add_option("-c,--config", opt.config, "YAML configuration (as for sim quadrotor)")
-      ->check(CLI::ExistingFile);
-  addPlantOption(c, opt);
-  c->add_option("--seeds", opt.seeds, seedsHelp)->delimiter(',');
+void addStudyOptions(Cli& cli, CLI::App* c, StudyOptions& opt, const char* seedsHelp) {
+  CLI::Option* t =
+      c->add_option("-t,--trajectories", opt.trajectories,
+                    "library names or CSV trajectory files [default: the five tracking "
+                    "trajectories]")
+          ->type_name("NAME|FILE")
+          ->delimiter(',');
+  cli.values[t] = reference::trajectoryNames();
+  addConfigOption(c, opt, "YAML configuration (as for sim quadrotor)");
+  addPlantOption(cli, c, opt);
+  c->add_option("--seeds", opt.seeds, seedsHelp)->type_name("N")->delimiter(',');
   c->add_flag("-q,--quiet", opt.quiet, "no progress lines");
 }
-}  // namespace
 
-void addTuneCommand(CLI::App& app, StudyOptions& opt) {
+void addTuneCommand(Cli& cli, CLI::App& app, StudyOptions& opt) {
   CLI::App* c = app.add_subcommand(
       "tune", "search the MPC's diagonal weights that minimize the mean tracking error");
-  addStudyOptions(c, opt, "seeds to average over (default 1,2)");
+  addStudyOptions(cli, c, opt, "seeds to average over [default: 1,2]");
   c->add_option("--sweeps", opt.sweeps, "coordinate-search passes over the weight groups")
-      ->check(CLI::PositiveNumber);
-  c->add_option("-o,--out", opt.out, "write the tuned mpc: section as YAML here");
+      ->type_name("N")
+      ->check(kPositiveInt);
+  addOut(c, opt.out, "write the tuned mpc: section as YAML here [default: standard output]",
+         "FILE");
+  c->footer(
+      "Examples:\n"
+      "  ommpc tune -t helix-flips --sweeps 2 -o tuned.yaml\n"
+      "  ommpc sim quadrotor -t helix-flips -c tuned.yaml");
 }
 
-void addAblationCommand(CLI::App& app, StudyOptions& opt) {
+void addAblationCommand(Cli& cli, CLI::App& app, StudyOptions& opt) {
   CLI::App* c = app.add_subcommand(
       "ablation", "what each piece of the default ommpc buys: variants from the paper's set-up");
-  addStudyOptions(c, opt, "seeds to average over (default 1,2,3,4,5)");
-  c->add_option("-o,--out", opt.out, "write the Markdown table here");
+  addStudyOptions(cli, c, opt, "seeds to average over [default: 1,2,3,4,5]");
+  addOut(c, opt.out, "write the Markdown table here [default: standard output only]", "FILE");
+  addWideFlag(c, opt.wide);
+  c->footer(
+      "Examples:\n"
+      "  ommpc ablation\n"
+      "  ommpc ablation -t helix-flips --seeds 1,2 -o ablation.md");
 }
 
-void addSeedsCommand(CLI::App& app, StudyOptions& opt) {
+void addSeedsCommand(Cli& cli, CLI::App& app, StudyOptions& opt) {
   CLI::App* c = app.add_subcommand(
       "study", "every controller's mean errors over trajectories and seeds (Markdown table)");
-  addStudyOptions(c, opt, "seeds to average over (default 1,2,3,4,5)");
-  c->add_option("--controllers", opt.controllers,
-                reference::joinNames(sim::comparisonControllers()) + " (default: all)")
-      ->delimiter(',');
+  addStudyOptions(cli, c, opt, "seeds to average over [default: 1,2,3,4,5]");
+  CLI::Option* ctl =
+      c->add_option("--controllers", opt.controllers,
+                    reference::joinNames(sim::comparisonControllers()) + " [default: all]")
+          ->type_name("NAME")
+          ->delimiter(',');
+  cli.values[ctl] = sim::comparisonControllers();
   c->add_flag("--json", opt.json, "print a JSON array instead of the table");
-  c->add_option("-o,--out", opt.out, "write the Markdown table here");
+  addOut(c, opt.out, "write the Markdown table here [default: standard output only]", "FILE");
+  addWideFlag(c, opt.wide);
+  c->footer(
+      "Examples:\n"
+      "  ommpc study\n"
+      "  ommpc study -t helix-flips,min-snap --controllers ommpc,euler-mpc --seeds 1,2");
 }
 
 void addIdentifyCommand(CLI::App& app, IdentifyOptions& opt) {
@@ -231,31 +505,340 @@ void addIdentifyCommand(CLI::App& app, IdentifyOptions& opt) {
       "identify",
       "fit the rate-loop and thrust time constants (mpc.tau_rate, mpc.tau_thrust) "
       "from a CSV flight log of sim quadrotor --out");
-  c->add_option("log", opt.log, "the CSV log")->required()->check(CLI::ExistingFile);
+  c->add_option("log", opt.log, "the CSV log")
+      ->type_name("LOG.csv")
+      ->required()
+      ->check(CLI::ExistingFile);
   c->add_option("--max-delay", opt.maxDelay, "largest command delay searched, s")
+      ->type_name("S")
       ->check(finiteRange(0.0, 1.0));
+  c->footer(
+      "Examples:\n"
+      "  ommpc sim quadrotor -t helix-flips -o out\n"
+      "  ommpc identify out/helix-flips.csv");
 }
 
-std::unique_ptr<Cli> makeCli() {
+const char* const kTopFooter =
+    "Run 'ommpc help COMMAND' or 'ommpc COMMAND --help' for a command's options.\n"
+    "\n"
+    "Examples:\n"
+    "  ommpc check\n"
+    "  ommpc sim quadrotor -t helix-flips -o out --plot\n"
+    "  ommpc sim ugv -s hills -p figure-eight\n"
+    "  ommpc compare -o report\n"
+    "  source <(ommpc completion bash)\n"
+    "\n"
+    "Exit codes:\n"
+    "  0  success (also --help, --version, help)\n"
+    "  1  bad input (configuration, data file, name, value) or a failed run\n"
+    "  2  usage error: unknown command or option, missing or malformed value\n"
+    "  3  sim: a run diverged or stopped (the summary is still written)\n"
+    "  4  an output could not be written (disk, permissions)";
+}  // namespace
+
+std::unique_ptr<Cli> makeCli(const std::string& version) {
   auto cli = std::make_unique<Cli>();
-  CLI::App& app = cli->app;
-  app.set_version_flag("--version", kVersionString);
-  app.require_subcommand(1);
-  addCheckCommand(app, cli->check);
-  addBenchCommand(app, cli->bench);
-  cli->sim =
+  Cli& k = *cli;
+  CLI::App& app = k.app;
+  app.formatter(std::make_shared<HelpFormatter>(helpWidth()));
+  app.option_defaults()->always_capture_default();
+  app.set_help_flag("-h,--help", "print this help and exit");
+  app.set_version_flag("-V,--version", "ommpc " + version, "print the version and exit");
+  app.require_subcommand(0, 1);
+  app.footer(kTopFooter);
+  addCheckCommand(app, k.check);
+  addBenchCommand(app, k.bench);
+  k.sim =
       app.add_subcommand("sim", "closed-loop simulations (quadrotor, ugv, pendulum, slung-load)");
-  cli->sim->require_subcommand(1);
-  addSimQuadrotorCommand(*cli->sim, cli->simQuad);
-  addSimUgvCommand(*cli->sim, cli->simUgv);
-  addSimPendulumCommand(*cli->sim, cli->simPendulum);
-  addSimSlungLoadCommand(*cli->sim, cli->simSlungLoad);
-  addCompareCommand(app, cli->compare);
-  addTuneCommand(app, cli->tune);
-  addAblationCommand(app, cli->ablation);
-  addSeedsCommand(app, cli->study);
-  addIdentifyCommand(app, cli->identify);
+  k.sim->require_subcommand(0, 1);
+  k.sim->footer(
+      "Examples:\n"
+      "  ommpc sim quadrotor -t helix-flips\n"
+      "  ommpc sim ugv -s hills -p figure-eight");
+  addSimQuadrotorCommand(k, *k.sim, k.simQuad);
+  addSimUgvCommand(k, *k.sim, k.simUgv);
+  addSimPendulumCommand(k, *k.sim, k.simPendulum);
+  addSimSlungLoadCommand(k, *k.sim, k.simSlungLoad);
+  addCompareCommand(k, app, k.compare);
+  addTuneCommand(k, app, k.tune);
+  addAblationCommand(k, app, k.ablation);
+  addSeedsCommand(k, app, k.study);
+  addIdentifyCommand(app, k.identify);
+  k.help = app.add_subcommand("help", "print the help of ommpc or of a command");
+  k.help->add_option("command", k.helpTopic, "the command, e.g. 'sim quadrotor'")
+      ->type_name("COMMAND");
+  k.help->footer(
+      "Examples:\n"
+      "  ommpc help\n"
+      "  ommpc help sim quadrotor");
+  k.completion = app.add_subcommand("completion", "print a shell completion script (bash or zsh)");
+  CLI::Option* sh = k.completion->add_option("shell", k.completionShell, "the shell")
+                        ->type_name("bash|zsh")
+                        ->required()
+                        ->check(CLI::IsMember({"bash", "zsh"}));
+  k.values[sh] = {"bash", "zsh"};
+  // "Commands:" rather than CLI11's "Subcommands:" in every help
+  const std::function<void(CLI::App*)> regroup = [&](CLI::App* a) {
+    for (CLI::App* sub : a->get_subcommands([](CLI::App*) { return true; })) {
+      sub->group("Commands");
+      regroup(sub);
+    }
+  };
+  regroup(&app);
+  k.completion->footer(
+      "Examples:\n"
+      "  source <(ommpc completion bash)               # this bash session\n"
+      "  ommpc completion bash > ~/.local/share/bash-completion/completions/ommpc\n"
+      "  ommpc completion zsh > \"${fpath[1]}/_ommpc\"   # zsh, then restart it");
   return cli;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Help and usage errors.
+
+namespace {
+// "ommpc sim quadrotor" for the command `app`.
+std::string commandPath(const CLI::App* app) {
+  std::string path;
+  for (const CLI::App* a = app; a != nullptr; a = a->get_parent())
+    path = a->get_name() + (path.empty() ? "" : " " + path);
+  return path;
+}
+std::vector<const CLI::App*> namedSubcommands(const CLI::App* app) {
+  return app->get_subcommands([](const CLI::App* s) { return !s->get_name().empty(); });
+}
+const CLI::App* findSubcommand(const CLI::App* app, const std::string& name) {
+  for (const CLI::App* s : namedSubcommands(app))
+    if (s->check_name(name)) return s;
+  return nullptr;
+}
+std::vector<std::string> subcommandNames(const CLI::App* app) {
+  std::vector<std::string> names;
+  for (const CLI::App* s : namedSubcommands(app)) names.push_back(s->get_name());
+  return names;
+}
+// Every spelling of every option of `app` ("--plant", "-t", ...), positionals left out.
+std::vector<std::string> optionNames(const CLI::App* app) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : app->get_options()) {
+    for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
+    for (const std::string& s : o->get_snames()) names.push_back("-" + s);
+  }
+  return names;
+}
+UsageError unknownCommand(const CLI::App* app, const std::string& word) {
+  return {"unknown command " + ommpc::detail::quote(word, 60) +
+              ommpc::detail::didYouMean(word, subcommandNames(app)) +
+              " (commands: " + reference::joinNames(subcommandNames(app)) + ")",
+          commandPath(app)};
+}
+}  // namespace
+
+std::string helpOf(const CLI::App& app) {
+  return app.get_formatter()->make_help(&app, commandPath(&app), CLI::AppFormatMode::Normal);
+}
+
+bool commandHelp(const Cli& cli, const std::vector<std::string>& words, std::string& text,
+                 UsageError& error) {
+  const CLI::App* app = &cli.app;
+  for (const std::string& w : words) {
+    const CLI::App* sub = findSubcommand(app, w);
+    if (sub == nullptr) {
+      error = unknownCommand(app, w);
+      return false;
+    }
+    app = sub;
+  }
+  text = helpOf(*app);
+  return true;
+}
+
+UsageError explainUsageError(const Cli& cli, const std::vector<std::string>& args,
+                             const CLI::Error& e) {
+  const CLI::App* app = &cli.app;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--") break;
+    if (a.size() > 1 && a[0] == '-' &&
+        !(std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.')) {
+      // "--name=value", "--name", "-x", "-xVALUE" / "-qx"
+      const bool isLong = a.size() > 2 && a[1] == '-';
+      const std::string name = isLong ? a.substr(0, a.find('=')) : a.substr(0, 2);
+      const CLI::Option* o = app->get_option_no_throw(name);
+      if (o == nullptr) {
+        return {"unknown option " + ommpc::detail::quote(name, 60) +
+                    ommpc::detail::didYouMean(name, optionNames(app)),
+                commandPath(app)};
+      }
+      const bool inlineValue = isLong ? a.find('=') != std::string::npos : a.size() > 2;
+      if (takesValue(o) && !inlineValue) ++i;  // its value
+      continue;
+    }
+    if (const CLI::App* sub = findSubcommand(app, a)) {
+      app = sub;
+      continue;
+    }
+    // A word that is no subcommand where subcommands are expected and no positional takes it.
+    if (!namedSubcommands(app).empty() &&
+        app->get_options([](const CLI::Option* o) { return o->get_positional(); }).empty())
+      return unknownCommand(app, a);
+  }
+  // No unknown word: CLI11's own message, for the deepest command named.
+  return {e.what(), commandPath(app)};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Completion scripts: one case per command (its subcommands and options) and one per option
+// that takes a value (its known values, files or directories).
+
+namespace {
+struct CommandEntry {
+  std::string path;                // "ommpc sim quadrotor"
+  std::vector<std::string> words;  // subcommands, then options
+};
+struct ValueEntry {
+  std::string path;               // "ommpc sim quadrotor"
+  std::vector<std::string> opts;  // "-t", "--trajectory"
+  std::string kind;               // "values", "file", "dir", "none"
+  std::vector<std::string> values;
+};
+
+void collect(const Cli& cli, const CLI::App* app, std::vector<CommandEntry>& commands,
+             std::vector<ValueEntry>& valueOpts) {
+  CommandEntry c{commandPath(app), subcommandNames(app)};
+  const std::vector<std::string> opts = optionNames(app);
+  c.words.insert(c.words.end(), opts.begin(), opts.end());
+  for (const CLI::Option* o : app->get_options()) {
+    if (!takesValue(o)) continue;
+    ValueEntry v;
+    v.path = c.path;
+    for (const std::string& l : o->get_lnames()) v.opts.push_back("--" + l);
+    for (const std::string& s : o->get_snames()) v.opts.push_back("-" + s);
+    const std::string type = o->get_type_name();
+    if (const auto it = cli.values.find(o); it != cli.values.end()) {
+      v.kind = "values";
+      v.values = it->second;
+      if (type.find("FILE") != std::string::npos) v.kind = "values+file";
+    } else if (type.rfind("DIR", 0) == 0) {
+      v.kind = "dir";
+    } else if (type.find("FILE") != std::string::npos || type.find(".csv") != std::string::npos) {
+      v.kind = "file";
+    } else {
+      v.kind = "none";
+    }
+    if (o->get_positional()) {
+      c.words.insert(c.words.end(), v.values.begin(), v.values.end());
+      continue;
+    }
+    valueOpts.push_back(v);
+  }
+  commands.push_back(c);
+  for (const CLI::App* s : namedSubcommands(app)) collect(cli, s, commands, valueOpts);
+}
+
+std::string joined(const std::vector<std::string>& v, const char* sep = " ") {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+std::string bashScript(const std::vector<CommandEntry>& commands,
+                       const std::vector<ValueEntry>& valueOpts) {
+  std::ostringstream o;
+  o << "# bash completion for ommpc (generated by 'ommpc completion bash'; docs/cli.md)\n"
+       "_ommpc() {\n"
+       "  local cur prev cmd i w\n"
+       "  COMPREPLY=()\n"
+       "  cur=\"${COMP_WORDS[COMP_CWORD]}\"\n"
+       "  prev=\"${COMP_WORDS[COMP_CWORD-1]}\"\n"
+       "  cmd=ommpc\n"
+       "  for ((i = 1; i < COMP_CWORD; i++)); do\n"
+       "    w=\"${COMP_WORDS[i]}\"\n"
+       "    case \"$cmd $w\" in\n";
+  for (const auto& c : commands)
+    if (c.path != "ommpc") o << "      \"" << c.path << "\") cmd=\"$cmd $w\" ;;\n";
+  o << "    esac\n"
+       "  done\n"
+       "  case \"$cmd $prev\" in\n";
+  for (const auto& v : valueOpts) {
+    std::vector<std::string> pats;
+    for (const auto& n : v.opts) pats.push_back("\"" + v.path + " " + n + "\"");
+    o << "    " << joined(pats, "|") << ")\n      ";
+    if (v.kind == "values")
+      o << "COMPREPLY=($(compgen -W \"" << joined(v.values) << "\" -- \"$cur\"))";
+    else if (v.kind == "values+file")
+      o << "COMPREPLY=($(compgen -W \"" << joined(v.values) << "\" -f -- \"$cur\"))";
+    else if (v.kind == "file")
+      o << "COMPREPLY=($(compgen -f -- \"$cur\"))";
+    else if (v.kind == "dir")
+      o << "COMPREPLY=($(compgen -d -- \"$cur\"))";
+    else
+      o << ":";
+    o << "\n      return 0 ;;\n";
+  }
+  o << "  esac\n"
+       "  case \"$cmd\" in\n";
+  for (const auto& c : commands)
+    o << "    \"" << c.path << "\") COMPREPLY=($(compgen -W \"" << joined(c.words)
+      << "\" -- \"$cur\")) ;;\n";
+  o << "  esac\n"
+       "  return 0\n"
+       "}\n"
+       "complete -o default -F _ommpc ommpc\n";
+  return o.str();
+}
+
+std::string zshScript(const std::vector<CommandEntry>& commands,
+                      const std::vector<ValueEntry>& valueOpts) {
+  std::ostringstream o;
+  o << "#compdef ommpc\n"
+       "# zsh completion for ommpc (generated by 'ommpc completion zsh'; docs/cli.md)\n"
+       "_ommpc() {\n"
+       "  local cmd=ommpc i w prev=\"${words[CURRENT-1]}\"\n"
+       "  for ((i = 2; i < CURRENT; i++)); do\n"
+       "    w=\"${words[i]}\"\n"
+       "    case \"$cmd $w\" in\n";
+  for (const auto& c : commands)
+    if (c.path != "ommpc") o << "      \"" << c.path << "\") cmd=\"$cmd $w\" ;;\n";
+  o << "    esac\n"
+       "  done\n"
+       "  case \"$cmd $prev\" in\n";
+  for (const auto& v : valueOpts) {
+    std::vector<std::string> pats;
+    for (const auto& n : v.opts) pats.push_back("\"" + v.path + " " + n + "\"");
+    o << "    " << joined(pats, "|") << ")\n      ";
+    if (v.kind == "values")
+      o << "compadd -- " << joined(v.values);
+    else if (v.kind == "values+file")
+      o << "compadd -- " << joined(v.values) << "; _files";
+    else if (v.kind == "file")
+      o << "_files";
+    else if (v.kind == "dir")
+      o << "_files -/";
+    else
+      o << ":";
+    o << "\n      return 0 ;;\n";
+  }
+  o << "  esac\n"
+       "  case \"$cmd\" in\n";
+  for (const auto& c : commands)
+    o << "    \"" << c.path << "\") compadd -- " << joined(c.words) << " ;;\n";
+  o << "  esac\n"
+       "}\n"
+       "if [ \"$funcstack[1]\" = \"_ommpc\" ]; then\n"
+       "  _ommpc \"$@\"\n"
+       "else\n"
+       "  compdef _ommpc ommpc\n"
+       "fi\n";
+  return o.str();
+}
+}  // namespace
+
+std::string completionScript(const Cli& cli, const std::string& shell) {
+  std::vector<CommandEntry> commands;
+  std::vector<ValueEntry> valueOpts;
+  collect(cli, &cli.app, commands, valueOpts);
+  return shell == "zsh" ? zshScript(commands, valueOpts) : bashScript(commands, valueOpts);
 }
 
 }  // namespace ommpc::app

@@ -1,12 +1,9 @@
 #pragma once
-// The verbs of the `ommpc` command line; each returns the process exit code.
+// The verbs of the `ommpc` command line and their options (parsed in apps/cli.cpp); each verb
+// returns the process exit code.
 #include <optional>
 #include <string>
 #include <vector>
-
-namespace CLI {
-class App;
-}  // namespace CLI
 
 namespace ommpc::app {
 
@@ -14,7 +11,6 @@ struct CheckOptions {
   int samples = 1000;
   unsigned long long seed = 1;
 };
-void addCheckCommand(CLI::App& app, CheckOptions& opt);
 int runCheck(const CheckOptions& opt);
 
 struct BenchOptions {
@@ -22,7 +18,6 @@ struct BenchOptions {
   int qps = 2000;
   int steps = 10000;
 };
-void addBenchCommand(CLI::App& app, BenchOptions& opt);
 int runBench(const BenchOptions& opt);
 
 struct SimQuadrotorOptions {
@@ -35,8 +30,9 @@ struct SimQuadrotorOptions {
   int figureTrial = 0;                   ///< recovery: the trial whose flights are logged and drawn
   std::vector<std::string> controllers;  ///< recovery: empty means every one
   bool replay = false;                   ///< write replay.html (3-D replay) into the output dir
+  bool hdf5 = false;                     ///< also write each log as HDF5 (docs/logs.md)
+  bool wide = false;  ///< --wide: every column of the table (default: fits 100 columns)
 };
-void addSimQuadrotorCommand(CLI::App& sim, SimQuadrotorOptions& opt);
 int runSimQuadrotor(const SimQuadrotorOptions& opt);
 
 struct SimUgvOptions {
@@ -45,24 +41,25 @@ struct SimUgvOptions {
   std::string seed;
   bool plot = false, json = false, quiet = false;
   bool replay = false;  ///< write replay.html (3-D replay) into the output dir
+  bool hdf5 = false;    ///< also write the log as HDF5 (docs/logs.md)
+  bool wide = false;    ///< --wide: every column of the table (default: fits 100 columns)
 };
-void addSimUgvCommand(CLI::App& sim, SimUgvOptions& opt);
 int runSimUgv(const SimUgvOptions& opt);
 
 struct SimPendulumOptions {
   std::string config, plant, out, seed;
   std::optional<double> startAngle;  ///< deg; absent: the configuration's
   bool plot = false, json = false, quiet = false, keys = false;
+  bool wide = false;  ///< --wide: every column of the table (default: fits 100 columns)
 };
-void addSimPendulumCommand(CLI::App& sim, SimPendulumOptions& opt);
 int runSimPendulum(const SimPendulumOptions& opt);
 
 struct SimSlungLoadOptions {
   std::string trajectory, config, plant, out, seed;
   std::vector<std::string> controllers;  ///< empty: both
   bool plot = false, json = false, quiet = false, keys = false;
+  bool wide = false;  ///< --wide: every column of the table (default: fits 100 columns)
 };
-void addSimSlungLoadCommand(CLI::App& sim, SimSlungLoadOptions& opt);
 int runSimSlungLoad(const SimSlungLoadOptions& opt);
 
 struct CompareOptions {
@@ -72,8 +69,9 @@ struct CompareOptions {
   std::vector<double> timeScales;  ///< the actuator-limit study: each trajectory at each scale
   bool json = false, noFigures = false, quiet = false;
   bool replay = false;  ///< write replay.html (every controller in one 3-D scene) into the report
+  bool hdf5 = false;    ///< also write each log as HDF5 (docs/logs.md)
+  bool wide = false;    ///< --wide: every column of the table (default: fits 100 columns)
 };
-void addCompareCommand(CLI::App& app, CompareOptions& opt);
 int runCompare(const CompareOptions& opt);
 
 // `ommpc tune` and `ommpc ablation`: studies over trajectories and seeds (apps/study.cpp).
@@ -83,17 +81,14 @@ struct StudyOptions {
   std::vector<std::string> seeds;  ///< empty: the command's default
   int sweeps = 3;
   bool json = false, quiet = false;
+  bool wide = false;  ///< --wide: every column of the table (default: fits 100 columns)
 };
-void addTuneCommand(CLI::App& app, StudyOptions& opt);
 int runTune(const StudyOptions& opt);
-void addAblationCommand(CLI::App& app, StudyOptions& opt);
 int runAblation(const StudyOptions& opt);
-void addSeedsCommand(CLI::App& app, StudyOptions& opt);
 struct IdentifyOptions {
   std::string log;
   double maxDelay = 0.05;
 };
-void addIdentifyCommand(CLI::App& app, IdentifyOptions& opt);
 int runIdentify(const IdentifyOptions& opt);
 int runSeeds(const StudyOptions& opt);
 

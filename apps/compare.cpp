@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "log_files.hpp"
 #include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/io/files.hpp"
@@ -21,11 +22,10 @@
 #include "ommpc/sim/compare.hpp"
 #include "output.hpp"
 #include "plot_scripts.hpp"
-
 #include "replay/replay.hpp"
+
 namespace ommpc::app {
 
-int runCompare(const CompareOptions& opt) {
 namespace {
 
 // The replays as links in report.html: its generator (plot_compare.py) shows report.md's
@@ -74,6 +74,8 @@ void linkReplays(const OutputDir& out,
 
 }  // namespace
 
+int runCompare(const CompareOptions& opt) {
+  requireHdf5(opt.hdf5);
   sim::QuadrotorSimConfig cfg =
       opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
@@ -104,11 +106,11 @@ void linkReplays(const OutputDir& out,
     for (double s : opt.timeScales)
       cases.push_back({std::make_shared<const reference::TimeScaled>(t, s), t->name(), s});
   }
-  reference::QuadrotorReference::Options refOptions;
-  refOptions.checkLimits = !scaled;
   if (opt.replay) replay::requireBundle();  // before anything flies
   cfg.logPrediction = opt.replay;           // each MPC's horizon in the logs, for the replay
   std::vector<std::pair<std::string, std::string>> replays;  // (trajectory, file)
+  reference::QuadrotorReference::Options refOptions;
+  refOptions.checkLimits = !scaled;
   std::vector<sim::ReferenceDemand> demands;
 
   OutputDir out(
@@ -123,24 +125,22 @@ void linkReplays(const OutputDir& out,
     const reference::QuadrotorReference ref(traj, model, refOptions);
     if (scaled) demands.push_back(sim::referenceDemand(ref, cs.base, cs.scale));
     const std::string stem = out.uniqueName(traj->name(), "");
+    std::vector<std::vector<sim::QuadrotorLogRow>> caseLogs;  // --replay: every controller's
     for (const auto& cname : ctrls) {
       if (tty) std::fprintf(stderr, "\r%-14s on %-24s", cname.c_str(), traj->name().c_str());
-    std::vector<std::vector<sim::QuadrotorLogRow>> caseLogs;  // --replay: every controller's
       const auto ctrl = sim::makeComparisonController(cname, cfg, model, traj->name());
       std::vector<sim::QuadrotorLogRow> log;
       sim::ComparisonRow row;
       row.summary = sim::runQuadrotorClosedLoop(cfg, ref, *ctrl, &log);
       row.stem = stem;
       const std::string name = "logs/" + cname + "__" + stem + ".csv";
-      std::ostringstream os;
-      sim::writeCsvLog(os, log);
-      logFiles.push_back(out.write(name, os.str()));
+      logFiles.push_back(writeLog(
+          out, name, sim::quadrotorLogTable(log), opt.hdf5,
+          {{"trajectory", traj->name()}, {"controller", cname}, {"plant", row.summary.plant}}));
       objects.push_back(jsonWith(sim::comparisonJson(row), "log", name));
+      if (opt.replay) caseLogs.push_back(std::move(log));
       rows.push_back(std::move(row));
     }
-      if (opt.replay) caseLogs.push_back(std::move(log));
-  }
-  if (tty) std::fprintf(stderr, "\r%60s\r", "");
     if (opt.replay) {  // every controller on this trajectory in one scene: <stem>-replay.html
       replay::QuadrotorInfo info;
       info.trajectory = traj->name();
@@ -155,6 +155,8 @@ void linkReplays(const OutputDir& out,
       out.write(file, replay::quadrotorPage(info, runs));
       replays.emplace_back(traj->name(), file);
     }
+  }
+  if (tty) std::fprintf(stderr, "\r%60s\r", "");
 
   const std::string json = jsonArray(objects);
   std::ostringstream c;
@@ -174,24 +176,38 @@ void linkReplays(const OutputDir& out,
               << r.summary.posErrMean << ',' << r.summary.posErrMax << ',' << r.failed() << '\n';
     out.write("limits.csv", csv.str());
   }
-  out.write("report.md", report);
-  if (opt.json) {
   if (!replays.empty()) {
     report +=
         "\n## 3-D replay\n\nEvery controller's flight in one scene (open in a browser; "
         "docs/replay.md):\n\n";
     for (const auto& [name, file] : replays) report += "* [" + name + "](" + file + ")\n";
   }
+  out.write("report.md", report);
+  if (opt.json) {
     std::cout << json;
   } else {
-    std::printf("%-15s %-21s %9s %9s %9s %9s %7s %9s\n", "controller", "trajectory", "pos_mean",
-                "pos_max", "att_mean", "att_max", "failed", "step_med");
+    const std::vector<TableColumn> cols{{"controller", "", "", true, true},
+                                        {"trajectory", "", "", true, true},
+                                        {"pos_mean", "pos_err_mean_m", "m"},
+                                        {"pos_rms", "pos_err_rms_m", "m", false},
+                                        {"pos_max", "pos_err_max_m", "m"},
+                                        {"att_mean", "att_err_mean_deg", "deg"},
+                                        {"att_max", "att_err_max_deg", "deg"},
+                                        {"thr_max", "max_thrust_g", "g", false},
+                                        {"rate_max", "max_rate_dps", "deg/s", false},
+                                        {"failed", "", "", true, true},
+                                        {"step_med", "step_us_median", "us"},
+                                        {"step_p99", "step_us_p99", "us", false},
+                                        {"step_max", "step_us_max", "us", false}};
+    std::vector<std::vector<std::string>> cells;
     for (const auto& r : rows) {
       const auto& s = r.summary;
-      std::printf("%-15s %-21s %9.4f %9.4f %9.2f %9.2f %7s %9.1f\n", s.controller.c_str(),
-                  s.trajectory.c_str(), s.posErrMean, s.posErrMax, s.attErrMeanDeg, s.attErrMaxDeg,
-                  r.failed() ? "yes" : "no", s.stepUsMedian);
+      cells.push_back({s.controller, s.trajectory, cellf(s.posErrMean, 4), cellf(s.posErrRms, 4),
+                       cellf(s.posErrMax, 4), cellf(s.attErrMeanDeg, 2), cellf(s.attErrMaxDeg, 2),
+                       cellf(s.maxThrustG, 2), cellf(s.maxRateDps, 0), r.failed() ? "yes" : "no",
+                       cellf(s.stepUsMedian, 1), cellf(s.stepUsP99, 1), cellf(s.stepUsMax, 1)});
     }
+    std::fputs(formatTable(cols, cells, opt.wide).c_str(), stdout);
   }
   if (scaled && !opt.json) std::printf("\n%s", limits.c_str());
   if (!opt.noFigures) {
@@ -203,6 +219,7 @@ void linkReplays(const OutputDir& out,
     runPlotScript(out, "plot_compare.py", kPlotComparePy, args,
                   "the figures and report.html (--no-figures skips them)");
   }
+  if (!opt.noFigures && !replays.empty()) linkReplays(out, replays);
   out.write("summary.json", json);  // last: its presence says the report is complete
   if (!opt.json) {
     if (!opt.noFigures)
@@ -215,4 +232,3 @@ void linkReplays(const OutputDir& out,
 }
 
 }  // namespace ommpc::app
-  if (!opt.noFigures && !replays.empty()) linkReplays(out, replays);

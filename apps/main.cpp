@@ -3,7 +3,10 @@
 #include <exception>
 #include <iostream>
 #include <new>
+#include <string>
+#include <vector>
 
+#include "build_info.hpp"
 #include "cli.hpp"
 #include "ommpc/errors.hpp"
 #include "output.hpp"
@@ -11,19 +14,46 @@
 namespace ommpc::app {
 namespace {
 
+// A usage error: "ommpc: error: ..." and where to look, exit code 2.
+int usageError(const UsageError& e) {
+  std::cerr << "ommpc: error: " << e.message << "\n"
+            << "Run '" << e.command << " --help' for usage.\n";
+  return kExitUsage;
+}
+
+// A command named without the subcommand it needs (`ommpc`, `ommpc sim`): its usage on stderr.
+int missingSubcommand(const CLI::App& app) {
+  std::cerr << helpOf(app);
+  return kExitUsage;
+}
+
 int dispatch(const Cli& c) {
   if (c.app.got_subcommand("check")) return runCheck(c.check);
   if (c.app.got_subcommand("bench")) return runBench(c.bench);
-  if (c.sim->got_subcommand("quadrotor")) return runSimQuadrotor(c.simQuad);
-  if (c.sim->got_subcommand("ugv")) return runSimUgv(c.simUgv);
-  if (c.sim->got_subcommand("pendulum")) return runSimPendulum(c.simPendulum);
-  if (c.sim->got_subcommand("slung-load")) return runSimSlungLoad(c.simSlungLoad);
+  if (c.app.got_subcommand("sim")) {
+    if (c.sim->got_subcommand("quadrotor")) return runSimQuadrotor(c.simQuad);
+    if (c.sim->got_subcommand("ugv")) return runSimUgv(c.simUgv);
+    if (c.sim->got_subcommand("pendulum")) return runSimPendulum(c.simPendulum);
+    if (c.sim->got_subcommand("slung-load")) return runSimSlungLoad(c.simSlungLoad);
+    return missingSubcommand(*c.sim);
+  }
   if (c.app.got_subcommand("compare")) return runCompare(c.compare);
   if (c.app.got_subcommand("tune")) return runTune(c.tune);
   if (c.app.got_subcommand("ablation")) return runAblation(c.ablation);
   if (c.app.got_subcommand("study")) return runSeeds(c.study);
   if (c.app.got_subcommand("identify")) return runIdentify(c.identify);
-  return kExitUsage;
+  if (c.app.got_subcommand("help")) {
+    std::string text;
+    UsageError error;
+    if (!commandHelp(c, c.helpTopic, text, error)) return usageError(error);
+    std::cout << text;
+    return kExitOk;
+  }
+  if (c.app.got_subcommand("completion")) {
+    std::cout << completionScript(c, c.completionShell);
+    return kExitOk;
+  }
+  return missingSubcommand(c.app);
 }
 
 }  // namespace
@@ -31,12 +61,15 @@ int dispatch(const Cli& c) {
 
 int main(int argc, char** argv) {
   using namespace ommpc::app;
-  const std::unique_ptr<Cli> cli = makeCli();
+  const std::unique_ptr<Cli> cli = makeCli(versionLine());
   try {
     cli->app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = cli->app.exit(e);  // prints help/version, or the message
-    return rc == 0 ? kExitOk : kExitUsage;
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
+      cli->app.exit(e);  // --help, --version
+      return kExitOk;
+    }
+    return usageError(explainUsageError(*cli, std::vector<std::string>(argv + 1, argv + argc), e));
   }
   try {
     return dispatch(*cli);

@@ -1,6 +1,8 @@
 #include "output.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -58,6 +60,67 @@ void runPlotScript(const OutputDir& out, const std::string& scriptName, const ch
     throw Error("plotting failed for " + what + " (python3 exited with " + std::to_string(rc) +
                 "; the figures need /usr/bin/python3 with python3-matplotlib: apt-get install "
                 "python3-matplotlib)");
+}
+
+std::string formatTable(const std::vector<TableColumn>& columns,
+                        const std::vector<std::vector<std::string>>& rows, bool wide) {
+  std::vector<std::size_t> shown;
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    if (wide || columns[c].narrow) shown.push_back(c);
+  std::vector<std::size_t> width(columns.size(), 0);
+  for (std::size_t c : shown) {
+    width[c] = columns[c].header.size();
+    for (const auto& r : rows)
+      if (c < r.size()) width[c] = std::max(width[c], r[c].size());
+  }
+  auto line = [&](auto&& cellOf) {
+    std::string out;
+    for (std::size_t i = 0; i < shown.size(); ++i) {
+      const std::size_t c = shown[i];
+      const std::string cell = cellOf(c);
+      const std::string pad(width[c] - std::min(width[c], cell.size()), ' ');
+      if (i > 0) out += ' ';
+      out += columns[c].left ? cell + pad : pad + cell;
+    }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
+    return out + "\n";
+  };
+  std::string out = line([&](std::size_t c) { return columns[c].header; });
+  for (const auto& r : rows) out += line([&](std::size_t c) { return c < r.size() ? r[c] : ""; });
+  // The legend: "pos_mean = pos_err_mean_m (m), ...", wrapped to 100 columns.
+  std::vector<std::string> items;
+  for (std::size_t c : shown) {
+    const TableColumn& col = columns[c];
+    if (col.header.empty() || (col.key.empty() && col.unit.empty())) continue;
+    std::string item = col.header;
+    if (!col.key.empty() && col.key != col.header) item += " = " + col.key;
+    if (!col.unit.empty()) item += " (" + col.unit + ")";
+    items.push_back(item);
+  }
+  if (!items.empty()) {
+    std::string legend = "JSON keys:";
+    std::size_t col = legend.size();
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string item = items[i] + (i + 1 < items.size() ? "," : "");
+      if (col + 1 + item.size() > 100) {
+        legend += "\n ";
+        col = 1;
+      }
+      legend += " " + item;
+      col += 1 + item.size();
+    }
+    out += legend + "\n";
+  }
+  return out;
+}
+
+std::string cellf(double value, int decimals, bool scientific) {
+  char buf[64];
+  if (scientific)
+    std::snprintf(buf, sizeof buf, "%.*e", decimals, value);
+  else
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  return buf;
 }
 
 }  // namespace ommpc::app

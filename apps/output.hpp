@@ -64,4 +64,21 @@ std::string jsonWith(const std::string& object, const std::string& key, const st
 void runPlotScript(const OutputDir& out, const std::string& scriptName, const char* script,
                    const std::vector<std::string>& args, const std::string& what);
 
+/// A column of a summary table on the terminal (formatTable).
+struct TableColumn {
+  std::string header;  ///< printed at the top: the JSON key, or a short name for it
+  std::string key;     ///< the JSON key of the summary it shows, when the header is short
+  std::string unit;    ///< "m", "deg", ... or ""
+  bool narrow = true;  ///< in the default table; false: --wide only
+  bool left = false;   ///< text: left-aligned (numbers are right-aligned)
+};
+/// A table for the terminal: the header, the rows (cells already formatted, one per column) and,
+/// under it, a legend naming each short header's JSON key and unit. Only the narrow columns
+/// unless `wide`; each column as wide as its longest cell. The narrow tables of the verbs fit
+/// 100 columns (tests/cli/conventions.sh).
+std::string formatTable(const std::vector<TableColumn>& columns,
+                        const std::vector<std::vector<std::string>>& rows, bool wide);
+/// A number for a table cell: printf's %.<decimals>f (or %.<decimals>e when `scientific`).
+std::string cellf(double value, int decimals, bool scientific = false);
+
 }  // namespace ommpc::app

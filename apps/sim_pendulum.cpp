@@ -48,16 +48,28 @@ int runSimPendulum(const SimPendulumOptions& opt) {
   if (opt.json) {
     std::cout << json;
   } else {
-    std::printf("%-9s %6s %9s %11s %11s %9s %9s %5s\n", "plant", "start", "to_1deg", "settled",
-                "settled_max", "err_mean", "step_med", "fail");
-    std::printf("%-9s %6s %9s %11s %11s %9s %9s %5s\n", "", "deg", "s", "mean deg", "deg", "deg",
-                "us", "");
-    const double med = run.loop.stats("step_us").median;
-    std::printf(
-        "%-9s %6.1f %9.3f %11.2e %11.2e %9.3f %9.1f %5d%s\n", cfg.plant.c_str(), cfg.startAngleDeg,
-        run.timeTo1Deg, run.errAfterSettleMeanDeg, run.errAfterSettleMaxDeg,
-        run.loop.stats("angle_err_deg").mean, med, run.loop.solverFailures,
-        run.loop.diverged ? "  STOPPED" : (run.timeTo1Deg < 0 ? "  never within 1 deg" : ""));
+    const std::vector<TableColumn> cols{{"plant", "", "", true, true},
+                                        {"start", "start_angle_deg", "deg"},
+                                        {"to_1deg", "time_to_1deg_s", "s"},
+                                        {"settled", "angle_err_after_settle_mean_deg", "deg"},
+                                        {"settled_max", "angle_err_after_settle_max_deg", "deg"},
+                                        {"err_mean", "angle_err_deg_mean", "deg"},
+                                        {"step_med", "step_us_median", "us"},
+                                        {"step_max", "step_us_max", "us", false},
+                                        {"fail", "solver_failures", ""},
+                                        {"", "", "", true, true}};
+    std::fputs(
+        formatTable(
+            cols,
+            {{cfg.plant, cellf(cfg.startAngleDeg, 1), cellf(run.timeTo1Deg, 3),
+              cellf(run.errAfterSettleMeanDeg, 2, true), cellf(run.errAfterSettleMaxDeg, 2, true),
+              cellf(run.loop.stats("angle_err_deg").mean, 3),
+              cellf(run.loop.stats("step_us").median, 1), cellf(run.loop.stats("step_us").max, 1),
+              std::to_string(run.loop.solverFailures),
+              run.loop.diverged ? "STOPPED" : (run.timeTo1Deg < 0 ? "never within 1 deg" : "")}},
+            opt.wide)
+            .c_str(),
+        stdout);
     if (run.loop.diverged) std::printf("stopped: %s\n", run.loop.divergeReason.c_str());
   }
   writeRunRecord(out, cfg, json);

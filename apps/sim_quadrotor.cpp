@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "log_files.hpp"
 #include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/registry.hpp"
@@ -16,26 +17,41 @@
 #include "ommpc/sim/recovery.hpp"
 #include "output.hpp"
 #include "plot_scripts.hpp"
-
 #include "replay/replay.hpp"
+
 namespace ommpc::app {
 
 namespace {
 
-void printTable(const std::vector<sim::QuadrotorSummary>& rows) {
-  std::printf("%-22s %-9s %8s %8s %8s %8s %8s %8s %8s %7s %8s %8s %8s %8s %5s\n", "trajectory",
-              "plant", "pos_mean", "pos_rms", "pos_max", "att_mean", "att_max", "roll", "pitch",
-              "thr_max", "rate_max", "step_med", "step_p99", "step_max", "fail");
-  std::printf("%-22s %-9s %8s %8s %8s %8s %8s %8s %8s %7s %8s %8s %8s %8s %5s\n", "", "", "m", "m",
-              "m", "deg", "deg", "deg", "deg", "g", "deg/s", "us", "us", "us", "");
-  for (const auto& s : rows) {
-    std::printf(
-        "%-22s %-9s %8.4f %8.4f %8.4f %8.2f %8.2f %8.0f %8.0f %7.2f %8.0f %8.1f %8.1f %8.1f "
-        "%5d%s\n",
-        s.trajectory.c_str(), s.plant.c_str(), s.posErrMean, s.posErrRms, s.posErrMax,
-        s.attErrMeanDeg, s.attErrMaxDeg, s.rollTurnDeg, s.pitchTurnDeg, s.maxThrustG, s.maxRateDps,
-        s.stepUsMedian, s.stepUsP99, s.stepUsMax, s.solverFailures, s.diverged ? "  DIVERGED" : "");
-  }
+// The summary table: the errors, thrust and step time in 100 columns; --wide adds the RMS error,
+// the largest rate, the rotation turned about body x and y (roll_turn_deg / pitch_turn_deg: the
+// total angle turned, e.g. 720 for two flips, not an attitude) and the median and largest step.
+void printTable(const std::vector<sim::QuadrotorSummary>& rows, bool wide) {
+  const std::vector<TableColumn> cols{{"trajectory", "", "", true, true},
+                                      {"plant", "", "", true, true},
+                                      {"pos_mean", "pos_err_mean_m", "m"},
+                                      {"pos_rms", "pos_err_rms_m", "m", false},
+                                      {"pos_max", "pos_err_max_m", "m"},
+                                      {"att_mean", "att_err_mean_deg", "deg"},
+                                      {"att_max", "att_err_max_deg", "deg"},
+                                      {"x_turn", "roll_turn_deg", "deg", false},
+                                      {"y_turn", "pitch_turn_deg", "deg", false},
+                                      {"thr_max", "max_thrust_g", "g"},
+                                      {"rate_max", "max_rate_dps", "deg/s", false},
+                                      {"step_med", "step_us_median", "us", false},
+                                      {"step_p99", "step_us_p99", "us"},
+                                      {"step_max", "step_us_max", "us", false},
+                                      {"fail", "solver_failures", ""},
+                                      {"", "", "", true, true}};
+  std::vector<std::vector<std::string>> cells;
+  for (const auto& s : rows)
+    cells.push_back({s.trajectory, s.plant, cellf(s.posErrMean, 4), cellf(s.posErrRms, 4),
+                     cellf(s.posErrMax, 4), cellf(s.attErrMeanDeg, 2), cellf(s.attErrMaxDeg, 2),
+                     cellf(s.rollTurnDeg, 0), cellf(s.pitchTurnDeg, 0), cellf(s.maxThrustG, 2),
+                     cellf(s.maxRateDps, 0), cellf(s.stepUsMedian, 1), cellf(s.stepUsP99, 1),
+                     cellf(s.stepUsMax, 1), std::to_string(s.solverFailures),
+                     s.diverged ? "DIVERGED" : ""});
+  std::fputs(formatTable(cols, cells, wide).c_str(), stdout);
   for (const auto& s : rows)
     if (s.diverged)
       std::printf("%s: diverged: %s\n", s.trajectory.c_str(), s.divergeReason.c_str());
@@ -125,11 +141,13 @@ int runRecovery(const SimQuadrotorOptions& opt, const sim::QuadrotorSimConfig& c
 }  // namespace
 
 int runSimQuadrotor(const SimQuadrotorOptions& opt) {
+  requireHdf5(opt.hdf5);
   sim::QuadrotorSimConfig cfg =
       opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
   if (!opt.seed.empty()) cfg.seed = config::parseSeed(opt.seed, "--seed");
   if (opt.scenario == "recovery") {
+    if (opt.replay) throw ConfigError("--replay: not available with --scenario recovery");
     if (!opt.trajectories.empty() || !opt.waypoints.empty())
       throw ConfigError("--scenario recovery flies its own starts: drop -t / --waypoints");
     return runRecovery(opt, cfg);
@@ -147,13 +165,15 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
   topt.waypointFile = opt.waypoints;
   // every trajectory is resolved (files read, splines solved) before anything flies or is written
   std::vector<reference::TrajectoryPtr> trajectories;
-    if (opt.replay) throw ConfigError("--replay: not available with --scenario recovery");
   for (const std::string& name : opt.trajectories)
     trajectories.push_back(reference::makeTrajectory(name, topt));
 
+  if (opt.replay) replay::requireBundle();  // before anything flies
+  cfg.logPrediction = opt.replay;           // the MPC's horizon in the log, for the replay
   OutputDir out;
-  if (!opt.out.empty() || opt.plot || opt.replay)
+  if (!opt.out.empty() || opt.plot || opt.replay || opt.hdf5)
     out = OutputDir(opt.out.empty() ? "ommpc-out" : opt.out, {"summary.json", "config.yaml"});
+  std::vector<std::string> replayFiles;
 
   const bool tty = !opt.quiet && isatty(STDERR_FILENO);
   std::vector<sim::QuadrotorSummary> rows;
@@ -168,34 +188,14 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
         sim::runQuadrotorSimulation(cfg, traj, out.enabled() ? &log : nullptr, progress);
     if (tty) std::fprintf(stderr, "\r%60s\r", "");
     anyDiverged = anyDiverged || s.diverged;
-  if (opt.replay) replay::requireBundle();  // before anything flies
-  cfg.logPrediction = opt.replay;           // the MPC's horizon in the log, for the replay
     warnAbout(s);
     std::string object = sim::quadrotorSummaryJson(s);
     if (out.enabled()) {
-  std::vector<std::string> replayFiles;
       const std::string name = out.uniqueName(traj->name(), ".csv");
-      std::ostringstream os;
-      sim::writeCsvLog(os, log);
-      logFiles.push_back(out.write(name, os.str()));
+      logFiles.push_back(writeLog(
+          out, name, sim::quadrotorLogTable(log), opt.hdf5,
+          {{"trajectory", s.trajectory}, {"controller", s.controller}, {"plant", s.plant}}));
       object = jsonWith(object, "log", name);
-    }
-    objects.push_back(std::move(object));
-    rows.push_back(std::move(s));
-  }
-
-  const std::string json = rows.size() == 1 ? jsonPretty(objects.front()) : jsonArray(objects);
-  if (opt.json)
-    std::cout << json;
-  else
-    printTable(rows);
-
-  writeRunRecord(out, cfg, json);
-  if (opt.plot) {
-    for (const std::string& f : logFiles)
-      runPlotScript(out, "plot_quadrotor.py", kPlotQuadrotorPy, {f}, f);
-    if (!opt.json) std::printf("figures written to %s\n", out.dir().c_str());
-  }
       if (opt.replay) {  // <stem>-replay.html beside <stem>.csv
         replay::QuadrotorInfo info;
         info.trajectory = s.trajectory;
@@ -209,9 +209,26 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
         replayFiles.push_back(
             out.write(stem + "-replay.html", replay::quadrotorPage(info, {{s.controller, &log}})));
       }
+    }
+    objects.push_back(std::move(object));
+    rows.push_back(std::move(s));
+  }
+
+  const std::string json = rows.size() == 1 ? jsonPretty(objects.front()) : jsonArray(objects);
+  if (opt.json)
+    std::cout << json;
+  else
+    printTable(rows, opt.wide);
+
+  writeRunRecord(out, cfg, json);
+  if (opt.plot) {
+    for (const std::string& f : logFiles)
+      runPlotScript(out, "plot_quadrotor.py", kPlotQuadrotorPy, {f}, f);
+    if (!opt.json) std::printf("figures written to %s\n", out.dir().c_str());
+  }
+  if (!opt.json)
+    for (const std::string& f : replayFiles) std::printf("replay written to %s\n", f.c_str());
   return anyDiverged ? kExitDiverged : kExitOk;
 }
 
 }  // namespace ommpc::app
-  if (!opt.json)
-    for (const std::string& f : replayFiles) std::printf("replay written to %s\n", f.c_str());

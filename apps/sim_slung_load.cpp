@@ -68,19 +68,32 @@ int runSimSlungLoad(const SimSlungLoadOptions& opt) {
   } else {
     std::printf("%s, %s plant, load %.2f kg on %.2f m\n", cfg.trajectory.c_str(), cfg.plant.c_str(),
                 cfg.loadMass, cfg.cableLength);
-    std::printf("%-14s %8s %8s %8s %9s %9s %8s %8s %5s\n", "controller", "load_err", "load_max",
-                "quad_err", "swing_err", "residual", "T_min", "step_med", "fail");
-    std::printf("%-14s %8s %8s %8s %9s %9s %8s %8s %5s\n", "", "mean m", "m", "mean m", "mean deg",
-                "swing deg", "N", "us", "");
+    const std::vector<TableColumn> cols{{"controller", "", "", true, true},
+                                        {"load_mean", "load_err_mean", "m"},
+                                        {"load_max", "load_err_max", "m"},
+                                        {"quad_mean", "quad_err_mean", "m"},
+                                        {"swing_mean", "swing_err_deg_mean", "deg"},
+                                        {"residual", "residual_swing_deg", "deg"},
+                                        {"T_min", "tension_min", "N"},
+                                        {"step_med", "step_us_median", "us"},
+                                        {"step_max", "step_us_max", "us", false},
+                                        {"fail", "solver_failures", ""},
+                                        {"", "", "", true, true}};
+    std::vector<std::vector<std::string>> cells;
     for (const sim::SlungLoadRun& run : runs) {
       const auto& r = run.loop;
       const auto load = r.stats("load_err");
-      std::printf("%-14s %8.4f %8.4f %8.4f %9.3f %9.3f %8.3f %8.1f %5d%s\n", r.controller.c_str(),
-                  load.mean, load.max, r.stats("quad_err").mean, r.stats("swing_err_deg").mean,
-                  run.residualSwingDeg, run.minTension, r.stats("step_us").median, r.solverFailures,
-                  r.diverged ? "  STOPPED" : "");
-      if (r.diverged) std::printf("  stopped: %s\n", r.divergeReason.c_str());
+      cells.push_back({r.controller, cellf(load.mean, 4), cellf(load.max, 4),
+                       cellf(r.stats("quad_err").mean, 4), cellf(r.stats("swing_err_deg").mean, 3),
+                       cellf(run.residualSwingDeg, 3), cellf(run.minTension, 3),
+                       cellf(r.stats("step_us").median, 1), cellf(r.stats("step_us").max, 1),
+                       std::to_string(r.solverFailures), r.diverged ? "STOPPED" : ""});
     }
+    std::fputs(formatTable(cols, cells, opt.wide).c_str(), stdout);
+    for (const sim::SlungLoadRun& run : runs)
+      if (run.loop.diverged)
+        std::printf("%s: stopped: %s\n", run.loop.controller.c_str(),
+                    run.loop.divergeReason.c_str());
   }
   writeRunRecord(out, cfg, json);
   if (opt.plot) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "log_files.hpp"
 #include "ommpc/config/reader.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/path2d.hpp"
@@ -14,8 +15,8 @@
 #include "ommpc/surfaces/analytic.hpp"
 #include "output.hpp"
 #include "plot_scripts.hpp"
-
 #include "replay/replay.hpp"
+
 namespace ommpc::app {
 
 namespace {
@@ -45,6 +46,7 @@ std::string surfaceCsv(const SurfaceFunction& surface, const std::vector<sim::Ug
 }  // namespace
 
 int runSimUgv(const SimUgvOptions& opt) {
+  requireHdf5(opt.hdf5);
   sim::UgvSimConfig cfg =
       opt.config.empty() ? sim::UgvSimConfig{} : sim::UgvSimConfig::load(opt.config);
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
@@ -53,9 +55,9 @@ int runSimUgv(const SimUgvOptions& opt) {
 
   const auto surface = sim::makeSurface(opt.surface, cfg.surfaceFiles);
   const auto path = sim::makeUgvPath(opt.path);
-  OutputDir out;
-  if (!opt.out.empty() || opt.plot || opt.replay)
   if (opt.replay) replay::requireBundle();  // before anything drives
+  OutputDir out;
+  if (!opt.out.empty() || opt.plot || opt.replay || opt.hdf5)
     out = OutputDir(opt.out.empty() ? "ommpc-out" : opt.out, {"summary.json", "config.yaml"});
   const bool tty = !opt.quiet && isatty(STDERR_FILENO);
   std::vector<sim::UgvLogRow> log;
@@ -71,11 +73,9 @@ int runSimUgv(const SimUgvOptions& opt) {
   std::string logFile, replayFile;
   if (out.enabled()) {
     const std::string stem = out.uniqueName(s.path + "_on_" + s.surface, "");
-    std::ostringstream os;
-    sim::writeUgvCsvLog(os, log);
-    logFile = out.write(stem + ".csv", os.str());
+    logFile = writeLog(out, stem + ".csv", sim::ugvLogTable(log), opt.hdf5,
+                       {{"path", s.path}, {"surface", s.surface}, {"plant", s.plant}});
     out.write(stem + "_surface.csv", surfaceCsv(*surface, log));
-    json = jsonWith(json, "log", stem + ".csv");
     if (opt.replay) {  // <stem>-replay.html beside <stem>.csv
       replay::UgvInfo info;
       info.path = s.path;
@@ -86,20 +86,34 @@ int runSimUgv(const SimUgvOptions& opt) {
       info.yawRateMax = cfg.mpc.yawRateMax;
       replayFile = out.write(stem + "-replay.html", replay::ugvPage(info, log, *surface));
     }
+    json = jsonWith(json, "log", stem + ".csv");
   }
   json = jsonPretty(json);
   if (opt.json) {
     std::cout << json;
   } else {
-    std::printf("%-14s %-14s %-9s %8s %8s %8s %8s %9s %8s %8s %8s %5s\n", "path", "surface",
-                "plant", "pos_mean", "pos_max", "yaw_mean", "yaw_max", "speed_err", "step_med",
-                "step_p99", "step_max", "fail");
-    std::printf("%-14s %-14s %-9s %8s %8s %8s %8s %9s %8s %8s %8s %5s\n", "", "", "", "m", "m",
-                "deg", "deg", "m/s", "us", "us", "us", "");
-    std::printf("%-14s %-14s %-9s %8.4f %8.4f %8.3f %8.3f %9.4f %8.1f %8.1f %8.1f %5d%s\n",
-                s.path.c_str(), s.surface.c_str(), s.plant.c_str(), s.posErrMean, s.posErrMax,
-                s.yawErrMeanDeg, s.yawErrMaxDeg, s.speedErrMean, s.stepUsMedian, s.stepUsP99,
-                s.stepUsMax, s.solverFailures, s.diverged ? "  STOPPED" : "");
+    const std::vector<TableColumn> cols{{"path", "", "", true, true},
+                                        {"surface", "", "", true, true},
+                                        {"plant", "", "", true, true},
+                                        {"pos_mean", "pos_err_mean_m", "m"},
+                                        {"pos_max", "pos_err_max_m", "m"},
+                                        {"yaw_mean", "yaw_err_mean_deg", "deg"},
+                                        {"yaw_max", "yaw_err_max_deg", "deg"},
+                                        {"speed_err", "speed_err_mean_mps", "m/s"},
+                                        {"step_med", "step_us_median", "us", false},
+                                        {"step_p99", "step_us_p99", "us"},
+                                        {"step_max", "step_us_max", "us", false},
+                                        {"fail", "solver_failures", ""},
+                                        {"", "", "", true, true}};
+    std::fputs(
+        formatTable(cols,
+                    {{s.path, s.surface, s.plant, cellf(s.posErrMean, 4), cellf(s.posErrMax, 4),
+                      cellf(s.yawErrMeanDeg, 3), cellf(s.yawErrMaxDeg, 3), cellf(s.speedErrMean, 4),
+                      cellf(s.stepUsMedian, 1), cellf(s.stepUsP99, 1), cellf(s.stepUsMax, 1),
+                      std::to_string(s.solverFailures), s.diverged ? "STOPPED" : ""}},
+                    opt.wide)
+            .c_str(),
+        stdout);
     if (s.diverged) std::printf("stopped: %s\n", s.divergeReason.c_str());
   }
   writeRunRecord(out, cfg, json);
@@ -107,8 +121,8 @@ int runSimUgv(const SimUgvOptions& opt) {
     runPlotScript(out, "plot_ugv.py", kPlotUgvPy, {logFile}, logFile);
     if (!opt.json) std::printf("figures written to %s\n", out.dir().c_str());
   }
+  if (!replayFile.empty() && !opt.json) std::printf("replay written to %s\n", replayFile.c_str());
   return s.diverged ? kExitDiverged : kExitOk;
 }
 
 }  // namespace ommpc::app
-  if (!replayFile.empty() && !opt.json) std::printf("replay written to %s\n", replayFile.c_str());

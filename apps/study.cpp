@@ -71,6 +71,34 @@ std::string resultsTable(sim::PlantMode plant, const std::vector<std::uint64_t>&
   return md.str();
 }
 
+// The table of a study for the terminal: one row per trajectory and result set, in 100 columns;
+// `wide`: the Markdown table of resultsTable (one column per result set, as -o writes it).
+std::string terminalTable(const char* setName, sim::PlantMode plant,
+                          const std::vector<std::uint64_t>& seeds,
+                          const std::vector<std::string>& columns,
+                          const std::vector<std::vector<sim::StudyCell>>& results, bool wide) {
+  if (wide) return resultsTable(plant, seeds, columns, results);
+  const std::vector<TableColumn> cols{{"trajectory", "", "", true, true},
+                                      {setName, "", "", true, true},
+                                      {"pos_mean", "pos_err_mean_m", "m"},
+                                      {"att_mean", "att_err_mean_deg", "deg"},
+                                      {"step_p99", "step_us_p99_max", "us"},
+                                      {"failed", "failed_runs", ""},
+                                      {"runs", "runs", ""}};
+  std::vector<std::vector<std::string>> cells;
+  for (std::size_t t = 0; !results.empty() && t < results[0].size(); ++t)
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      const sim::StudyCell& c = results[k][t];
+      cells.push_back({c.trajectory, columns[k], cellf(c.posErrMean, 4), cellf(c.attErrMeanDeg, 2),
+                       cellf(c.stepUsP99, 1), std::to_string(c.failedRuns),
+                       std::to_string(c.runs)});
+    }
+  std::ostringstream o;
+  o << "Means over seeds " << seedList(seeds) << ", " << toString(plant) << " plant.\n"
+    << formatTable(cols, cells, false);
+  return o.str();
+}
+
 }  // namespace
 
 int runTune(const StudyOptions& opt) {
@@ -108,11 +136,12 @@ int runAblation(const StudyOptions& opt) {
   std::vector<std::string> names;
   for (const auto& v : variants) names.push_back(v.name);
   std::ostringstream md;
-  md << resultsTable(cfg.plant, seeds, names, results);
-  md << "\nVariants:\n\n";
-  for (const auto& v : variants) md << "- **" << v.name << "**: " << v.description << "\n";
+  std::ostringstream legend;
+  legend << "\nVariants:\n\n";
+  for (const auto& v : variants) legend << "- **" << v.name << "**: " << v.description << "\n";
+  md << resultsTable(cfg.plant, seeds, names, results) << legend.str();
   if (!opt.out.empty()) io::writeFileAtomic(opt.out, md.str());
-  std::cout << md.str();
+  std::cout << terminalTable("variant", cfg.plant, seeds, names, results, opt.wide) << legend.str();
   return 0;
 }
 
@@ -144,7 +173,8 @@ int runSeeds(const StudyOptions& opt) {
     out << resultsTable(cfg.plant, seeds, ctrls, results);
   }
   if (!opt.out.empty()) io::writeFileAtomic(opt.out, out.str());
-  std::cout << out.str();
+  std::cout << (opt.json ? out.str()
+                         : terminalTable("controller", cfg.plant, seeds, ctrls, results, opt.wide));
   return 0;
 }
 

@@ -1,8 +1,9 @@
 // libFuzzer target: the command line's parser (apps/cli.cpp) and the option checks that run
 // before a verb starts. The input is split at NUL and newline bytes into at most 32 arguments
-// after "ommpc". Expected outcomes: a parse, a CLI::ParseError (usage error, exit 2), or an
-// ommpc::ConfigError from a value check; anything else (another exception, a crash, a sanitizer
-// report, a hang) is a finding. No verb is run.
+// after "ommpc". Expected outcomes: a parse (and `ommpc help`'s text), a CLI::ParseError (usage
+// error, exit 2, explained by explainUsageError with its "did you mean"), or an ommpc::ConfigError
+// from a value check; anything else (another exception, a crash, a sanitizer report, a hang) is a
+// finding. No verb is run.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -30,8 +31,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto cli = ommpc::app::makeCli();
   try {
     cli->app.parse(static_cast<int>(argv.size()), argv.data());
-  } catch (const CLI::ParseError&) {
-    return 0;  // help, version or a usage error
+  } catch (const CLI::ParseError& e) {
+    // help, version or a usage error: its explanation (did you mean) must not fail either
+    (void)ommpc::app::explainUsageError(*cli,
+                                        std::vector<std::string>(args.begin() + 1, args.end()), e);
+    return 0;
+  }
+  if (cli->app.got_subcommand("help")) {  // `ommpc help WORDS...`
+    std::string text;
+    ommpc::app::UsageError error;
+    (void)ommpc::app::commandHelp(*cli, cli->helpTopic, text, error);
   }
   try {
     for (const std::string* s : {&cli->simQuad.seed, &cli->simUgv.seed, &cli->compare.seed})

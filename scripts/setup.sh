@@ -7,7 +7,7 @@ PKGS="build-essential cmake pkg-config libeigen3-dev googletest libgtest-dev lib
 libbenchmark-dev libyaml-cpp-dev libcli11-dev python3-matplotlib python3-numpy clang \
 libclang-rt-14-dev nlohmann-json3-dev libfuzzer-14-dev python3-dev pybind11-dev python3-pybind11 \
 python3-pytest python3-setuptools python3-wheel python3-pip python3-yaml python3-distributed \
-python3-tqdm chromium libhdf5-dev python3-h5py"
+python3-tqdm chromium libhdf5-dev python3-h5py zsh"
 # node and npm bundle the 3-D replay viewer (web/): Debian's nodejs and npm, unless a node with
 # npm is installed already (NodeSource's nodejs ships npm and conflicts with Debian's npm).
 if ! command -v node >/dev/null 2>&1; then PKGS="$PKGS nodejs"; fi
