@@ -34,7 +34,7 @@ install(TARGETS ommpc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set(OMMPC_WEB_DIR ${PROJECT_SOURCE_DIR}/web)
 find_program(OMMPC_NODE NAMES node nodejs)
 set(OMMPC_REPLAY_BUNDLE "")
-if(OMMPC_NODE AND EXISTS ${OMMPC_WEB_DIR}/node_modules/three/package.json
+if(OMMPC_NODE AND EXISTS "${OMMPC_NODE}" AND EXISTS ${OMMPC_WEB_DIR}/node_modules/three/package.json
    AND EXISTS ${OMMPC_WEB_DIR}/node_modules/esbuild/package.json)
   set(OMMPC_REPLAY_BUNDLE ${CMAKE_CURRENT_BINARY_DIR}/replay.bundle.js)
   file(GLOB OMMPC_WEB_SOURCES CONFIGURE_DEPENDS ${OMMPC_WEB_DIR}/src/*.js)
