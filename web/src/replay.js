@@ -224,7 +224,7 @@ class Plot {
     for (let t = 0; t <= t1 + 1e-12; t += ts) {
       const x = Math.round(X(t)) + 0.5;
       g.beginPath(); g.moveTo(x, y0); g.lineTo(x, y1); g.stroke();
-      g.fillText(fmt(t, ts), x, y0 + 4);
+      if (x < x1 - 34) g.fillText(fmt(t, ts), x, y0 + 4); // the unit's place at the right end
     }
     g.textAlign = 'right';
     g.fillText('t (s)', x1, y0 + 4 - 0);
@@ -474,7 +474,7 @@ function start() {
   const size = box.getSize(new THREE.Vector3());
   const center = box.getCenter(new THREE.Vector3());
   const extent = Math.max(size.x, size.y, size.z, 1);
-  const vscale = ugv ? Math.min(Math.max(extent * 0.035, 0.5), 3) : Math.min(Math.max(extent * 0.075, 0.3), 1.5);
+  const vscale = ugv ? Math.min(Math.max(extent * 0.05, 0.5), 4) : Math.min(Math.max(extent * 0.075, 0.3), 1.5);
 
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(0xf3f5f8);
