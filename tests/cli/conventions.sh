@@ -1,4 +1,5 @@
 #!/bin/bash
+# shellcheck disable=SC2015  # ok never fails, so "A && ok || fail" is an if-then-else
 # The command line's conventions (docs/cli.md, issue 18): usage on a bare `ommpc`, `ommpc help`,
 # "did you mean", --version, defaults and examples in every --help wrapped to the terminal,
 # usage errors exit 2, the completion scripts, the summary tables in 100 columns.
@@ -6,16 +7,9 @@
 # Each check prints "ok: ..." or "FAIL: ..."; the script exits non-zero if any failed.
 set -u
 OMMPC=$(realpath "$1")
-WORK=$(mktemp -d /tmp/ommpc-conventions.XXXXXX)
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK" || exit 1
+# shellcheck source=tests/cli/common.sh
+source "$(dirname "$(realpath "$0")")/common.sh" conventions
 export COLUMNS=100
-failures=0
-ok() { echo "ok: $*"; }
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
 # expect CODE DESCRIPTION -- COMMAND...: the exit code; stdout in $OUT, stderr in $ERR
 expect() {
   local code=$1 what=$2

@@ -5,15 +5,8 @@
 set -u
 OMMPC=$(realpath "$1")
 SRC=$(realpath "$2")
-WORK=$(mktemp -d /tmp/ommpc-hostile.XXXXXX)
-trap 'rm -rf "$WORK"' EXIT
-cd "$WORK" || exit 1
-failures=0
-ok() { echo "ok: $*"; }
-fail() {
-  echo "FAIL: $*"
-  failures=$((failures + 1))
-}
+# shellcheck source=tests/cli/common.sh
+source "$(dirname "$(realpath "$0")")/common.sh" hostile
 # expect CODE DESCRIPTION -- COMMAND...: the exit code and, in $OUT, stdout+stderr
 expect() {
   local code=$1 what=$2
