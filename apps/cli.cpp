@@ -627,6 +627,9 @@ std::vector<std::string> optionNames(const CLI::App* app) {
   return names;
 }
 UsageError unknownCommand(const CLI::App* app, const std::string& word) {
+  if (namedSubcommands(app).empty())
+    return {"'" + commandPath(app) + "' has no command " + ommpc::detail::quote(word, 60),
+            commandPath(app)};
   return {"unknown command " + ommpc::detail::quote(word, 60) +
               ommpc::detail::didYouMean(word, subcommandNames(app)) +
               " (commands: " + reference::joinNames(subcommandNames(app)) + ")",
@@ -665,9 +668,13 @@ UsageError explainUsageError(const Cli& cli, const std::vector<std::string>& arg
       const bool isLong = a.size() > 2 && a[1] == '-';
       const std::string name = isLong ? a.substr(0, a.find('=')) : a.substr(0, 2);
       const CLI::Option* o = app->get_option_no_throw(name);
-      if (o == nullptr) {
+      if (o == nullptr) {  // a suggestion for a long name only (every short one is 1 edit away)
+        std::vector<std::string> longNames = optionNames(app);
+        longNames.erase(std::remove_if(longNames.begin(), longNames.end(),
+                                       [](const std::string& n) { return n.rfind("--", 0) != 0; }),
+                        longNames.end());
         return {"unknown option " + ommpc::detail::quote(name, 60) +
-                    ommpc::detail::didYouMean(name, optionNames(app)),
+                    (isLong ? ommpc::detail::didYouMean(name, longNames) : std::string()),
                 commandPath(app)};
       }
       const bool inlineValue = isLong ? a.find('=') != std::string::npos : a.size() > 2;

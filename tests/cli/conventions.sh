@@ -62,6 +62,8 @@ expect 0 "ommpc help compare" -- "$OMMPC" help compare
 has out "Usage: ommpc compare [OPTIONS]"
 expect 2 "ommpc help sim quadrotr" -- "$OMMPC" help sim quadrotr
 has err "unknown command 'quadrotr'; did you mean 'quadrotor'?"
+expect 2 "ommpc help sim quadrotor extra" -- "$OMMPC" help sim quadrotor extra
+has err "'ommpc sim quadrotor' has no command 'extra'"
 
 # ---- did you mean: commands and options (usage errors, exit 2), names (bad input, exit 1)
 expect 2 "a misspelt command" -- "$OMMPC" sim quadrotr
@@ -74,6 +76,9 @@ has err "ommpc: error: unknown option '--plnt'; did you mean '--plant'?"
 has err "Run 'ommpc sim quadrotor --help' for usage."
 expect 2 "a misspelt option with =" -- "$OMMPC" sim ugv -s hills -p s-curve --sped=2
 has err "unknown option '--sped'; did you mean '--speed'?"
+expect 2 "an unknown short option" -- "$OMMPC" sim quadrotor -x
+has err "ommpc: error: unknown option '-x'"
+if printf '%s' "$ERR" | grep -qF "did you mean"; then fail "a short option got a did-you-mean: $ERR"; else ok "no did-you-mean for a short option"; fi
 expect 2 "an option far from every name" -- "$OMMPC" check --zzzzzz
 has err "unknown option '--zzzzzz'"
 if printf '%s' "$ERR" | grep -qF "did you mean"; then fail "a far option got a did-you-mean: $ERR"; else ok "no did-you-mean for a far option"; fi
@@ -143,6 +148,17 @@ expect 0 "ommpc identify --help" -- "$OMMPC" identify --help
 flat "--max-delay S largest command delay searched, s .*\[default: 0.05\]"
 w=$(widest "$(COLUMNS=300 "$OMMPC" sim quadrotor --help)")
 [ "$w" -le 100 ] && ok "help is capped at 100 columns ($w)" || fail "help at COLUMNS=300 is $w wide"
+w=$(widest "$(env -u COLUMNS "$OMMPC" sim quadrotor --help)")
+[ "$w" -le 80 ] && [ "$w" -gt 70 ] && ok "help without a terminal or \$COLUMNS: 80 columns ($w)" \
+  || fail "help without a terminal or \$COLUMNS is $w wide"
+# the terminal's own width (TIOCGWINSZ) when $COLUMNS is not set: a pseudo-terminal of 64 columns
+if command -v script >/dev/null; then
+  w=$(widest "$(env -u COLUMNS script -qec "stty cols 64 rows 40; '$OMMPC' check --help" /dev/null | tr -d '\r')")
+  [ "$w" -le 64 ] && [ "$w" -gt 54 ] && ok "help on a 64-column terminal: $w columns" \
+    || fail "help on a 64-column terminal is $w wide"
+else
+  echo "skip: no script(1) for a pseudo-terminal"
+fi
 
 # ---- completion
 expect 0 "completion bash" -- "$OMMPC" completion bash
