@@ -176,7 +176,7 @@ if(OMMPC_BUILD_TESTS)
     "--controllers: 'ommpc' is given twice")
   add_test(NAME cli.sim_slung_load_bad_controller COMMAND ommpc_cli sim slung-load --controllers pid)
   set_tests_properties(cli.sim_slung_load_bad_controller PROPERTIES PASS_REGULAR_EXPRESSION
-    "pid not in \\{ommpc,ommpc-unaware\\}")
+    "--controllers: 'pid' is not one of ommpc, ommpc-unaware")
 endif()
 
 if(OMMPC_BUILD_TESTS)

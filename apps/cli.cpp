@@ -175,6 +175,20 @@ CLI::Validator finiteRange(double lo, double hi) {
       "in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
 }
 
+// One of `names`, with a "did you mean" (CLI11's member check has none): "--plant: 'idael' is
+// not one of ideal, realistic; did you mean 'ideal'?".
+CLI::Validator oneOf(const std::vector<std::string>& names) {
+  std::string desc;
+  for (const std::string& n : names) desc += (desc.empty() ? "{" : ",") + n;
+  return CLI::Validator(
+      [names](std::string& v) -> std::string {
+        if (std::find(names.begin(), names.end(), v) != names.end()) return {};
+        return ommpc::detail::quote(v, 60) + " is not one of " + reference::joinNames(names) +
+               ommpc::detail::didYouMean(v, names);
+      },
+      desc + "}");
+}
+
 const std::vector<std::string> kPlants{"ideal", "realistic"};
 const CLI::Range kPositiveInt(1, std::numeric_limits<int>::max());
 
@@ -186,7 +200,7 @@ void addPlantOption(Cli& cli, CLI::App* c, Opt& opt, const char* builtIn = "real
                     std::string("plant model [default: the configuration's sim.plant (built in: ") +
                         builtIn + ")]")
           ->type_name("ideal|realistic")
-          ->check(CLI::IsMember(kPlants));
+          ->check(oneOf(kPlants));
   cli.values[o] = kPlants;
 }
 template <class Opt>
@@ -267,7 +281,7 @@ void addSimQuadrotorCommand(Cli& cli, CLI::App& sim, SimQuadrotorOptions& opt) {
                     "recovery: random starts (any attitude, rates, velocity) that must reach "
                     "hover above a floor, every controller on the same trials (instead of -t)")
           ->type_name("recovery")
-          ->check(CLI::IsMember({"recovery"}));
+          ->check(oneOf({"recovery"}));
   cli.values[sc] = {"recovery"};
   c->add_option("--trials", opt.trials, "recovery: number of seeded trials")
       ->type_name("N")
@@ -372,14 +386,13 @@ void addSimSlungLoadCommand(Cli& cli, CLI::App& sim, SimSlungLoadOptions& opt) {
       c->add_option("-t,--trajectory", opt.trajectory,
                     "the load's trajectory [default: the configuration's sim.trajectory]")
           ->type_name("figure-eight|transfer")
-          ->check(CLI::IsMember({"figure-eight", "transfer"}));
+          ->check(oneOf({"figure-eight", "transfer"}));
   cli.values[t] = {"figure-eight", "transfer"};
   CLI::Option* ctl =
-      c->add_option("--controllers", opt.controllers,
-                    reference::joinNames(sim::slungLoadControllers()) + " [default: both]")
+      c->add_option("--controllers", opt.controllers, "the controllers to fly [default: both]")
           ->type_name("NAME")
           ->delimiter(',')
-          ->check(CLI::IsMember(sim::slungLoadControllers()));
+          ->check(oneOf(sim::slungLoadControllers()));
   cli.values[ctl] = sim::slungLoadControllers();
   addConfigOption(c, opt,
                   "YAML configuration (sections sim, model, reference, mpc, unaware, plant; see "
@@ -575,7 +588,7 @@ std::unique_ptr<Cli> makeCli(const std::string& version) {
   CLI::Option* sh = k.completion->add_option("shell", k.completionShell, "the shell")
                         ->type_name("bash|zsh")
                         ->required()
-                        ->check(CLI::IsMember({"bash", "zsh"}));
+                        ->check(oneOf({"bash", "zsh"}));
   k.values[sh] = {"bash", "zsh"};
   // "Commands:" rather than CLI11's "Subcommands:" in every help
   const std::function<void(CLI::App*)> regroup = [&](CLI::App* a) {

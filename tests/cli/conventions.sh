@@ -82,6 +82,10 @@ if printf '%s' "$ERR" | grep -qF "did you mean"; then fail "a short option got a
 expect 2 "an option far from every name" -- "$OMMPC" check --zzzzzz
 has err "unknown option '--zzzzzz'"
 if printf '%s' "$ERR" | grep -qF "did you mean"; then fail "a far option got a did-you-mean: $ERR"; else ok "no did-you-mean for a far option"; fi
+expect 2 "a misspelt --plant" -- "$OMMPC" sim quadrotor -t hover --plant idael
+has err "ommpc: error: --plant: 'idael' is not one of ideal, realistic; did you mean 'ideal'?"
+expect 2 "a misspelt slung-load controller" -- "$OMMPC" sim slung-load --controllers ommpc-unawar
+has err "did you mean 'ommpc-unaware'?"
 expect 1 "a misspelt trajectory" -- "$OMMPC" sim quadrotor -t hovr -q
 has err "unknown trajectory 'hovr'"
 has err "did you mean 'hover'?"
