@@ -8,6 +8,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -27,6 +28,17 @@
 namespace ommpc::app {
 
 namespace {
+
+// A name as Markdown text: every character Markdown could read as syntax (a link, HTML, emphasis)
+// backslash-escaped, so that a trajectory file named "x](javascript:...)" stays text.
+std::string markdownText(const std::string& name) {
+  std::string o;
+  for (const char c : name) {
+    if (std::string_view("\\`*_[]()<>").find(c) != std::string_view::npos) o += '\\';
+    o += c;
+  }
+  return o;
+}
 
 // The replays as links in report.html: its generator (plot_compare.py) shows report.md's
 // "[name](file)" as text (HTML-escaped, ' as &#x27;); that text becomes a link, and a replay not
@@ -53,7 +65,7 @@ void linkReplays(const OutputDir& out,
     // appended piecewise: "<literal>" + std::string&& trips g++ 12's -Wrestrict
     std::string link("<a href=\""), text("[");
     link.append(esc(file)).append("\">").append(esc(name)).append("</a>");
-    text.append(esc(name)).append("](").append(esc(file)).append(")");
+    text.append(esc(markdownText(name))).append("](").append(esc(file)).append(")");
     const std::size_t at = html.find(text);
     if (at != std::string::npos) {
       html.replace(at, text.size(), link);
@@ -180,32 +192,27 @@ int runCompare(const CompareOptions& opt) {
     report +=
         "\n## 3-D replay\n\nEvery controller's flight in one scene (open in a browser; "
         "docs/replay.md):\n\n";
-    for (const auto& [name, file] : replays) report += "* [" + name + "](" + file + ")\n";
+    for (const auto& [name, file] : replays)
+      report += "* [" + markdownText(name) + "](" + file + ")\n";
   }
   out.write("report.md", report);
   if (opt.json) {
     std::cout << json;
   } else {
-    const std::vector<TableColumn> cols{{"controller", "", "", true, true},
-                                        {"trajectory", "", "", true, true},
-                                        {"pos_mean", "pos_err_mean_m", "m"},
-                                        {"pos_rms", "pos_err_rms_m", "m", false},
-                                        {"pos_max", "pos_err_max_m", "m"},
-                                        {"att_mean", "att_err_mean_deg", "deg"},
-                                        {"att_max", "att_err_max_deg", "deg"},
-                                        {"thr_max", "max_thrust_g", "g", false},
-                                        {"rate_max", "max_rate_dps", "deg/s", false},
-                                        {"failed", "", "", true, true},
-                                        {"step_med", "step_us_median", "us"},
-                                        {"step_p99", "step_us_p99", "us", false},
-                                        {"step_max", "step_us_max", "us", false}};
+    // the columns are the keys of comparisonJson (summary.json, --json)
+    const std::vector<TableColumn> cols{
+        {"controller", "", "", true, true},       {"trajectory", "", "", true, true},
+        {"pos_mean", "pos_err_mean_m", "m"},      {"pos_max", "pos_err_max_m", "m"},
+        {"att_mean", "att_err_mean_deg", "deg"},  {"att_max", "att_err_max_deg", "deg"},
+        {"failed", "failed", "", true, true},     {"step_med", "step_us_median", "us"},
+        {"step_p99", "step_us_p99", "us", false}, {"flown", "sim_time_s", "s", false}};
     std::vector<std::vector<std::string>> cells;
     for (const auto& r : rows) {
       const auto& s = r.summary;
-      cells.push_back({s.controller, s.trajectory, cellf(s.posErrMean, 4), cellf(s.posErrRms, 4),
-                       cellf(s.posErrMax, 4), cellf(s.attErrMeanDeg, 2), cellf(s.attErrMaxDeg, 2),
-                       cellf(s.maxThrustG, 2), cellf(s.maxRateDps, 0), r.failed() ? "yes" : "no",
-                       cellf(s.stepUsMedian, 1), cellf(s.stepUsP99, 1), cellf(s.stepUsMax, 1)});
+      cells.push_back({s.controller, s.trajectory, cellf(s.posErrMean, 4), cellf(s.posErrMax, 4),
+                       cellf(s.attErrMeanDeg, 2), cellf(s.attErrMaxDeg, 2),
+                       r.failed() ? "yes" : "no", cellf(s.stepUsMedian, 1), cellf(s.stepUsP99, 1),
+                       cellf(s.simTime, 2)});
     }
     std::fputs(formatTable(cols, cells, opt.wide).c_str(), stdout);
   }

@@ -63,7 +63,8 @@ void runPlotScript(const OutputDir& out, const std::string& scriptName, const ch
 }
 
 std::string formatTable(const std::vector<TableColumn>& columns,
-                        const std::vector<std::vector<std::string>>& rows, bool wide) {
+                        const std::vector<std::vector<std::string>>& rows, bool wide,
+                        const std::string& legendTitle) {
   std::vector<std::size_t> shown;
   for (std::size_t c = 0; c < columns.size(); ++c)
     if (wide || columns[c].narrow) shown.push_back(c);
@@ -92,13 +93,14 @@ std::string formatTable(const std::vector<TableColumn>& columns,
   for (std::size_t c : shown) {
     const TableColumn& col = columns[c];
     if (col.header.empty() || (col.key.empty() && col.unit.empty())) continue;
+    // a column named as its key (failed): the key without "= key"
     std::string item = col.header;
     if (!col.key.empty() && col.key != col.header) item += " = " + col.key;
     if (!col.unit.empty()) item += " (" + col.unit + ")";
     items.push_back(item);
   }
   if (!items.empty()) {
-    std::string legend = "JSON keys:";
+    std::string legend = legendTitle;
     std::size_t col = legend.size();
     for (std::size_t i = 0; i < items.size(); ++i) {
       const std::string item = items[i] + (i + 1 < items.size() ? "," : "");

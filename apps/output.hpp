@@ -73,11 +73,13 @@ struct TableColumn {
   bool left = false;   ///< text: left-aligned (numbers are right-aligned)
 };
 /// A table for the terminal: the header, the rows (cells already formatted, one per column) and,
-/// under it, a legend naming each short header's JSON key and unit. Only the narrow columns
-/// unless `wide`; each column as wide as its longest cell. The narrow tables of the verbs fit
-/// 100 columns (tests/cli/conventions.sh).
+/// under it, a legend (headed `legendTitle`) naming each short header's JSON key (or, for a verb
+/// without JSON, what the column shows) and unit. Only the narrow columns unless `wide`; each
+/// column as wide as its longest cell. The narrow tables of the verbs fit 100 columns
+/// (tests/cli/conventions.sh).
 std::string formatTable(const std::vector<TableColumn>& columns,
-                        const std::vector<std::vector<std::string>>& rows, bool wide);
+                        const std::vector<std::vector<std::string>>& rows, bool wide,
+                        const std::string& legendTitle = "JSON keys:");
 /// A number for a table cell: printf's %.<decimals>f (or %.<decimals>e when `scientific`).
 std::string cellf(double value, int decimals, bool scientific = false);
 

@@ -73,18 +73,29 @@ std::string resultsTable(sim::PlantMode plant, const std::vector<std::uint64_t>&
 
 // The table of a study for the terminal: one row per trajectory and result set, in 100 columns;
 // `wide`: the Markdown table of resultsTable (one column per result set, as -o writes it).
+// `json`: the verb has JSON output (study): the legend names its keys; otherwise (ablation) it
+// says what each column shows.
 std::string terminalTable(const char* setName, sim::PlantMode plant,
                           const std::vector<std::uint64_t>& seeds,
                           const std::vector<std::string>& columns,
-                          const std::vector<std::vector<sim::StudyCell>>& results, bool wide) {
+                          const std::vector<std::vector<sim::StudyCell>>& results, bool wide,
+                          bool json) {
   if (wide) return resultsTable(plant, seeds, columns, results);
-  const std::vector<TableColumn> cols{{"trajectory", "", "", true, true},
+  const std::vector<TableColumn> cols =
+      json ? std::vector<TableColumn>{{"trajectory", "", "", true, true},
                                       {setName, "", "", true, true},
                                       {"pos_mean", "pos_err_mean_m", "m"},
                                       {"att_mean", "att_err_mean_deg", "deg"},
                                       {"step_p99", "step_us_p99_max", "us"},
                                       {"failed", "failed_runs", ""},
-                                      {"runs", "runs", ""}};
+                                      {"runs", "runs", ""}}
+           : std::vector<TableColumn>{{"trajectory", "", "", true, true},
+                                      {setName, "", "", true, true},
+                                      {"pos_mean", "mean position error", "m"},
+                                      {"att_mean", "mean attitude error", "deg"},
+                                      {"step_p99", "largest p99 control step", "us"},
+                                      {"failed", "runs failed", ""},
+                                      {"runs", "runs (trajectory x seed)", ""}};
   std::vector<std::vector<std::string>> cells;
   for (std::size_t t = 0; !results.empty() && t < results[0].size(); ++t)
     for (std::size_t k = 0; k < results.size(); ++k) {
@@ -95,7 +106,7 @@ std::string terminalTable(const char* setName, sim::PlantMode plant,
     }
   std::ostringstream o;
   o << "Means over seeds " << seedList(seeds) << ", " << toString(plant) << " plant.\n"
-    << formatTable(cols, cells, false);
+    << formatTable(cols, cells, false, json ? "JSON keys:" : "Columns:");
   return o.str();
 }
 
@@ -141,7 +152,8 @@ int runAblation(const StudyOptions& opt) {
   for (const auto& v : variants) legend << "- **" << v.name << "**: " << v.description << "\n";
   md << resultsTable(cfg.plant, seeds, names, results) << legend.str();
   if (!opt.out.empty()) io::writeFileAtomic(opt.out, md.str());
-  std::cout << terminalTable("variant", cfg.plant, seeds, names, results, opt.wide) << legend.str();
+  std::cout << terminalTable("variant", cfg.plant, seeds, names, results, opt.wide, false)
+            << legend.str();
   return 0;
 }
 
@@ -174,7 +186,8 @@ int runSeeds(const StudyOptions& opt) {
   }
   if (!opt.out.empty()) io::writeFileAtomic(opt.out, out.str());
   std::cout << (opt.json ? out.str()
-                         : terminalTable("controller", cfg.plant, seeds, ctrls, results, opt.wide));
+                         : terminalTable("controller", cfg.plant, seeds, ctrls, results, opt.wide,
+                                         true));
   return 0;
 }
 
