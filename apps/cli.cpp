@@ -268,7 +268,7 @@ void addBenchCommand(CLI::App& app, BenchOptions& opt) {
 void addSimQuadrotorCommand(Cli& cli, CLI::App& sim, SimQuadrotorOptions& opt) {
   CLI::App* c = sim.add_subcommand(
       "quadrotor",
-      "fly trajectories with the on-manifold MPC (100 Hz, N = 8) on a simulated quadrotor");
+      "fly trajectories with the on-manifold MPC (400 Hz, N = 20) on a simulated quadrotor");
   CLI::Option* t =
       c->add_option("-t,--trajectory", opt.trajectories,
                     "library names (" + reference::joinNames(reference::trajectoryNames()) +
