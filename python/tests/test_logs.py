@@ -38,8 +38,9 @@ def test_hdf5_log_equals_the_csv(cli, tmp_path, args, stem):
     cli(*args, "-q", "--hdf5", "--out", str(tmp_path))
     header, cols = read_csv(tmp_path / f"{stem}.csv")
     with h5py.File(tmp_path / f"{stem}.h5", "r") as f:
-        assert f.attrs["columns"].decode() == ",".join(header)
+        assert f.attrs["columns"] == ",".join(header)  # str: variable-length UTF-8
         assert f.attrs["ommpc_version"]
+        assert f.attrs["controller"] == "ommpc"
         assert sorted(f.keys()) == sorted(header)
         for name in header:
             d = f[name]
@@ -47,7 +48,7 @@ def test_hdf5_log_equals_the_csv(cli, tmp_path, args, stem):
             for a, b in zip(d[()], cols[name]):
                 assert a == pytest.approx(b, rel=1e-8, abs=1e-300), name
             if name in UNITS:
-                assert d.attrs["units"].decode() == UNITS[name], name
+                assert d.attrs["units"] == UNITS[name], name
         assert f["iterations"].dtype.kind == "i"
         assert f["t"].dtype == "float64"
 

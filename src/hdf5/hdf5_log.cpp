@@ -1,9 +1,16 @@
 #include "hdf5_log.hpp"
 
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "ommpc/errors.hpp"
 
@@ -47,15 +54,16 @@ class QuietErrors {
   void* data_ = nullptr;
 };
 
+// A variable-length UTF-8 string attribute (h5py reads it as a str).
 void writeText(hid_t object, const std::string& name, const std::string& text) {
   const Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "make a string type");
-  check(H5Tset_size(type, std::max<std::size_t>(text.size(), 1)), "size attribute " + name);
-  check(H5Tset_strpad(type, H5T_STR_NULLPAD), "pad attribute " + name);
+  check(H5Tset_size(type, H5T_VARIABLE), "size attribute " + name);
+  check(H5Tset_cset(type, H5T_CSET_UTF8), "set the character set of attribute " + name);
   const Handle space(H5Screate(H5S_SCALAR), H5Sclose, "make a scalar space");
   const Handle attr(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
                     H5Aclose, "create attribute " + name);
-  const std::string padded = text.empty() ? std::string(1, '\0') : text;
-  check(H5Awrite(attr, type, padded.data()), "write attribute " + name);
+  const char* data = text.c_str();
+  check(H5Awrite(attr, type, &data), "write attribute " + name);
 }
 
 void writeColumn(hid_t file, const io::Column& c, const Options& opt) {
@@ -93,14 +101,22 @@ std::string fileImage(const io::ColumnTable& table,
   table.rows();  // equal lengths, distinct names
   const QuietErrors quiet;
   const Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "make a file access property list");
-  // The in-memory file grows by this much at a time: the uncompressed size, so that a long log
-  // is not copied over and over as it grows.
-  const std::size_t estimate = 8 * table.rows() * table.columns().size() + (1 << 16);
-  check(H5Pset_fapl_core(fapl, estimate, 0), "use the in-memory driver");
-  std::string image;
+  // The 1.10 file format: smaller object headers and chunk indexes than the 1.8 default (a log
+  // has one dataset per column), readable by HDF5 1.10 and later (h5py on Debian bookworm).
+  check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_LATEST), "set the file format");
+  // HDF5 writes a temporary file (TMPDIR) that is read back and removed: the image of a file
+  // still open (H5Fget_file_image) would carry the open-for-writing mark of its superblock.
+  std::string path = (std::filesystem::temp_directory_path() / "ommpc-log-XXXXXX.h5").string();
+  const int fd = ::mkstemps(path.data(), 3);
+  if (fd < 0) throw IoError("HDF5 log: cannot create " + path + ": " + std::strerror(errno));
+  ::close(fd);
+  const struct Remove {
+    std::string path;
+    ~Remove() { std::remove(path.c_str()); }
+  } remove{path};
   {
-    const Handle file(H5Fcreate("ommpc-log.h5", H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose,
-                      "create the in-memory file");
+    const Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose,
+                      "create " + path);
     for (const auto& [name, text] : attributes) writeText(file, name, text);
     std::string order;
     for (const io::Column& c : table.columns()) {
@@ -108,13 +124,11 @@ std::string fileImage(const io::ColumnTable& table,
       order += (order.empty() ? "" : ",") + c.name;
     }
     writeText(file, "columns", order);  // the CSV's column order
-    check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the in-memory file");
-    const ssize_t size = H5Fget_file_image(file, nullptr, 0);
-    if (size < 0) throw IoError("HDF5 log: cannot get the file image");
-    image.resize(static_cast<std::size_t>(size));
-    if (H5Fget_file_image(file, image.data(), image.size()) != size)
-      throw IoError("HDF5 log: cannot copy the file image");
+    check(H5Fflush(file, H5F_SCOPE_GLOBAL), "write " + path);
   }
+  std::ifstream in(path, std::ios::binary);
+  std::string image((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw IoError("HDF5 log: cannot read back " + path);
   return image;
 }
 

@@ -16,9 +16,9 @@ struct Options {
   int deflate = 1;
 };
 
-/// The bytes of the HDF5 file holding `table` and the root attributes `attributes` (name, text),
-/// built in memory (HDF5's core driver), for io::writeFileAtomic. ommpc::IoError naming the
-/// column when HDF5 fails.
+/// The bytes of the HDF5 file holding `table` and the root attributes `attributes` (name, text:
+/// variable-length UTF-8 strings), for io::writeFileAtomic; HDF5 writes it as a temporary file
+/// in TMPDIR, which is removed. ommpc::IoError naming the column when HDF5 fails.
 std::string fileImage(const io::ColumnTable& table,
                       const std::vector<std::pair<std::string, std::string>>& attributes,
                       const Options& options = {});

@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -86,8 +88,17 @@ std::string safeFileStem(const std::string& name) {
   while (!last.empty() && last.back() == '/') last.pop_back();
   const auto slash = last.find_last_of('/');
   if (slash != std::string::npos) last = last.substr(slash + 1);
+  // A file extension (".csv", ".yaml", ".h5": up to 5 letters and digits, one letter at least)
+  // goes; anything else after the last dot is part of the name ("hover@1.2" keeps its scale).
   const auto dot = last.find_last_of('.');
-  if (dot != std::string::npos && dot > 0) last = last.substr(0, dot);
+  if (dot != std::string::npos && dot > 0) {
+    const std::string ext = last.substr(dot + 1);
+    const auto alnum = [](unsigned char c) { return std::isalnum(c) != 0; };
+    const auto alpha = [](unsigned char c) { return std::isalpha(c) != 0; };
+    if (!ext.empty() && ext.size() <= 5 && std::all_of(ext.begin(), ext.end(), alnum) &&
+        std::any_of(ext.begin(), ext.end(), alpha))
+      last = last.substr(0, dot);
+  }
   std::string out;
   for (const char ch : last) {
     if (out.size() == 64) break;

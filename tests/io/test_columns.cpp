@@ -94,11 +94,15 @@ std::string readText(hid_t object, const char* name) {
   const hid_t a = H5Aopen(object, name, H5P_DEFAULT);
   EXPECT_GE(a, 0) << name;
   const hid_t type = H5Aget_type(a);
-  std::string text(H5Tget_size(type), '\0');
-  H5Aread(a, type, text.data());
+  EXPECT_TRUE(H5Tis_variable_str(type) > 0) << name << ": not a variable-length string";
+  EXPECT_EQ(H5Tget_cset(type), H5T_CSET_UTF8) << name;
+  char* text = nullptr;
+  EXPECT_GE(H5Aread(a, type, &text), 0) << name;
+  std::string out = text ? text : "";
+  H5free_memory(text);
   H5Tclose(type);
   H5Aclose(a);
-  return text.substr(0, text.find('\0'));
+  return out;
 }
 
 class Hdf5Log : public ::testing::TestWithParam<int> {};

@@ -118,6 +118,10 @@ TEST(SafeFileStem, NamesBecomeOneHarmlessComponent) {
   EXPECT_EQ(io::safeFileStem("../../etc/passwd"), "passwd");
   EXPECT_EQ(io::safeFileStem("we\"ird\\x.csv"), "we_ird_x");
   EXPECT_EQ(io::safeFileStem("x';touch P;'"), "x__touch_P__");
+  EXPECT_EQ(io::safeFileStem("hover@1.2"), "hover_1_2");  // a scale, not an extension
+  EXPECT_EQ(io::safeFileStem("yard-loop.csv_on_hills"), "yard-loop_csv_on_hills");
+  EXPECT_EQ(io::safeFileStem("run.h5"), "run");
+  EXPECT_EQ(io::safeFileStem(".hidden"), "_hidden");
   EXPECT_EQ(io::safeFileStem(""), "unnamed");
   EXPECT_EQ(io::safeFileStem("/"), "unnamed");
   const std::regex ok("[A-Za-z0-9_-]{1,64}");

@@ -23,9 +23,11 @@ void ensureDirectory(const std::string& dir);
 /// cannot be removed.
 void removeStale(const std::string& path);
 
-/// A file-name stem made from data (a trajectory's or path's name, a file name): the stem of its
-/// last path component with every byte other than [A-Za-z0-9_-] replaced by '_', at most 64
-/// bytes; "unnamed" when nothing is left. Never '.', '..', empty, or containing '/'.
+/// A file-name stem made from data (a trajectory's or path's name, a file name): its last path
+/// component without a file extension (up to 5 letters and digits after the last dot, one
+/// letter at least: "good.csv" → "good", "hover@1.2" → "hover_1_2"), every byte other than
+/// [A-Za-z0-9_-] replaced by '_', at most 64 bytes; "unnamed" when nothing is left. Never '.',
+/// '..', empty, or containing '/'.
 std::string safeFileStem(const std::string& name);
 
 /// Hands out distinct file stems: the first request for a stem gets it unchanged, later ones get
