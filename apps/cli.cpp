@@ -17,6 +17,8 @@
 
 #include "../src/util/input.hpp"
 #include "../src/util/text.hpp"
+#include "ommpc/config/reader.hpp"
+#include "ommpc/errors.hpp"
 #include "ommpc/reference/path2d.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/compare.hpp"
@@ -189,6 +191,22 @@ CLI::Validator oneOf(const std::vector<std::string>& names) {
       desc + "}");
 }
 
+// A seed as config::parseSeed reads it (a non-negative 64-bit integer): checked while parsing,
+// so that "--seed abc" is a usage error (exit 2) like any other malformed value.
+CLI::Validator seedValue() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          config::parseSeed(text, "seed");
+        } catch (const ommpc::ConfigError& e) {
+          const std::string m = e.what();
+          return m.rfind("seed: ", 0) == 0 ? m.substr(6) : m;
+        }
+        return {};
+      },
+      "");
+}
+
 const std::vector<std::string> kPlants{"ideal", "realistic"};
 const CLI::Range kPositiveInt(1, std::numeric_limits<int>::max());
 
@@ -206,7 +224,8 @@ void addPlantOption(Cli& cli, CLI::App* c, Opt& opt, const char* builtIn = "real
 template <class Opt>
 void addSeedOption(CLI::App* c, Opt& opt, const std::string& help) {
   c->add_option("--seed", opt.seed, help + " [default: the configuration's sim.seed]")
-      ->type_name("N");
+      ->type_name("N")
+      ->check(seedValue());
 }
 template <class Opt>
 void addConfigOption(CLI::App* c, Opt& opt, const std::string& help) {
@@ -463,7 +482,10 @@ void addStudyOptions(Cli& cli, CLI::App* c, StudyOptions& opt, const char* seeds
   cli.values[t] = reference::trajectoryNames();
   addConfigOption(c, opt, "YAML configuration (as for sim quadrotor)");
   addPlantOption(cli, c, opt);
-  c->add_option("--seeds", opt.seeds, seedsHelp)->type_name("N")->delimiter(',');
+  c->add_option("--seeds", opt.seeds, seedsHelp)
+      ->type_name("N")
+      ->delimiter(',')
+      ->check(seedValue());
   c->add_flag("-q,--quiet", opt.quiet, "no progress lines");
 }
 

@@ -104,8 +104,8 @@ int runCompare(const CompareOptions& opt) {
   for (std::size_t i = 0; i < opt.timeScales.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (opt.timeScales[i] == opt.timeScales[j])
-        throw ConfigError("--time-scale: " + (std::ostringstream() << opt.timeScales[i]).str() +
-                          " given twice");
+        throw CommandLineError(
+            "--time-scale: " + (std::ostringstream() << opt.timeScales[i]).str() + " given twice");
   struct Case {
     reference::TrajectoryPtr traj;
     std::string base;

@@ -27,6 +27,17 @@ int missingSubcommand(const CLI::App& app) {
   return kExitUsage;
 }
 
+// The command that ran ("ommpc sim quadrotor"): the one whose --help a usage error suggests.
+std::string commandPath(const CLI::App& app) {
+  std::string path = app.get_name();
+  for (const CLI::App* a = &app;;) {
+    const std::vector<CLI::App*> subs = a->get_subcommands();
+    if (subs.empty()) return path;
+    a = subs.front();
+    path += " " + a->get_name();
+  }
+}
+
 int dispatch(const Cli& c) {
   if (c.app.got_subcommand("check")) return runCheck(c.check);
   if (c.app.got_subcommand("bench")) return runBench(c.bench);
@@ -73,6 +84,8 @@ int main(int argc, char** argv) {
   }
   try {
     return dispatch(*cli);
+  } catch (const CommandLineError& e) {
+    return usageError({e.what(), commandPath(cli->app)});
   } catch (const ommpc::IoError& e) {
     std::cerr << "ommpc: error: " << e.what() << "\n";
     return kExitIo;

@@ -5,9 +5,17 @@
 #include <string>
 #include <vector>
 
+#include "ommpc/errors.hpp"
 #include "ommpc/io/files.hpp"
 
 namespace ommpc::app {
+
+/// A usage error found after parsing: the options given together do not make sense (`-t`
+/// missing, `--trials` without `--scenario recovery`, ...). apps/main.cpp prints it with the
+/// command's --help hint and exits kExitUsage (2), as for a parse error.
+struct CommandLineError : ConfigError {
+  using ConfigError::ConfigError;
+};
 
 /// The exit codes of `ommpc` (docs/cli.md).
 inline constexpr int kExitOk = 0;        ///< success

@@ -80,15 +80,16 @@ int runRecovery(const SimQuadrotorOptions& opt, const sim::QuadrotorSimConfig& c
   ro.trials = opt.trials;
   ro.seed = cfg.seed;
   if (opt.figureTrial >= opt.trials)
-    throw ConfigError("--figure-trial " + std::to_string(opt.figureTrial) + " is not among the " +
-                      std::to_string(opt.trials) + " trials");
+    throw CommandLineError("--figure-trial " + std::to_string(opt.figureTrial) +
+                           " is not among the " + std::to_string(opt.trials) + " trials");
   std::vector<std::string> ctrls = opt.controllers;
   if (ctrls.empty()) ctrls = sim::recoveryControllers();
   for (std::size_t i = 0; i < ctrls.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
-      if (ctrls[i] == ctrls[j]) throw ConfigError("--controllers: '" + ctrls[i] + "' given twice");
+      if (ctrls[i] == ctrls[j])
+        throw CommandLineError("--controllers: '" + ctrls[i] + "' given twice");
   OutputDir out;
-  if (!opt.out.empty() || opt.plot)
+  if (!opt.out.empty() || opt.plot || opt.hdf5)
     out = OutputDir(opt.out.empty() ? "ommpc-recovery" : opt.out,
                     {"summary.json", "config.yaml", "recovery.md", "trials.csv"});
   const bool tty = !opt.quiet && isatty(STDERR_FILENO);
@@ -125,9 +126,11 @@ int runRecovery(const SimQuadrotorOptions& opt, const sim::QuadrotorSimConfig& c
     for (const auto& c : ctrls) {
       std::vector<sim::QuadrotorLogRow> log;
       sim::runRecoveryTrial(cfg, c, ro, opt.figureTrial, &log);
-      std::ostringstream os;
-      sim::writeCsvLog(os, log);
-      logs.push_back(out.write(out.uniqueName(tag + c, ".csv"), os.str()));
+      logs.push_back(writeLog(out, out.uniqueName(tag + c, ".csv"), sim::quadrotorLogTable(log),
+                              opt.hdf5,
+                              {{"trajectory", "recovery trial " + std::to_string(opt.figureTrial)},
+                               {"controller", c},
+                               {"plant", sim::toString(cfg.plant)}}));
     }
     writeRunRecord(out, cfg, json);
     if (opt.plot) {
@@ -147,17 +150,19 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
   if (!opt.seed.empty()) cfg.seed = config::parseSeed(opt.seed, "--seed");
   if (opt.scenario == "recovery") {
-    if (opt.replay) throw ConfigError("--replay: not available with --scenario recovery");
+    if (opt.replay) throw CommandLineError("--replay: not available with --scenario recovery");
     if (!opt.trajectories.empty() || !opt.waypoints.empty())
-      throw ConfigError("--scenario recovery flies its own starts: drop -t / --waypoints");
+      throw CommandLineError("--scenario recovery flies its own starts: drop -t / --waypoints");
     return runRecovery(opt, cfg);
   }
-  if (opt.trajectories.empty()) throw ConfigError("give -t/--trajectory (or --scenario recovery)");
+  if (opt.trajectories.empty())
+    throw CommandLineError("give -t/--trajectory (or --scenario recovery)");
   if (!opt.controllers.empty() || opt.trials != 1000 || opt.figureTrial != 0)
-    throw ConfigError("--controllers, --trials and --figure-trial belong to --scenario recovery");
+    throw CommandLineError(
+        "--controllers, --trials and --figure-trial belong to --scenario recovery");
   if (!opt.waypoints.empty() && std::find(opt.trajectories.begin(), opt.trajectories.end(),
                                           "min-snap") == opt.trajectories.end())
-    throw ConfigError(
+    throw CommandLineError(
         "--waypoints is read by the min-snap trajectory only, which is not among "
         "the chosen trajectories");
 

@@ -34,8 +34,8 @@ int runSimSlungLoad(const SimSlungLoadOptions& opt) {
   for (std::size_t i = 0; i < controllers.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (controllers[i] == controllers[j])
-        throw ConfigError("--controllers: '" + controllers[i] +
-                          "' is given twice (each controller runs once)");
+        throw CommandLineError("--controllers: '" + controllers[i] +
+                               "' is given twice (each controller runs once)");
 
   OutputDir out;
   if (!opt.out.empty() || opt.plot)

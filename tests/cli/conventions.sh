@@ -111,6 +111,19 @@ expect 2 "an extra argument" -- "$OMMPC" check extra
 has err "ommpc: error: "
 expect 2 "an unknown shell" -- "$OMMPC" completion fish
 has err "Run 'ommpc completion --help' for usage."
+# found after parsing (options that do not go together) and malformed seeds: exit 2 and the hint
+expect 2 "sim quadrotor without -t" -- "$OMMPC" sim quadrotor
+has err "Run 'ommpc sim quadrotor --help' for usage."
+expect 2 "--trials without --scenario recovery" -- "$OMMPC" sim quadrotor -t hover --trials 5
+has err "Run 'ommpc sim quadrotor --help' for usage."
+expect 2 "--replay with --scenario recovery" -- "$OMMPC" sim quadrotor --scenario recovery --replay
+has err "ommpc: error: --replay"
+for seed in abc -5 1.5; do
+  expect 2 "--seed $seed" -- "$OMMPC" sim quadrotor -t hover --seed "$seed"
+  has err "Run 'ommpc sim quadrotor --help' for usage."
+done
+expect 2 "--seeds 1,x" -- "$OMMPC" study --seeds 1,x
+has err "Run 'ommpc study --help' for usage."
 
 # ---- --version, -V
 VERSION_RE='^ommpc [0-9]+\.[0-9]+\.[0-9]+ \(([0-9a-f]+(-dirty)?|unknown), [A-Za-z]+\)$'

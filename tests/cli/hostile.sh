@@ -120,12 +120,12 @@ expect 0 "its config.yaml reads back" -- \
   "$OMMPC" sim ugv -s plane -p figure-eight --plant ideal -q -c fast/config.yaml
 expect 0 "a quadrotor config.yaml reads back" -- \
   "$OMMPC" sim quadrotor -t hover --plant ideal -q -c full/../weird/config.yaml
-expect 1 "--seed -1" -- "$OMMPC" sim quadrotor -t hover -q --seed -1
+expect 2 "--seed -1" -- "$OMMPC" sim quadrotor -t hover -q --seed -1
 contains "--seed"
-expect 1 "--seed 2^64" -- "$OMMPC" sim quadrotor -t hover -q --seed 18446744073709551616
+expect 2 "--seed 2^64" -- "$OMMPC" sim quadrotor -t hover -q --seed 18446744073709551616
 expect 0 "--seed 2^64 - 1" -- "$OMMPC" sim quadrotor -t hover --plant ideal -q --seed 18446744073709551615
-expect 1 "--seeds 1,-2" -- "$OMMPC" study -t hover --controllers geometric --seeds 1,-2 -q
-expect 1 "--waypoints without the min-snap trajectory" -- \
+expect 2 "--seeds 1,-2" -- "$OMMPC" study -t hover --controllers geometric --seeds 1,-2 -q
+expect 2 "--waypoints without the min-snap trajectory" -- \
   "$OMMPC" sim quadrotor -t hover -q --waypoints "$SRC/examples/trajectories/waypoints.csv"
 contains "min-snap"
 expect 2 "identify --max-delay nan" -- "$OMMPC" identify weird/summary.json --max-delay nan
