@@ -236,9 +236,12 @@ void addConfigOption(CLI::App* c, Opt& opt, const std::string& help) {
 void addWideFlag(CLI::App* c, bool& wide) {
   c->add_flag("--wide", wide, "every column of the summary table (the default fits 100 columns)");
 }
+// `plot`: what --plot writes, e.g. "<stem>_tracking.png"; into --out, or ommpc-out/ without it.
 template <class Opt>
-void addSimOutputFlags(CLI::App* c, Opt& opt) {
-  c->add_flag("--plot", opt.plot, "write PNG figures (needs python3-matplotlib) into --out");
+void addSimOutputFlags(CLI::App* c, Opt& opt, const std::string& plot) {
+  c->add_flag("--plot", opt.plot,
+              "write PNG figures (" + plot +
+                  "; needs python3-matplotlib) into --out [default dir: ommpc-out]");
   c->add_flag("--json", opt.json, "print the summary as JSON instead of a table");
   c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
 }
@@ -327,8 +330,12 @@ void addSimQuadrotorCommand(Cli& cli, CLI::App& sim, SimQuadrotorOptions& opt) {
   addOut(c, opt.out,
          "write <trajectory>.csv logs, config.yaml (resolved) and summary.json here [default: "
          "no files]");
-  addSimOutputFlags(c, opt);
-  addReplayFlag(c, opt.replay, "write replay.html (a 3-D replay of each flight) into --out");
+  addSimOutputFlags(c, opt,
+                    "<trajectory>_tracking.png, <trajectory>_timing.png; --scenario recovery: "
+                    "recovery_trial<N>.png into ommpc-recovery/ by default");
+  addReplayFlag(c, opt.replay,
+                "write <trajectory>-replay.html (a 3-D replay of each flight, docs/replay.md) "
+                "into --out [default dir: ommpc-out]");
   addHdf5Flag(c, opt.hdf5);
   addWideFlag(c, opt.wide);
   c->footer(
@@ -361,8 +368,11 @@ void addSimUgvCommand(Cli& cli, CLI::App& sim, SimUgvOptions& opt) {
   addPlantOption(cli, c, opt);
   addSeedOption(c, opt, "random seed");
   addOut(c, opt.out, "write the CSV log, config.yaml and summary.json here [default: no files]");
-  addSimOutputFlags(c, opt);
-  addReplayFlag(c, opt.replay, "write replay.html (a 3-D replay on the surface) into --out");
+  addSimOutputFlags(c, opt, "<path>_on_<surface>_tracking.png");
+  addReplayFlag(
+      c, opt.replay,
+      "write <path>_on_<surface>-replay.html (a 3-D replay on the surface, docs/replay.md) into "
+      "--out [default dir: ommpc-out]");
   addHdf5Flag(c, opt.hdf5);
   addWideFlag(c, opt.wide);
   c->footer(
@@ -387,7 +397,7 @@ void addSimPendulumCommand(Cli& cli, CLI::App& sim, SimPendulumOptions& opt) {
   addSeedOption(c, opt, "random seed");
   addOut(c, opt.out, "write the CSV log, config.yaml and summary.json here [default: no files]");
   c->add_flag("--keys", opt.keys, "list the configuration keys with defaults and ranges, and exit");
-  addSimOutputFlags(c, opt);
+  addSimOutputFlags(c, opt, "pendulum_tracking.png");
   addWideFlag(c, opt.wide);
   c->footer(
       "Examples:\n"
@@ -422,7 +432,7 @@ void addSimSlungLoadCommand(Cli& cli, CLI::App& sim, SimSlungLoadOptions& opt) {
          "write slung-load-<controller>.csv, config.yaml and summary.json here [default: no "
          "files]");
   c->add_flag("--keys", opt.keys, "list the configuration keys with defaults and ranges, and exit");
-  addSimOutputFlags(c, opt);
+  addSimOutputFlags(c, opt, "slung-load_tracking.png");
   addWideFlag(c, opt.wide);
   c->footer(
       "Examples:\n"
@@ -462,7 +472,8 @@ void addCompareCommand(Cli& cli, CLI::App& app, CompareOptions& opt) {
               "skip the figures and the HTML page (no Python needed)");
   c->add_flag("-q,--quiet", opt.quiet, "no progress indicator");
   addReplayFlag(c, opt.replay,
-                "write replay.html (every controller's flight in one 3-D scene) into --out");
+                "write <trajectory>-replay.html (every controller's flight in one 3-D scene, "
+                "docs/replay.md) into --out [default dir: ommpc-report]");
   addHdf5Flag(c, opt.hdf5);
   addWideFlag(c, opt.wide);
   c->footer(
