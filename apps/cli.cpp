@@ -780,6 +780,7 @@ void collect(const Cli& cli, const CLI::App* app, std::vector<CommandEntry>& com
       v.kind = "none";
     }
     if (o->get_positional()) {
+      if (app == cli.help) v.values = subcommandNames(&cli.app);  // `ommpc help <TAB>`
       c.words.insert(c.words.end(), v.values.begin(), v.values.end());
       continue;
     }
@@ -804,8 +805,13 @@ struct ShellSyntax {
   const char* tail;  // after the last `esac`
 };
 
+// bash: compgen's candidates one a line into COMPREPLY (mapfile, so that a file name with spaces
+// stays one candidate), and `compopt -o filenames` where files are offered (bash then quotes
+// them and marks directories; it fails outside a completion, hence 2>/dev/null).
 std::string bashOffer(const std::string& words, bool files) {
-  return "COMPREPLY=($(compgen -W \"" + words + "\"" + (files ? " -f" : "") + " -- \"$cur\"))";
+  return std::string(files ? "compopt -o filenames 2>/dev/null; " : "") +
+         "mapfile -t COMPREPLY < <(compgen -W \"" + words + "\"" + (files ? " -f" : "") +
+         " -- \"$cur\")";
 }
 std::string zshOffer(const std::string& words, bool files) {
   return "compadd -- " + words + (files ? "; _files" : "");
@@ -821,7 +827,8 @@ const ShellSyntax kBash{
     "  cmd=ommpc\n"
     "  for ((i = 1; i < COMP_CWORD; i++)); do\n"
     "    w=\"${COMP_WORDS[i]}\"\n",
-    bashOffer, "COMPREPLY=($(compgen -f -- \"$cur\"))", "COMPREPLY=($(compgen -d -- \"$cur\"))",
+    bashOffer, "compopt -o filenames 2>/dev/null; mapfile -t COMPREPLY < <(compgen -f -- \"$cur\")",
+    "compopt -o filenames 2>/dev/null; mapfile -t COMPREPLY < <(compgen -d -- \"$cur\")",
     "  return 0\n"
     "}\n"
     "complete -o default -F _ommpc ommpc\n"};
@@ -873,12 +880,25 @@ std::string shellScript(const ShellSyntax& sh, const std::vector<CommandEntry>& 
   o << "  esac\n" << sh.tail;
   return o.str();
 }
+
+// `ommpc help COMMAND...`: after "help" (and each command named after it) the names of the
+// subcommands of the command named so far ("ommpc help sim" -> quadrotor, ugv, ...).
+void collectHelp(const CLI::App* app, const std::string& path,
+                 std::vector<CommandEntry>& commands) {
+  for (const CLI::App* s : namedSubcommands(app)) {
+    const std::vector<std::string> subs = subcommandNames(s);
+    if (subs.empty()) continue;
+    commands.push_back({path + " " + s->get_name(), subs});
+    collectHelp(s, path + " " + s->get_name(), commands);
+  }
+}
 }  // namespace
 
 std::string completionScript(const Cli& cli, const std::string& shell) {
   std::vector<CommandEntry> commands;
   std::vector<ValueEntry> valueOpts;
   collect(cli, &cli.app, commands, valueOpts);
+  collectHelp(&cli.app, "ommpc help", commands);
   return shellScript(shell == "zsh" ? kZsh : kBash, commands, valueOpts);
 }
 

@@ -199,9 +199,28 @@ got=$(complete_words ommpc sim quadrotor -q -t helix)
 [ "$got" = "helix-flips" ] && ok "bash: -t helix -> $got" || fail "bash: -t helix -> '$got'"
 got=$(complete_words ommpc sim ugv --su)
 [ "$got" = "--surface" ] && ok "bash: 'ommpc sim ugv --su' -> $got" || fail "bash: --su -> '$got'"
+got=$(complete_words ommpc help "")
+[ "$got" = "--help -h check bench sim compare tune ablation study identify help completion" ] \
+  && ok "bash: 'ommpc help ' -> $got" || fail "bash: 'ommpc help ' -> '$got'"
+got=$(complete_words ommpc help sim "")
+[ "$got" = "quadrotor ugv pendulum slung-load" ] && ok "bash: 'ommpc help sim ' -> $got" \
+  || fail "bash: 'ommpc help sim ' -> '$got'"
+# a file name with spaces is one candidate (each candidate in [] here)
+mkdir -p spaced && touch "spaced/my traj.csv" "spaced/my other.yaml"
+complete_each() {
+  bash -c 'source ./ommpc.bash; COMP_WORDS=("$@"); COMP_CWORD=$(($# - 1)); _ommpc; printf "[%s]" "${COMPREPLY[@]}"' _ "$@"
+}
+got=$(complete_each ommpc sim quadrotor -t "spaced/my t")
+[ "$got" = "[spaced/my traj.csv]" ] && ok "bash: a file name with spaces -> $got" \
+  || fail "bash: a file name with spaces -> '$got'"
+got=$(complete_each ommpc compare -c "spaced/my o")
+[ "$got" = "[spaced/my other.yaml]" ] && ok "bash: --config, a name with spaces -> $got" \
+  || fail "bash: --config, a name with spaces -> '$got'"
 expect 0 "completion zsh" -- "$OMMPC" completion zsh
 has out "#compdef ommpc"
 has out "compdef _ommpc ommpc"
+has out '"ommpc help") compadd -- --help -h check bench sim compare'
+has out '"ommpc help sim") compadd -- quadrotor ugv pendulum slung-load'
 if command -v zsh >/dev/null; then
   printf '%s\n' "$OUT" >_ommpc
   zsh -f -c 'autoload -U compinit && compinit -u -d ./zcompdump && source ./_ommpc && print -r -- ${_comps[ommpc]}' \
