@@ -139,7 +139,8 @@ int runCompare(const CompareOptions& opt) {
     const std::string stem = out.uniqueName(traj->name(), "");
     std::vector<std::vector<sim::QuadrotorLogRow>> caseLogs;  // --replay: every controller's
     for (const auto& cname : ctrls) {
-      if (tty) std::fprintf(stderr, "\r%-14s on %-24s", cname.c_str(), traj->name().c_str());
+      if (tty)
+        std::fprintf(stderr, "\r%-14s on %-24s", cname.c_str(), terminalSafe(traj->name()).c_str());
       const auto ctrl = sim::makeComparisonController(cname, cfg, model, traj->name());
       std::vector<sim::QuadrotorLogRow> log;
       sim::ComparisonRow row;

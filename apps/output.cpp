@@ -62,24 +62,58 @@ void runPlotScript(const OutputDir& out, const std::string& scriptName, const ch
                 "python3-matplotlib)");
 }
 
+namespace {
+// The columns `s` takes on a terminal: its UTF-8 code points (continuation bytes take none).
+std::size_t displayWidth(const std::string& s) {
+  return static_cast<std::size_t>(std::count_if(
+      s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+}
+// `s` cut to `width` columns with a trailing '~' when longer (at a code point's start).
+std::string truncated(const std::string& s, std::size_t width) {
+  if (width == 0 || displayWidth(s) <= width) return s;
+  std::size_t cols = 0, at = 0;
+  for (; at < s.size(); ++at)
+    if ((static_cast<unsigned char>(s[at]) & 0xC0) != 0x80 && ++cols == width) break;
+  return s.substr(0, at) + "~";
+}
+}  // namespace
+
+std::string terminalSafe(std::string text) {
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return text;
+}
+
 std::string formatTable(const std::vector<TableColumn>& columns,
                         const std::vector<std::vector<std::string>>& rows, bool wide,
                         const std::string& legendTitle) {
   std::vector<std::size_t> shown;
   for (std::size_t c = 0; c < columns.size(); ++c)
     if (wide || columns[c].narrow) shown.push_back(c);
+  // every cell made safe for the terminal (no control byte, no escape sequence) and a long text
+  // (a trajectory file's name) cut to its column's maxWidth; the JSON keeps the full text
+  std::vector<std::vector<std::string>> safe;
+  for (const auto& r : rows) {
+    std::vector<std::string> cells;
+    for (std::size_t c = 0; c < r.size(); ++c) {
+      std::string cell = terminalSafe(r[c]);
+      if (c < columns.size() && columns[c].left) cell = truncated(cell, columns[c].maxWidth);
+      cells.push_back(std::move(cell));
+    }
+    safe.push_back(std::move(cells));
+  }
   std::vector<std::size_t> width(columns.size(), 0);
   for (std::size_t c : shown) {
-    width[c] = columns[c].header.size();
-    for (const auto& r : rows)
-      if (c < r.size()) width[c] = std::max(width[c], r[c].size());
+    width[c] = displayWidth(columns[c].header);
+    for (const auto& r : safe)
+      if (c < r.size()) width[c] = std::max(width[c], displayWidth(r[c]));
   }
   auto line = [&](auto&& cellOf) {
     std::string out;
     for (std::size_t i = 0; i < shown.size(); ++i) {
       const std::size_t c = shown[i];
       const std::string cell = cellOf(c);
-      const std::string pad(width[c] - std::min(width[c], cell.size()), ' ');
+      const std::string pad(width[c] - std::min(width[c], displayWidth(cell)), ' ');
       if (i > 0) out += ' ';
       out += columns[c].left ? cell + pad : pad + cell;
     }
@@ -87,7 +121,7 @@ std::string formatTable(const std::vector<TableColumn>& columns,
     return out + "\n";
   };
   std::string out = line([&](std::size_t c) { return columns[c].header; });
-  for (const auto& r : rows) out += line([&](std::size_t c) { return c < r.size() ? r[c] : ""; });
+  for (const auto& r : safe) out += line([&](std::size_t c) { return c < r.size() ? r[c] : ""; });
   // The legend: "pos_mean = pos_err_mean_m (m), ...", wrapped to 100 columns.
   std::vector<std::string> items;
   for (std::size_t c : shown) {

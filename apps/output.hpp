@@ -79,8 +79,14 @@ struct TableColumn {
   std::string unit;    ///< "m", "deg", ... or ""
   bool narrow = true;  ///< in the default table; false: --wide only
   bool left = false;   ///< text: left-aligned (numbers are right-aligned)
+  /// text (left) only: a longer cell is cut to this many columns, ending in "~"; 0: never
+  std::size_t maxWidth = 24;
 };
-/// A table for the terminal: the header, the rows (cells already formatted, one per column) and,
+/// `text` with every control byte (< 0x20, 0x7f: ESC, newline, ...) replaced by '?', for the
+/// terminal: a name from a file cannot recolour it or split a line.
+std::string terminalSafe(std::string text);
+/// A table for the terminal: the header, the rows (cells already formatted, one per column;
+/// made terminalSafe, text cut to its column's maxWidth with a trailing "~") and,
 /// under it, a legend (headed `legendTitle`) naming each short header's JSON key (or, for a verb
 /// without JSON, what the column shows) and unit. Only the narrow columns unless `wide`; each
 /// column as wide as its longest cell. The narrow tables of the verbs fit 100 columns

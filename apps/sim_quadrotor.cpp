@@ -54,24 +54,26 @@ void printTable(const std::vector<sim::QuadrotorSummary>& rows, bool wide) {
   std::fputs(formatTable(cols, cells, wide).c_str(), stdout);
   for (const auto& s : rows)
     if (s.diverged)
-      std::printf("%s: diverged: %s\n", s.trajectory.c_str(), s.divergeReason.c_str());
+      std::printf("%s: diverged: %s\n", terminalSafe(s.trajectory).c_str(),
+                  terminalSafe(s.divergeReason).c_str());
 }
 
 // Warnings on stderr: a trajectory that ends in motion, a step time too close to the period.
 void warnAbout(const sim::QuadrotorSummary& s) {
+  const std::string name = terminalSafe(s.trajectory);
   if (s.finalReferenceSpeed > sim::kEndInMotionSpeed)
     std::fprintf(stderr,
                  "ommpc: warning: trajectory %s ends in motion: its last sample (t = %.3f s) has "
                  "speed %.3f m/s; the held reference then stops dead and the %.2f s after it "
                  "measure the stop, not tracking (metrics span [0, %.3f] s; end the trajectory "
                  "at rest, e.g. with a braking segment)\n",
-                 s.trajectory.c_str(), s.trajectoryDuration, s.finalReferenceSpeed,
+                 name.c_str(), s.trajectoryDuration, s.finalReferenceSpeed,
                  s.metricsEnd - s.trajectoryDuration, s.metricsEnd);
   if (s.controlPeriod > 0.0 && s.stepUsP99 * 1e-6 > 0.5 * s.controlPeriod)
     std::fprintf(stderr,
                  "ommpc: warning: %s: the p99 control step (%.0f us) exceeds 50 %% of the "
                  "control period (%.0f us): lower mpc.rate or mpc.horizon for this machine\n",
-                 s.trajectory.c_str(), s.stepUsP99, s.controlPeriod * 1e6);
+                 name.c_str(), s.stepUsP99, s.controlPeriod * 1e6);
 }
 
 // `--scenario recovery`: the study's table, per-trial CSV, the inverted trial 0's logs and figure.
@@ -187,7 +189,8 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
   for (const reference::TrajectoryPtr& traj : trajectories) {
     std::vector<sim::QuadrotorLogRow> log;
     const auto progress = [&](double f) {
-      if (tty && f < 1.0) std::fprintf(stderr, "\r%s: %3.0f %%", traj->name().c_str(), 100.0 * f);
+      if (tty && f < 1.0)
+        std::fprintf(stderr, "\r%s: %3.0f %%", terminalSafe(traj->name()).c_str(), 100.0 * f);
     };
     sim::QuadrotorSummary s =
         sim::runQuadrotorSimulation(cfg, traj, out.enabled() ? &log : nullptr, progress);

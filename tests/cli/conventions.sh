@@ -243,6 +243,25 @@ wide=$(widest "$OUT")
 has out "x_turn = roll_turn_deg (deg)"
 has out "y_turn = pitch_turn_deg (deg)"
 has out "pos_rms"
+# a trajectory file named with an escape sequence and a newline: '?' in the table (no ESC byte
+# reaches the terminal, one line per row), the full name in the JSON; a long name is cut with "~"
+bad=$'bad\x1b[31mRED\nline.csv'
+long=a-really-long-trajectory-file-name-for-the-table.csv
+printf 't,x,y,z,yaw\n0,0,0,1,0\n0.5,1,0,1,0\n1,2,0,1,0\n' >"$bad" # ends in motion: a warning
+cp "$bad" "$long"
+expect 0 "sim quadrotor table, hostile names" -- "$OMMPC" sim quadrotor -t "$bad,$long" --plant ideal -q
+if printf '%s' "$OUT" | grep -q $'\x1b'; then fail "the table has an ESC byte: $(printf '%s' "$OUT" | cat -v)"; else ok "no ESC byte in the table"; fi
+has out 'bad?[31mRED?line.csv'
+has out 'a-really-long-trajector~ '
+printf '%s\n' "$OUT" | grep 'RED' | grep -q ' ideal ' && ok "one line per row" \
+  || fail "rows split: $(printf '%s' "$OUT" | cat -v)"
+w=$(widest "$OUT")
+[ "$w" -le 100 ] && ok "hostile names: the table fits 100 columns ($w)" || fail "hostile names: $w wide: $OUT"
+has err 'bad?[31mRED?line.csv ends in motion'
+if printf '%s' "$ERR" | grep -q $'\x1b'; then fail "the warnings have an ESC byte"; else ok "no ESC byte in the warnings"; fi
+expect 0 "sim quadrotor --json, hostile names" -- "$OMMPC" sim quadrotor -t "$bad,$long" --plant ideal -q --json
+has out '"trajectory": "bad\u001b[31mRED\nline.csv"'
+has out "\"trajectory\": \"$long\""
 expect 0 "sim ugv table" -- "$OMMPC" sim ugv -s hills -p figure-eight --plant ideal -q
 w=$(widest "$OUT")
 [ "$w" -le 100 ] && ok "sim ugv table fits 100 columns ($w)" || fail "sim ugv table is $w wide: $OUT"
