@@ -96,6 +96,7 @@ int runCompare(const CompareOptions& opt) {
   if (trajs.empty()) trajs = reference::trajectoryNames();
   // every name checked before anything flies (a typo fails early)
   const std::vector<std::string> ctrls = sim::resolveComparisonControllers(opt.controllers);
+  requireDistinct(ctrls, "--controllers");  // each controller's log is named after it
   const reference::TrajectoryOptions topt = sim::trajectoryOptions(cfg);
   const models::Quadrotor model = sim::vehicleModel(cfg);
   // every trajectory is resolved before anything flies or is written; with --time-scale each is

@@ -78,6 +78,13 @@ std::string truncated(const std::string& s, std::size_t width) {
 }
 }  // namespace
 
+void requireDistinct(const std::vector<std::string>& names, const std::string& option) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (names[i] == names[j])
+        throw CommandLineError(option + ": '" + terminalSafe(names[i]) + "' given twice");
+}
+
 std::string terminalSafe(std::string text) {
   for (char& c : text)
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';

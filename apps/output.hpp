@@ -58,6 +58,9 @@ void writeRunRecord(const OutputDir& out, const Config& cfg, const std::string& 
   out.write("summary.json", summaryJson);
 }
 
+/// CommandLineError "<option>: '<name>' given twice" when a name of `names` repeats.
+void requireDistinct(const std::vector<std::string>& names, const std::string& option);
+
 /// A JSON array of JSON object texts, each given one extra field `key` = `value` when `key` is
 /// not empty; pretty-printed.
 std::string jsonArray(const std::vector<std::string>& objects);

@@ -163,6 +163,7 @@ int runSeeds(const StudyOptions& opt) {
   const std::vector<std::string> trajs = trajectoriesOf(opt);
   // every name checked before anything flies (a typo fails early)
   const std::vector<std::string> ctrls = sim::resolveComparisonControllers(opt.controllers);
+  requireDistinct(ctrls, "--controllers");
   std::vector<std::vector<sim::StudyCell>> results;
   for (const auto& c : ctrls) {
     if (!opt.quiet) std::cerr << "study: " << c << "\n";

@@ -124,6 +124,10 @@ for seed in abc -5 1.5; do
 done
 expect 2 "--seeds 1,x" -- "$OMMPC" study --seeds 1,x
 has err "Run 'ommpc study --help' for usage."
+expect 2 "compare, a controller given twice" -- "$OMMPC" compare --controllers ommpc,ommpc -q --no-figures
+has err "'ommpc' given twice"
+expect 2 "study, a controller given twice" -- "$OMMPC" study --controllers geometric,geometric -q
+has err "'geometric' given twice"
 
 # ---- --version, -V
 VERSION_RE='^ommpc [0-9]+\.[0-9]+\.[0-9]+ \(([0-9a-f]+(-dirty)?|unknown), [A-Za-z]+\)$'
