@@ -72,9 +72,11 @@ int runSimUgv(const SimUgvOptions& opt) {
   std::string json = sim::ugvSummaryJson(s);
   std::string logFile, replayFile;
   if (out.enabled()) {
-    const std::string stem = out.uniqueName(s.path + "_on_" + s.surface, "");
-    logFile = writeLog(out, stem + ".csv", sim::ugvLogTable(log), opt.hdf5,
-                       {{"path", s.path}, {"surface", s.surface}, {"plant", s.plant}});
+    const std::string stem =
+        out.uniqueName(io::safeFileStem(s.path) + "_on_" + io::safeFileStem(s.surface), "");
+    logFile = writeLog(
+        out, stem + ".csv", sim::ugvLogTable(log), opt.hdf5,
+        {{"path", s.path}, {"surface", s.surface}, {"controller", "ommpc"}, {"plant", s.plant}});
     out.write(stem + "_surface.csv", surfaceCsv(*surface, log));
     if (opt.replay) {  // <stem>-replay.html beside <stem>.csv
       replay::UgvInfo info;
