@@ -187,7 +187,16 @@ int runIdentify(const IdentifyOptions& opt) {
   row("rate", f.rate);
   row("yaw", f.yaw);
   row("thrust", f.thrust);
+  if (f.drag.fitted) {
+    std::printf("drag     %10.4f %10.4f %10.4f  1/s (body x, y, z; rms %.3g m/s^2, %d samples)\n",
+                f.drag.linear[0], f.drag.linear[1], f.drag.linear[2], f.drag.rmsResidual,
+                f.drag.samples);
+  }
   std::printf("mpc:\n  tau_rate: %.4f\n  tau_thrust: %.4f\n", f.rate.tau, f.thrust.tau);
+  if (f.drag.fitted) {
+    const double dxy = 0.5 * (f.drag.linear[0] + f.drag.linear[1]);  // the reference: dx = dy
+    std::printf("  drag: [%.3f, %.3f, %.3f]\n", dxy, dxy, f.drag.linear[2]);
+  }
   return 0;
 }
 

@@ -53,12 +53,14 @@ void AttitudeCommandModelParams::validate() const {
   require(std::isfinite(discretizationDt) && discretizationDt >= 0.0, o,
           "discretizationDt must be >= 0 and finite");
   require(substeps >= 1 && substeps <= 1000, o, "substeps must lie in [1, 1000]");
+  require(drag.allFinite() && (drag.array() >= 0.0).all(), o, "drag must be finite and >= 0");
 }
 
 AttitudeCommandModel::AttitudeCommandModel(const Params& params) : params_(params) {
   params_.validate();
   cy_ = std::cos(params_.yaw);
   sy_ = std::sin(params_.yaw);
+  hasDrag_ = (params_.drag.array() != 0.0).any();
 }
 
 Eigen::Vector3d AttitudeCommandModel::thrustAxis(double roll, double pitch) const {
@@ -92,6 +94,12 @@ void AttitudeCommandModel::continuousJacobians(const Point& x, const Input& u, J
   Ju(kVel + 2, kThrust) = bz;
   Ju(kRoll, kRollCmd) = params_.gainRoll / params_.tauRoll;
   Ju(kPitch, kPitchCmd) = params_.gainPitch / params_.tauPitch;
+  if (hasDrag_) {
+    const Eigen::Matrix3d R = drag::zyx<double>(x[kRoll], x[kPitch], params_.yaw);
+    const Eigen::Vector3d v = x.segment<3>(kVel);
+    Jx.block<3, 3>(kVel, kVel) += drag::velocityJacobian(R, params_.drag);
+    Jx.block<3, 2>(kVel, kRoll) += drag::eulerJacobian(R, params_.drag, v, x[kRoll]).leftCols<2>();
+  }
 }
 
 void AttitudeCommandModel::flowJacobians(const Point& x, const Input& u, JacobianX& Jx,
@@ -186,6 +194,7 @@ AttitudeCommandModelParams AttitudeMpcParams::model() const {
   m.yaw = 0.0;
   m.discretizationDt = dt;
   m.substeps = substeps;
+  m.drag = drag;
   return m;
 }
 

@@ -105,10 +105,15 @@ Eigen::Vector3d EulerUnwrapper::next(const Eigen::Matrix3d& R, const Eigen::Vect
 
 // ---- the model ----------------------------------------------------------------------------
 
-EulerQuadrotor::EulerQuadrotor(double gravity) : gravity_(gravity) {
+EulerQuadrotor::EulerQuadrotor(double gravity, const Eigen::Vector3d& drag)
+    : gravity_(gravity), drag_(drag) {
   if (!(std::isfinite(gravity) && gravity > 0.0)) {
     throw ConfigError("EulerQuadrotor: gravity must be positive and finite");
   }
+  if (!(drag.allFinite() && (drag.array() >= 0.0).all())) {
+    throw ConfigError("EulerQuadrotor: drag must be finite and >= 0");
+  }
+  hasDrag_ = (drag_.array() != 0.0).any();
 }
 
 EulerQuadrotor::Flow EulerQuadrotor::flow(const Point& x, const Input& u) const {
@@ -125,6 +130,10 @@ EulerQuadrotor::Flow EulerQuadrotor::flow(const Point& x, const Input& u) const 
   f[6] = u[1] + (st / ct) * a;
   f[7] = cf * u[2] - sf * u[3];
   f[8] = a / ct;
+  if (hasDrag_) {
+    f.segment<3>(3) +=
+        drag::acceleration<double>(drag::zyx<double>(eta[0], eta[1], eta[2]), drag_, x.get<"v">());
+  }
   return f;
 }
 
@@ -174,6 +183,12 @@ void EulerQuadrotor::flowAndJacobians(const Point& x, const Input& u, Flow& f, J
   Ju(7, 3) = -sf;
   Ju(8, 2) = sf * ic;
   Ju(8, 3) = cf * ic;
+  if (hasDrag_) {
+    const Eigen::Matrix3d R = drag::zyx<double>(eta[0], eta[1], eta[2]);
+    f.segment<3>(3) += drag::acceleration<double>(R, drag_, x.get<"v">());
+    Jx.block<3, 3>(3, 3) += drag::velocityJacobian(R, drag_);
+    Jx.block<3, 3>(3, 6) += drag::eulerJacobian(R, drag_, x.get<"v">(), eta[0]);
+  }
 }
 
 void EulerQuadrotor::flowJacobians(const Point& x, const Input& u, JacobianX& Jx,
@@ -235,7 +250,7 @@ struct EulerMpc::Impl {
   }
 
   explicit Impl(const Params& p)
-      : mpc(EulerQuadrotor(p.gravity), settings(p)),
+      : mpc(EulerQuadrotor(p.gravity, p.drag), settings(p)),
         uMin(mpc.settings().uMin),
         uMax(mpc.settings().uMax),
         anchor(p.singularityCos) {

@@ -132,7 +132,20 @@ ControlOutput GeometricController::step(double t, const models::Quadrotor::Point
     feedback_ = fbRaw;
   }
   haveFeedback_ = true;
-  const Eigen::Vector3d A = feedback_ + r.flat.a - g;
+  Eigen::Vector3d A = feedback_ + r.flat.a - g;
+  // Rotor drag of the reference's model (Faessler et al. 2018): the desired force cancels the
+  // reference's drag, A += R^d D R^dᵀ v^d (a − g + d v^d + (d_z − d) z^d (z^d·v^d): the
+  // reference's own thrust vector), and its rate (for the thrust lead and Ȧ) is
+  // R^d (ω^d × D b + D ḃ), b = R^dᵀ v^d, ḃ = R^dᵀ a^d − ω^d × b.
+  Eigen::Vector3d dragDot = Eigen::Vector3d::Zero();
+  if (model.hasDrag()) {
+    const Eigen::Vector3d& D = model.drag();
+    const Eigen::Vector3d wd = r.u.tail<3>();
+    const Eigen::Vector3d b = Rd.transpose() * r.flat.v;
+    const Eigen::Vector3d bdot = Rd.transpose() * r.flat.a - wd.cross(b);
+    A += Rd * D.cwiseProduct(b);
+    dragDot = Rd * (wd.cross(D.cwiseProduct(b)) + D.cwiseProduct(bdot));
+  }
 
   // ---- commanded thrust axis b₃c = s A / |A|
   Eigen::Vector3d b3c;
@@ -185,7 +198,8 @@ ControlOutput GeometricController::step(double t, const models::Quadrotor::Point
   haveRc_ = true;
 
   // ---- thrust: F_d (advanced by τ with the jerk) projected on the current body axis
-  const double aTraw = (A + tau * r.flat.j).dot(s * R.col(2));
+  const double aTraw = model.hasDrag() ? (A + tau * (r.flat.j + dragDot)).dot(s * R.col(2))
+                                       : (A + tau * r.flat.j).dot(s * R.col(2));
   const double aT = std::clamp(aTraw, params_.thrustMin, params_.thrustMax);
 
   // ---- desired angular velocity (world frame) R_c ω_c, advanced by τ with R^d ω̇^d
@@ -195,10 +209,11 @@ ControlOutput GeometricController::step(double t, const models::Quadrotor::Point
     // differentiated measurement); ḃ₃c = s (I − ÂÂᵀ) Ȧ / |A|; the tilt rate b₃c × ḃ₃c
     // replaces the reference's, the rate about b₃c stays the reference's.
     const double aTnow = std::clamp(A.dot(s * R.col(2)), params_.thrustMin, params_.thrustMax);
-    const Eigen::Vector3d accel = g + (s * aTnow) * R.col(2);
-    const Eigen::Vector3d Adot = -params_.positionGain * ev -
-                                 params_.velocityGain * (accel - r.flat.a) -
-                                 params_.integralGain * ep + r.flat.j;
+    Eigen::Vector3d accel = g + (s * aTnow) * R.col(2);
+    if (model.hasDrag()) accel += model.dragAcceleration(R, v);
+    Eigen::Vector3d Adot = -params_.positionGain * ev - params_.velocityGain * (accel - r.flat.a) -
+                           params_.integralGain * ep + r.flat.j;
+    if (model.hasDrag()) Adot += dragDot;
     const Eigen::Vector3d Ahat = A / nA;
     const Eigen::Vector3d b3dot = (s / nA) * (Adot - Ahat.dot(Adot) * Ahat);
     const Eigen::Vector3d lead = tau * (Rd * r.omegaDot);

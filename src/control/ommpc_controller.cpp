@@ -80,9 +80,7 @@ void OmmpcRateLoopController::sampleReference(const Model& model,
                                               const reference::QuadrotorReference& ref, double t,
                                               Model::Point& xd, Model::Input& ud) {
   const reference::QuadrotorReference::Full F = ref.sampleFull(t);
-  const Eigen::Vector3d thrust = F.flat.a - model.kinematic().gravityVector();
-  const double n = thrust.norm();
-  const double aDot = n > 1e-9 ? thrust.dot(F.flat.j) / n : 0.0;
+  const double aDot = F.thrustRate;  // ȧ_T^d (with the reference model's drag)
   xd = Model::extend(F.x, F.u.tail<3>(), F.u[0]);
   ud = model.referenceCommand(F.u.tail<3>(), F.omegaDot, F.u[0], aDot);
 }

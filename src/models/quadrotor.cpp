@@ -16,12 +16,16 @@ void QuadrotorParams::validate() const {
   require(std::isfinite(rateMax) && rateMax > 0.0, "rateMax must be positive");
   require(std::isfinite(hoverThrottle) && hoverThrottle > 0.0 && hoverThrottle < 1.0,
           "hoverThrottle must lie in (0, 1)");
+  require(drag.allFinite() && (drag.array() >= 0.0).all() && (drag.array() <= 100.0).all(),
+          "drag must lie in [0, 100] 1/s on each body axis (got " + std::to_string(drag.x()) +
+              ", " + std::to_string(drag.y()) + ", " + std::to_string(drag.z()) + ")");
 }
 
 Quadrotor::Quadrotor(const QuadrotorParams& params) : params_(params) {
   params_.validate();
   s_ = params_.frame == FrameConvention::EnuFlu ? 1.0 : -1.0;
   g_ = Eigen::Vector3d(0.0, 0.0, -s_ * params_.gravity);
+  hasDrag_ = (params_.drag.array() != 0.0).any();
 }
 
 Quadrotor::Input Quadrotor::inputLowerBound() const {

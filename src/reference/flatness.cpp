@@ -65,11 +65,22 @@ double QuadrotorReference::heading(const Eigen::Matrix3d& R) {
   return std::atan2(R(1, 0), R(0, 0));
 }
 
+FlatOutput QuadrotorReference::effective(const FlatOutput& f) const {
+  if (!hasDrag_) return f;
+  FlatOutput e = f;
+  e.a = f.a + drag_ * f.v;
+  e.j = f.j + drag_ * f.a;
+  e.s = f.s + drag_ * f.j;
+  return e;
+}
+
 QuadrotorReference::Kin QuadrotorReference::kinematics(const FlatOutput& f,
                                                        const Eigen::Vector3d& zFallback) const {
   Kin k;
-  const Eigen::Vector3d t = f.a - g_;
+  const FlatOutput e = effective(f);
+  const Eigen::Vector3d t = e.a - g_;
   const double n = t.norm();
+  k.c = n;
   k.aT = n;
   if (!(n > thrustFloor(model_.params().gravity))) {
     k.z = zFallback;
@@ -78,7 +89,8 @@ QuadrotorReference::Kin QuadrotorReference::kinematics(const FlatOutput& f,
   }
   const Eigen::Vector3d zh = t / n;
   k.z = s_ * zh;
-  k.zdot = (s_ / n) * (f.j - zh * zh.dot(f.j));
+  k.zdot = (s_ / n) * (e.j - zh * zh.dot(e.j));
+  if (hasDrag_) k.aT = n + dragZ_ * zh.dot(f.v);  // a_T = c + (d_z − d)(ẑ·v)
   return k;
 }
 
@@ -212,15 +224,19 @@ Eigen::Quaterniond QuadrotorReference::rkStep(const Eigen::Quaterniond& q,
   return out;
 }
 
-void QuadrotorReference::checkThrust(double t, double aT) const {
+void QuadrotorReference::checkThrust(double t, double c, double aT) const {
   const auto& p = model_.params();
   auto where = [&] {
     return "QuadrotorReference: trajectory '" + traj_->name() + "' at t = " + formatNumber(t) +
            " s: ";
   };
-  if (!(aT >= thrustFloor(p.gravity))) {
+  if (!(c >= thrustFloor(p.gravity))) {
     throw DomainError(where() + "thrust a_T = " + formatNumber(aT) +
                       " m/s^2 is (nearly) zero (free fall): the attitude is undefined");
+  }
+  if (!std::isfinite(aT) || aT < thrustFloor(p.gravity)) {
+    throw DomainError(where() + "thrust a_T = " + formatNumber(aT) +
+                      " m/s^2 (with the drag along the thrust axis) is not positive");
   }
   if (!opt_.checkLimits) return;
   if (aT < p.thrustMin) {
@@ -278,6 +294,17 @@ QuadrotorReference::QuadrotorReference(TrajectoryPtr trajectory, const models::Q
   opt_.validate();
   g_ = model_.gravityVector();
   s_ = model_.thrustSign();
+  {
+    const Eigen::Vector3d& D = model_.drag();
+    if (D.x() != D.y()) {
+      throw ConfigError(
+          "QuadrotorReference: the drag-aware flatness needs d_x == d_y (got drag = [" +
+          formatNumber(D.x()) + ", " + formatNumber(D.y()) + ", " + formatNumber(D.z()) + "])");
+    }
+    hasDrag_ = model_.hasDrag();
+    drag_ = D.x();
+    dragZ_ = D.z() - D.x();
+  }
   duration_ = traj_->duration();
   if (!std::isfinite(duration_) || duration_ < 0.0) {
     throw ConfigError("QuadrotorReference: trajectory '" + traj_->name() +
@@ -297,7 +324,7 @@ QuadrotorReference::QuadrotorReference(TrajectoryPtr trajectory, const models::Q
   const FlatOutput f0 = traj_->evaluate(0.0);
   checkFinite(f0, 0.0, traj_->name());
   const Kin k0 = kinematics(f0, Eigen::Vector3d::UnitZ());
-  checkThrust(0.0, k0.aT);
+  checkThrust(0.0, k0.c, k0.aT);
   const Eigen::Vector3d Z = k0.z;
   const Eigen::Vector3d hdir(std::cos(f0.heading), std::sin(f0.heading), 0.0);
   const Eigen::Vector3d yc = Eigen::Vector3d::UnitZ().cross(hdir);
@@ -332,16 +359,20 @@ QuadrotorReference::QuadrotorReference(TrajectoryPtr trajectory, const models::Q
     const FlatOutput fb = traj_->evaluate(tb);
     checkFinite(fm, tm, traj_->name());
     checkFinite(fb, tb, traj_->name());
-    // A thrust vector a − g that reverses between nodes has passed through zero.
-    const Eigen::Vector3d va = fa.a - g_, vm = fm.a - g_, vb = fb.a - g_;
+    // A thrust vector a − g (a + d v − g with drag) that reverses between nodes has passed
+    // through zero.
+    const Eigen::Vector3d va = effective(fa).a - g_, vm = effective(fm).a - g_,
+                          vb = effective(fb).a - g_;
     if (!(va.dot(vm) > 0.0) || !(vm.dot(vb) > 0.0)) {
       throw DomainError("QuadrotorReference: trajectory '" + traj_->name() +
                         "': the thrust vector a - g reverses between t = " + formatNumber(ta) +
                         " s and t = " + formatNumber(tb) +
                         " s: it passes through zero (free fall), the attitude is undefined");
     }
-    checkThrust(tm, vm.norm());
-    checkThrust(tb, vb.norm());
+    const Kin km = kinematics(fm, Eigen::Vector3d::UnitZ()),
+              kbc = kinematics(fb, Eigen::Vector3d::UnitZ());
+    checkThrust(tm, km.c, km.aT);
+    checkThrust(tb, kbc.c, kbc.aT);
     q = rkStep(q, w, fm, fb, tb - ta);
     const Kin kb = kinematics(fb, q * Eigen::Vector3d::UnitZ());
     q = projectOnto(q, kb.z);
@@ -393,15 +424,20 @@ QuadrotorReference::Full QuadrotorReference::sampleFull(double t) const {
   out.u[0] = k.aT;
   out.u.tail<3>() = w;
 
-  // z̈_b from the snap: ẑ = t/n, ẑ' = (j − ẑ ṅ)/n, ẑ'' = (s − 2ẑ' ṅ − ẑ n̈)/n.
+  // z̈_b from the snap: ẑ = t/n, ẑ' = (j − ẑ ṅ)/n, ẑ'' = (s − 2ẑ' ṅ − ẑ n̈)/n, with the
+  // effective a + d v, j + d a, s + d j under drag; ȧ_T = ṅ + (d_z − d)(ẑ'·v + ẑ·a).
   Eigen::Vector3d zdd = Eigen::Vector3d::Zero();
-  if (k.aT > thrustFloor(model_.params().gravity)) {
-    const double n = k.aT;
-    const Eigen::Vector3d zh = (f.a - g_) / n;
-    const double nd = zh.dot(f.j);
-    const Eigen::Vector3d zhd = (f.j - zh * nd) / n;
-    const double ndd = zhd.dot(f.j) + zh.dot(f.s);
-    zdd = (s_ / n) * (f.s - 2.0 * nd * zhd - ndd * zh);
+  out.thrustRate = 0.0;
+  if (k.c > thrustFloor(model_.params().gravity)) {
+    const FlatOutput e = effective(f);
+    const double n = k.c;
+    const Eigen::Vector3d zh = (e.a - g_) / n;
+    const double nd = zh.dot(e.j);
+    const Eigen::Vector3d zhd = (e.j - zh * nd) / n;
+    const double ndd = zhd.dot(e.j) + zh.dot(e.s);
+    zdd = (s_ / n) * (e.s - 2.0 * nd * zhd - ndd * zh);
+    out.thrustRate = (e.a - g_).dot(e.j) / n;  // ṅ = ẑ·ĵ (this order: the drag-free numbers)
+    if (hasDrag_) out.thrustRate += dragZ_ * (zhd.dot(f.v) + zh.dot(f.a));
   }
   Eigen::Vector3d wd;
   wd.x() = w.z() * w.y() - R.col(1).dot(zdd);

@@ -39,6 +39,7 @@ control::QuadrotorControllerPtr makeEulerMpcLikePaper(const QuadrotorSimConfig& 
   p.thrustMax = cfg.mpc.thrustMax;
   p.rateMax = cfg.mpc.rateMax;
   p.defect = cfg.mpc.defect;
+  p.drag = cfg.mpc.drag;  // the rotor drag of the shared reference's model (mpc.drag)
   return control::makeEulerMpc(p);
 }
 
@@ -77,8 +78,10 @@ const std::vector<ComparisonController>& comparisonRegistry() {
          return makeEulerMpcLikePaper(cfg, trajectory);
        }},
       {"attitude-mpc", "linear MPC on an attitude-command model",
-       [](const QuadrotorSimConfig&, const models::Quadrotor&, const std::string&) {
-         return control::makeAttitudeMpc();
+       [](const QuadrotorSimConfig&, const models::Quadrotor& model, const std::string&) {
+         control::AttitudeMpcParams p;
+         p.drag = model.drag();  // the rotor drag of the shared reference's model (mpc.drag)
+         return control::makeAttitudeMpc(p);
        }},
       {"geometric", "Lee's geometric SE(3) controller at 400 Hz",
        [](const QuadrotorSimConfig&, const models::Quadrotor&, const std::string&) {

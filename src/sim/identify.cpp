@@ -8,6 +8,8 @@
 #include <map>
 #include <sstream>
 
+#include <Eigen/Geometry>
+
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/trajectory_file.hpp"
 
@@ -53,6 +55,45 @@ LagFit fitFirstOrderLag(const std::vector<const std::vector<double>*>& commands,
   return best;
 }
 
+DragFit fitLinearDrag(const std::vector<std::array<double, 3>>& v,
+                      const std::vector<std::array<double, 4>>& q,
+                      const std::vector<double>& thrust, double dt, double gravity) {
+  DragFit fit;
+  const std::size_t n = std::min({v.size(), q.size(), thrust.size()});
+  if (n < 3 || !(dt > 0.0)) return fit;
+  std::array<double, 3> sxy{0, 0, 0}, sxx{0, 0, 0}, syy{0, 0, 0};
+  int m = 0;
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    const Eigen::Quaterniond qk(q[k][0], q[k][1], q[k][2], q[k][3]);
+    if (!(qk.norm() > 0.5)) continue;
+    const Eigen::Matrix3d R = qk.normalized().toRotationMatrix();
+    const Eigen::Vector3d vk(v[k][0], v[k][1], v[k][2]);
+    const Eigen::Vector3d a = (Eigen::Vector3d(v[k + 1][0], v[k + 1][1], v[k + 1][2]) -
+                               Eigen::Vector3d(v[k - 1][0], v[k - 1][1], v[k - 1][2])) /
+                              (2.0 * dt);
+    const Eigen::Vector3d r = a - Eigen::Vector3d(0, 0, -gravity) - thrust[k] * R.col(2);
+    const Eigen::Vector3d rb = R.transpose() * r, b = R.transpose() * vk;
+    if (!(rb.allFinite() && b.allFinite())) continue;
+    for (int i = 0; i < 3; ++i) {
+      sxy[i] += -rb[i] * b[i];
+      sxx[i] += b[i] * b[i];
+      syy[i] += rb[i] * rb[i];
+    }
+    ++m;
+  }
+  if (m < 10) return fit;
+  double res = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (!(sxx[i] > 1e-9 * m)) return fit;  // no motion along this body axis
+    fit.linear[i] = sxy[i] / sxx[i];
+    res += std::max(0.0, syy[i] - fit.linear[i] * sxy[i]);
+  }
+  fit.fitted = true;
+  fit.rmsResidual = std::sqrt(res / m);
+  fit.samples = m;
+  return fit;
+}
+
 namespace {
 
 InnerLoopFit identifyFromTable(const reference::CsvTable& table, double maxDelay) {
@@ -83,6 +124,22 @@ InnerLoopFit identifyFromTable(const reference::CsvTable& table, double maxDelay
   fit.rate = fitFirstOrderLag({&v["u.wx"], &v["u.wy"]}, {&v["omega.x"], &v["omega.y"]}, dt, md);
   fit.yaw = fitFirstOrderLag({&v["u.wz"]}, {&v["omega.z"]}, dt, md);
   fit.thrust = fitFirstOrderLag({&v["u.a_T"]}, {&v["thrust_actual"]}, dt, md);
+  // rotor drag, when the log has the velocity and the attitude
+  const char* kin[] = {"v.x", "v.y", "v.z", "r.qw", "r.qx", "r.qy", "r.qz"};
+  int cols[7];
+  bool have = true;
+  for (int i = 0; i < 7; ++i) have = have && (cols[i] = table.find({kin[i]})) >= 0;
+  if (have) {
+    const std::size_t n = static_cast<std::size_t>(table.rowCount());
+    std::vector<std::array<double, 3>> vel(n);
+    std::vector<std::array<double, 4>> quat(n);
+    for (std::size_t r = 0; r < n; ++r) {
+      const int ri = static_cast<int>(r);
+      for (int i = 0; i < 3; ++i) vel[r][i] = table.at(ri, cols[i]);
+      for (int i = 0; i < 4; ++i) quat[r][i] = table.at(ri, cols[3 + i]);
+    }
+    fit.drag = fitLinearDrag(vel, quat, v["thrust_actual"], dt);
+  }
   return fit;
 }
 

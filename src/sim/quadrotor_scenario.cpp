@@ -10,6 +10,7 @@
 #include <sstream>
 #include <utility>
 
+#include "../util/text.hpp"
 #include "closed_loop_util.hpp"
 #include "ommpc/config/reader.hpp"
 #include "ommpc/control/ommpc_controller.hpp"
@@ -83,6 +84,13 @@ void QuadrotorMpcConfig::validate() const {
     throw ConfigError("mpc.model must be auto, kinematic or rate-loop");
   if (!(tauRate > 0.0 && tauThrust > 0.0))
     throw ConfigError("mpc.tau_rate and mpc.tau_thrust must be positive");
+  if (!(drag.allFinite() && (drag.array() >= 0.0).all()))
+    throw ConfigError("mpc.drag must be finite and >= 0");
+  if (drag.x() != drag.y())
+    throw ConfigError("mpc.drag: the drag-aware reference needs d_x == d_y (got [" +
+                      ::ommpc::detail::formatNumber(drag.x()) + ", " +
+                      ::ommpc::detail::formatNumber(drag.y()) + ", " +
+                      ::ommpc::detail::formatNumber(drag.z()) + "])");
   if (!(thrustMin < thrustMax)) throw ConfigError("mpc.thrust_min must be below mpc.thrust_max");
   if (!(rateMax > 0.0)) throw ConfigError("mpc.rate_max must be positive");
   if (iterations < 1 || iterations > 100) throw ConfigError("mpc.iterations must be in [1, 100]");
@@ -113,6 +121,7 @@ void QuadrotorMpcConfig::read(const config::Reader& s) {
   s.get("model", model, {"auto", "kinematic", "rate-loop"});
   s.get("tau_rate", tauRate, 1e-3, 1.0);
   s.get("tau_thrust", tauThrust, 1e-3, 1.0);
+  s.get("drag", drag, 0.0, 100.0);
   s.get("weights", weights, {"default", "paper", "paper-ab", "paper-c", "custom"});
   Eigen::VectorXd tmp;
   if (s.getVector("q", tmp, 9, 1e-9, 1e12)) q = tmp;
@@ -140,6 +149,7 @@ void QuadrotorMpcConfig::write(config::Writer& w) const {
   w.set("model", model);
   w.set("tau_rate", tauRate);
   w.set("tau_thrust", tauThrust);
+  w.set("drag", drag);
   w.set("weights", weights);
   w.set("q", Eigen::VectorXd(q));
   w.set("r", Eigen::VectorXd(r));
@@ -194,6 +204,7 @@ models::Quadrotor vehicleModel(const QuadrotorSimConfig& cfg) {
   vp.thrustMin = cfg.mpc.thrustMin;
   vp.thrustMax = cfg.mpc.thrustMax;
   vp.rateMax = cfg.mpc.rateMax;
+  vp.drag = cfg.mpc.drag;
   return models::Quadrotor(vp);
 }
 

@@ -18,15 +18,23 @@ Quadrotor::Input randomInput(std::mt19937_64& rng) {
   return Quadrotor::Input(a(rng), w(rng), w(rng), w(rng));
 }
 
-class QuadrotorJacobians : public ::testing::TestWithParam<FrameConvention> {};
+// The drag diagonals the Jacobian tests run with: none, the realistic plant's, an anisotropic one.
+const Eigen::Vector3d kDragCases[] = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0.4, 0.4, 0.1),
+                                      Eigen::Vector3d(0.7, 0.3, 1.1)};
+
+class QuadrotorJacobians
+    : public ::testing::TestWithParam<std::tuple<FrameConvention, Eigen::Vector3d>> {};
 
 TEST_P(QuadrotorJacobians, AnalyticEqualsAutoDiffAndFiniteDifferences) {
   QuadrotorParams p;
-  p.frame = GetParam();
+  p.frame = std::get<0>(GetParam());
+  p.drag = std::get<1>(GetParam());
   const Quadrotor q(p);
   std::mt19937_64 rng(11);
+  std::normal_distribution<double> vel(0.0, 5.0);
   for (int i = 0; i < 500; ++i) {
-    const auto x = q.manifold().random(rng);
+    auto x = q.manifold().random(rng);
+    x.get<"v">() = Eigen::Vector3d(vel(rng), vel(rng), vel(rng));  // flight speeds
     const auto u = randomInput(rng);
     FlowJacobianX<Quadrotor> Ja, Jd, Jn;
     FlowJacobianU<Quadrotor> Ua, Ud, Un;
@@ -41,11 +49,55 @@ TEST_P(QuadrotorJacobians, AnalyticEqualsAutoDiffAndFiniteDifferences) {
     EXPECT_LT(
         (q.flowLocal<double>(x, Eigen::Matrix<double, 9, 1>::Zero(), u) - q.flow(x, u)).norm(),
         1e-12);
+    // flowAndJacobians agrees with flow and flowJacobians
+    Quadrotor::Flow f;
+    FlowJacobianX<Quadrotor> Jb;
+    FlowJacobianU<Quadrotor> Ub;
+    q.flowAndJacobians(x, u, f, Jb, Ub);
+    EXPECT_LT((f - q.flow(x, u)).norm(), 1e-12);
+    EXPECT_EQ(Jb, Ja);
+    EXPECT_EQ(Ub, Ua);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Frames, QuadrotorJacobians,
-                         ::testing::Values(FrameConvention::EnuFlu, FrameConvention::NedFrd));
+INSTANTIATE_TEST_SUITE_P(FramesAndDrag, QuadrotorJacobians,
+                         ::testing::Combine(::testing::Values(FrameConvention::EnuFlu,
+                                                              FrameConvention::NedFrd),
+                                            ::testing::ValuesIn(kDragCases)));
+
+TEST(Quadrotor, DragIsMinusRDRtV) {
+  for (auto frame : {FrameConvention::EnuFlu, FrameConvention::NedFrd}) {
+    QuadrotorParams p0;
+    p0.frame = frame;
+    QuadrotorParams p = p0;
+    p.drag = Eigen::Vector3d(0.4, 0.5, 0.1);
+    const Quadrotor q0(p0), q(p);
+    EXPECT_FALSE(q0.hasDrag());
+    EXPECT_TRUE(q.hasDrag());
+    std::mt19937_64 rng(14);
+    for (int i = 0; i < 50; ++i) {
+      const auto x = q.manifold().random(rng);
+      const auto u = randomInput(rng);
+      const Eigen::Matrix3d R = x.get<"R">().matrix();
+      const Eigen::Vector3d expected = -R * p.drag.asDiagonal() * R.transpose() * x.get<"v">();
+      EXPECT_LT((q.flow(x, u).segment<3>(3) - q0.flow(x, u).segment<3>(3) - expected).norm(),
+                1e-12);
+      // the rest of the flow is untouched
+      EXPECT_EQ(q.flow(x, u).head<3>(), q0.flow(x, u).head<3>());
+      EXPECT_EQ(q.flow(x, u).tail<3>(), q0.flow(x, u).tail<3>());
+    }
+  }
+}
+
+TEST(Quadrotor, NegativeOrNonFiniteDragIsAConfigError) {
+  QuadrotorParams p;
+  p.drag = Eigen::Vector3d(0.4, -0.1, 0.1);
+  EXPECT_THROW(Quadrotor{p}, ConfigError);
+  p.drag = Eigen::Vector3d(0.4, std::nan(""), 0.1);
+  EXPECT_THROW(Quadrotor{p}, ConfigError);
+  p.drag = Eigen::Vector3d(0.4, 0.4, 0.1);
+  EXPECT_NO_THROW(Quadrotor{p});
+}
 
 TEST(Quadrotor, PaperConventionIsEq14) {
   QuadrotorParams p;
@@ -81,6 +133,7 @@ TEST(Quadrotor, HoverIsAnEquilibriumInBothConventions) {
 TEST(Quadrotor, FrameConversionCommutesWithTheFlow) {
   QuadrotorParams enuP, nedP;
   nedP.frame = FrameConvention::NedFrd;
+  enuP.drag = nedP.drag = Eigen::Vector3d(0.4, 0.3, 0.1);  // D diagonal: F D F = D
   const Quadrotor enu(enuP), ned(nedP);
   std::mt19937_64 rng(13);
   for (int i = 0; i < 100; ++i) {

@@ -14,33 +14,41 @@ static_assert(HasAnalyticJacobians<QuadrotorRateLoop>);
 static_assert(HasLocalFlow<QuadrotorRateLoop>);
 
 TEST(QuadrotorRateLoop, AnalyticEqualsAutoDiffAndFiniteDifferences) {
-  for (auto frame : {FrameConvention::EnuFlu, FrameConvention::NedFrd}) {
-    QuadrotorParams p;
-    p.frame = frame;
-    const QuadrotorRateLoop q(Quadrotor(p), RateLoopParams{0.035, 0.018});
-    std::mt19937_64 rng(31);
-    std::uniform_real_distribution<double> a(0.5, 39.0), w(-14.0, 14.0);
-    for (int i = 0; i < 300; ++i) {
-      const auto x = q.manifold().random(rng);
-      const QuadrotorRateLoop::Input u(a(rng), w(rng), w(rng), w(rng));
-      FlowJacobianX<QuadrotorRateLoop> Ja, Jd, Jn;
-      FlowJacobianU<QuadrotorRateLoop> Ua, Ud, Un;
-      flowJacobians(q, x, u, Ja, Ua, JacobianMethod::Analytic);
-      flowJacobians(q, x, u, Jd, Ud, JacobianMethod::AutoDiff);
-      flowJacobians(q, x, u, Jn, Un, JacobianMethod::Numeric);
-      EXPECT_LT((Ja - Jd).cwiseAbs().maxCoeff(), 1e-12);
-      EXPECT_LT((Ua - Ud).cwiseAbs().maxCoeff(), 1e-12);
-      EXPECT_LT((Ja - Jn).cwiseAbs().maxCoeff(), 1e-5);
-      EXPECT_LT((Ua - Un).cwiseAbs().maxCoeff(), 1e-5);
-      EXPECT_LT((q.flowLocal<double>(x, Eigen::Matrix<double, 13, 1>::Zero(), u) - q.flow(x, u))
-                    .norm(),
-                1e-12);
+  for (auto frame : {FrameConvention::EnuFlu, FrameConvention::NedFrd})
+    for (const Eigen::Vector3d& drag :
+         {Eigen::Vector3d::Zero().eval(), Eigen::Vector3d(0.4, 0.4, 0.1),
+          Eigen::Vector3d(0.7, 0.3, 1.1)}) {
+      QuadrotorParams p;
+      p.frame = frame;
+      p.drag = drag;
+      const QuadrotorRateLoop q(Quadrotor(p), RateLoopParams{0.035, 0.018});
+      std::mt19937_64 rng(31);
+      std::uniform_real_distribution<double> a(0.5, 39.0), w(-14.0, 14.0);
+      std::normal_distribution<double> vel(0.0, 5.0);
+      for (int i = 0; i < 300; ++i) {
+        auto x = q.manifold().random(rng);
+        x.get<"v">() = Eigen::Vector3d(vel(rng), vel(rng), vel(rng));
+        const QuadrotorRateLoop::Input u(a(rng), w(rng), w(rng), w(rng));
+        FlowJacobianX<QuadrotorRateLoop> Ja, Jd, Jn;
+        FlowJacobianU<QuadrotorRateLoop> Ua, Ud, Un;
+        flowJacobians(q, x, u, Ja, Ua, JacobianMethod::Analytic);
+        flowJacobians(q, x, u, Jd, Ud, JacobianMethod::AutoDiff);
+        flowJacobians(q, x, u, Jn, Un, JacobianMethod::Numeric);
+        EXPECT_LT((Ja - Jd).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_LT((Ua - Ud).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_LT((Ja - Jn).cwiseAbs().maxCoeff(), 1e-5);
+        EXPECT_LT((Ua - Un).cwiseAbs().maxCoeff(), 1e-5);
+        EXPECT_LT(
+            (q.flowLocal<double>(x, Eigen::Matrix<double, 13, 1>::Zero(), u) - q.flow(x, u)).norm(),
+            1e-12);
+      }
     }
-  }
 }
 
 TEST(QuadrotorRateLoop, KinematicPartAndLagResponse) {
-  const Quadrotor kin;
+  QuadrotorParams kp;
+  kp.drag = Eigen::Vector3d(0.4, 0.4, 0.1);  // the kinematic part carries the drag
+  const Quadrotor kin(kp);
   const QuadrotorRateLoop q(kin, RateLoopParams{0.03, 0.02});
   std::mt19937_64 rng(32);
   const auto x9 = kin.manifold().random(rng);

@@ -61,15 +61,26 @@ std::vector<Case> allCases() {
   return cases;
 }
 
+// The parameterized tests run every case twice: index i < kCases on the drag-free model,
+// i ≥ kCases on a model with the realistic plant's rotor drag D = diag(0.4, 0.4, 0.1).
+constexpr std::size_t kCases = 8;
+models::Quadrotor modelFor(std::size_t i) {
+  models::QuadrotorParams p;
+  if (i >= kCases) p.drag = Eigen::Vector3d(0.4, 0.4, 0.1);
+  return models::Quadrotor(p);
+}
+std::string caseName(std::size_t i) {
+  return allCases().at(i % kCases).name + (i >= kCases ? " (drag)" : "");
+}
+
 // The references of allCases(), built once per program (building costs ~0.1 s each).
 const Case& caseAt(std::size_t i) {
   static const std::vector<Case> cases = allCases();
-  return cases.at(i);
+  return cases.at(i % kCases);
 }
 const QuadrotorReference& referenceAt(std::size_t i) {
-  static std::vector<std::unique_ptr<QuadrotorReference>> refs(allCases().size());
-  if (!refs.at(i))
-    refs[i] = std::make_unique<QuadrotorReference>(caseAt(i).traj, models::Quadrotor());
+  static std::vector<std::unique_ptr<QuadrotorReference>> refs(2 * kCases);
+  if (!refs.at(i)) refs[i] = std::make_unique<QuadrotorReference>(caseAt(i).traj, modelFor(i));
   return *refs[i];
 }
 const QuadrotorReference& referenceOf(const std::string& name) {
@@ -125,7 +136,7 @@ TEST_P(EveryTrajectory, RateIsTheBodyRateOfTheAttitude) {
 
 // (2) The model's flow reproduces the flat acceleration; (4) p, v are the flat output's.
 TEST_P(EveryTrajectory, ModelReproducesTheFlatOutput) {
-  const models::Quadrotor quad;
+  const models::Quadrotor& quad = ref().model();  // with drag on the second half of the cases
   for (double t : times(300, 0.0)) {
     Point x;
     Input u;
@@ -133,8 +144,9 @@ TEST_P(EveryTrajectory, ModelReproducesTheFlatOutput) {
     const FlatOutput f = tc().traj->evaluate(t);
     EXPECT_EQ(x.get<"p">(), f.p) << t;
     EXPECT_EQ(x.get<"v">(), f.v) << t;
-    const Eigen::Vector3d vdot =
-        quad.gravityVector() + quad.thrustSign() * u[0] * (x.get<"R">() * Eigen::Vector3d::UnitZ());
+    const Eigen::Matrix3d R = x.get<"R">().matrix();
+    const Eigen::Vector3d vdot = quad.gravityVector() + quad.thrustSign() * u[0] * R.col(2) -
+                                 R * quad.drag().asDiagonal() * R.transpose() * f.v;
     EXPECT_LE((vdot - f.a).norm(), 1e-9 * (f.a.norm() + kG)) << tc().name << " t = " << t;
     EXPECT_TRUE(u.allFinite());
     const Eigen::Matrix<double, 9, 1> fl = quad.flow(x, u);
@@ -189,6 +201,40 @@ TEST_P(EveryTrajectory, AngularAccelerationMatchesDifferences) {
   }
 }
 
+// The reference is a solution of the model: the central difference of the sampled state on the
+// manifold, ((p, v)(t + h) − (p, v)(t − h))/2h and Log(R(t − h)ᵀ R(t + h))/2h, is the model's
+// flow f(x^d(t), u^d(t)) (with the model's drag on the drag cases), and Full::thrustRate is
+// the difference of a_T^d.
+TEST_P(EveryTrajectory, StateDifferenceIsTheModelsFlow) {
+  const models::Quadrotor& quad = ref().model();
+  const double h = 1e-5;
+  double worst = 0.0;
+  for (double t : times(200, 2.0 * h)) {
+    if (t < 2.0 * h) continue;
+    Point x0, xa, xb;
+    Input u0, ua, ub;
+    ref().sample(t, x0, u0);
+    ref().sample(t - h, xa, ua);
+    ref().sample(t + h, xb, ub);
+    Eigen::Matrix<double, 9, 1> fd;
+    fd.head<3>() = (xb.get<"p">() - xa.get<"p">()) / (2.0 * h);
+    fd.segment<3>(3) = (xb.get<"v">() - xa.get<"v">()) / (2.0 * h);
+    fd.tail<3>() =
+        so3::logQuaternion(xa.get<"R">().quaternion().conjugate() * xb.get<"R">().quaternion()) /
+        (2.0 * h);
+    const Eigen::Matrix<double, 9, 1> f = quad.flow(x0, u0);
+    const double err = (fd - f).norm();
+    worst = std::max(worst, err);
+    EXPECT_LE(err, 2e-3 + 1e-5 * f.norm())
+        << caseName(static_cast<std::size_t>(GetParam())) << " t = " << t << ": flow "
+        << f.transpose() << ", difference " << fd.transpose();
+    const double aDot = (ub[0] - ua[0]) / (2.0 * h);
+    EXPECT_LE(std::abs(ref().sampleFull(t).thrustRate - aDot), 2e-3 + 1e-5 * std::abs(aDot))
+        << caseName(static_cast<std::size_t>(GetParam())) << " t = " << t;
+  }
+  RecordProperty("worst_flow_error", std::to_string(worst));
+}
+
 // Outside [0, T] the reference holds its end points.
 TEST_P(EveryTrajectory, TimeIsClamped) {
   const double T = ref().duration();
@@ -207,9 +253,10 @@ TEST_P(EveryTrajectory, TimeIsClamped) {
   EXPECT_TRUE(ub.allFinite());
 }
 
-INSTANTIATE_TEST_SUITE_P(Library, EveryTrajectory, ::testing::Range(0, 8),
+INSTANTIATE_TEST_SUITE_P(Library, EveryTrajectory,
+                         ::testing::Range(0, 2 * static_cast<int>(kCases)),
                          [](const ::testing::TestParamInfo<int>& info) {
-                           std::string n = allCases()[static_cast<std::size_t>(info.param)].name;
+                           std::string n = caseName(static_cast<std::size_t>(info.param));
                            std::string out;
                            for (char ch : n)
                              out += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
@@ -420,6 +467,42 @@ TEST(Errors, FreeFallIsADomainErrorNamingTimeAndThrust) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("free fall"), std::string::npos) << msg;
     EXPECT_NEAR(timeInMessage(msg), 2.0, 2e-3) << msg;
+  }
+}
+
+TEST(Errors, AnisotropicHorizontalDragIsAConfigErrorNamingTheValues) {
+  models::QuadrotorParams p;
+  p.drag = Eigen::Vector3d(0.4, 0.3, 0.1);
+  try {
+    QuadrotorReference ref(makeLibraryTrajectory("polynomial"), models::Quadrotor(p));
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("0.4"), std::string::npos) << what;
+    EXPECT_NE(what.find("0.3"), std::string::npos) << what;
+  }
+}
+
+// With drag the hover thrust is unchanged and the reference tilts into the wind of its motion:
+// at constant velocity v the thrust vector is d v − g (a = 0).
+TEST(Drag, ConstantVelocityTiltsByAtanDvOverG) {
+  models::QuadrotorParams p;
+  p.drag = Eigen::Vector3d(0.4, 0.4, 0.1);
+  const QuadrotorReference ref(makeLibraryTrajectory("accelerating-circle"), models::Quadrotor(p));
+  const QuadrotorReference ref0(makeLibraryTrajectory("accelerating-circle"), models::Quadrotor());
+  Point x, x0;
+  Input u, u0;
+  for (double t : {1.0, 3.0, 5.0}) {
+    ref.sample(t, x, u);
+    ref0.sample(t, x0, u0);
+    const FlatOutput f = ref.trajectory().evaluate(t);
+    const Eigen::Vector3d thrust = f.a + 0.4 * f.v + Eigen::Vector3d(0, 0, kG);
+    EXPECT_LE((x.get<"R">().matrix().col(2) - thrust.normalized()).norm(), 1e-9) << t;
+    EXPECT_NEAR(u[0], thrust.norm() + (0.1 - 0.4) * thrust.normalized().dot(f.v), 1e-9) << t;
+    // the drag-free reference differs by the tilt the drag needs
+    if (f.v.norm() > 1.0) {
+      EXPECT_GT(angleBetween(x.get<"R">(), x0.get<"R">()), 0.01) << t;
+    }
   }
 }
 

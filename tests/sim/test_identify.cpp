@@ -3,6 +3,7 @@
 // their line.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <ommpc/errors.hpp>
 #include <ommpc/sim/identify.hpp>
@@ -54,6 +55,48 @@ TEST(Identify, NoDelayAndOtherConstants) {
   EXPECT_NEAR(f.rate.tau, 0.02, 1e-6);
   EXPECT_NEAR(f.thrust.tau, 0.04, 1e-6);
   EXPECT_NEAR(f.rate.delay, 0.0, 1e-12);
+}
+
+// Rotor drag: a flight integrated finely with v̇ = g + a_T R e₃ − R D Rᵀ v, sampled every 10 ms,
+// gives D back; a log without v and R fits no drag.
+TEST(Identify, RecoversTheLinearDrag) {
+  const Eigen::Vector3d D(0.4, 0.35, 0.1);
+  const double dt = 0.01;
+  const int K = 2000, sub = 50;
+  std::vector<std::array<double, 3>> vs;
+  std::vector<std::array<double, 4>> qs;
+  std::vector<double> thrust;
+  Eigen::Vector3d v(1.0, -2.0, 0.5);
+  const auto attitude = [](double t) {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(0.7 * t, Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(0.4 * std::sin(1.3 * t), Eigen::Vector3d::UnitY()) *
+                              Eigen::AngleAxisd(0.3 * std::cos(0.9 * t), Eigen::Vector3d::UnitX()));
+  };
+  const auto thrustAt = [](double t) { return 9.81 + 3.0 * std::sin(2.1 * t); };
+  for (int k = 0; k < K; ++k) {
+    const double t = k * dt;
+    const Eigen::Quaterniond q = attitude(t);
+    vs.push_back({v.x(), v.y(), v.z()});
+    qs.push_back({q.w(), q.x(), q.y(), q.z()});
+    thrust.push_back(thrustAt(t));
+    const double h = dt / sub;
+    for (int i = 0; i < sub; ++i) {  // midpoint steps
+      const auto f = [&](double tt, const Eigen::Vector3d& vv) {
+        const Eigen::Matrix3d R = attitude(tt).toRotationMatrix();
+        return Eigen::Vector3d(Eigen::Vector3d(0, 0, -9.81) + thrustAt(tt) * R.col(2) -
+                               R * D.asDiagonal() * R.transpose() * vv);
+      };
+      const double ti = t + i * h;
+      v += h * f(ti + 0.5 * h, v + 0.5 * h * f(ti, v));
+    }
+  }
+  const DragFit fit = fitLinearDrag(vs, qs, thrust, dt);
+  ASSERT_TRUE(fit.fitted);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(fit.linear[i], D[i], 0.01 * D[i] + 1e-3) << i;
+  EXPECT_EQ(fit.samples, K - 2);
+  // without v and R columns: no drag fit
+  std::istringstream in(syntheticLog(0.035, 0.08, 0.018, 1, 0.002));
+  EXPECT_FALSE(identifyInnerLoop(in, "synthetic.csv", 0.05).drag.fitted);
 }
 
 TEST(Identify, BadLogsNameTheProblem) {

@@ -211,7 +211,22 @@ TEST(QuadrotorSimConfig, BadValuesNameTheKey) {
   expectError("sim:\n  plant: perfect\n", "sim.plant");
   expectError("simulation:\n  seed: 1\n", "simulation");
   expectError("mpc:\n  thrust_min: 30\n  thrust_max: 20\n", "thrust_min");
+  expectError("mpc:\n  drag: [0.4, 0.3, 0.1]\n", "mpc.drag");
+  expectError("mpc:\n  drag: [-0.4, -0.4, 0.1]\n", "drag");
   std::filesystem::remove(tmp);
+}
+
+TEST(QuadrotorSimConfig, DragSetsTheSharedReferenceModel) {
+  const auto tmp = std::filesystem::temp_directory_path() / "ommpc_drag_config_test.yaml";
+  {
+    std::ofstream os(tmp);
+    os << "mpc:\n  drag: [0.4, 0.4, 0.1]\n";
+  }
+  const QuadrotorSimConfig cfg = QuadrotorSimConfig::load(tmp.string());
+  std::filesystem::remove(tmp);
+  EXPECT_EQ(cfg.mpc.drag, Eigen::Vector3d(0.4, 0.4, 0.1));
+  EXPECT_EQ(ommpc::sim::vehicleModel(cfg).drag(), Eigen::Vector3d(0.4, 0.4, 0.1));
+  EXPECT_FALSE(ommpc::sim::vehicleModel(QuadrotorSimConfig()).hasDrag());
 }
 
 }  // namespace

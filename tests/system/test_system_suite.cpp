@@ -26,6 +26,20 @@ struct QuadrotorCase {
     return System::Input(9.81 + 3 * g(rng), 2 * g(rng), 2 * g(rng), 2 * g(rng));
   }
 };
+struct QuadrotorDragCase {  // with the realistic plant's rotor drag
+  using System = models::Quadrotor;
+  static System make() {
+    models::QuadrotorParams p;
+    p.drag = Eigen::Vector3d(0.4, 0.4, 0.1);
+    return System{p};
+  }
+  static System::Input input(std::mt19937_64& rng) { return QuadrotorCase::input(rng); }
+};
+struct RateLoopDragCase {
+  using System = models::QuadrotorRateLoop;
+  static System make() { return System{QuadrotorDragCase::make(), models::RateLoopParams{}}; }
+  static System::Input input(std::mt19937_64& rng) { return QuadrotorCase::input(rng); }
+};
 struct RateLoopCase {
   using System = models::QuadrotorRateLoop;
   static System make() { return System{}; }
@@ -81,13 +95,30 @@ struct EulerQuadrotorCase {
   }
   static System::Input input(std::mt19937_64& rng) { return QuadrotorCase::input(rng); }
 };
+struct AttitudeCommandDragCase {  // rotor drag, a held yaw and the RK4 mean flow
+  using System = control::AttitudeCommandModel;
+  static System make() {
+    control::AttitudeCommandModelParams p;
+    p.drag = Eigen::Vector3d(0.7, 0.3, 1.1);
+    p.yaw = 0.6;
+    p.discretizationDt = 0.05;
+    return System{p};
+  }
+};
+struct EulerQuadrotorDragCase {
+  using System = control::EulerQuadrotor;
+  static System make() { return System(9.81, Eigen::Vector3d(0.7, 0.3, 1.1)); }
+  static System::State::Point state(std::mt19937_64& rng) { return EulerQuadrotorCase::state(rng); }
+  static System::Input input(std::mt19937_64& rng) { return QuadrotorCase::input(rng); }
+};
 
 }  // namespace
 
 namespace ommpc::testing {
-using Library =
-    ::testing::Types<QuadrotorCase, RateLoopCase, GroundVehicleCase, PendulumCase,
-                     GravityPendulumCase, SlungLoadCase, AttitudeCommandCase, EulerQuadrotorCase>;
+using Library = ::testing::Types<QuadrotorCase, QuadrotorDragCase, RateLoopCase, RateLoopDragCase,
+                                 GroundVehicleCase, PendulumCase, GravityPendulumCase,
+                                 SlungLoadCase, AttitudeCommandCase, AttitudeCommandDragCase,
+                                 EulerQuadrotorCase, EulerQuadrotorDragCase>;
 INSTANTIATE_TYPED_TEST_SUITE_P(Library, SystemSuite, Library);
 }  // namespace ommpc::testing
 

@@ -7,7 +7,8 @@
 ///
 /// Model (AttitudeCommandModel), state x = (p, v, φ, θ) ∈ R⁸, input u = (φ_cmd, θ_cmd, a_T):
 ///
-///   ṗ = v,   v̇ = a_T R(φ, θ, ψ) e₃ + g,   φ̇ = (k_φ φ_cmd − φ)/τ_φ,   θ̇ = (k_θ θ_cmd − θ)/τ_θ,
+///   ṗ = v,   v̇ = a_T R(φ, θ, ψ) e₃ + g (− R D Rᵀ v with rotor drag),   φ̇ = (k_φ φ_cmd − φ)/τ_φ, θ̇
+///   = (k_θ θ_cmd − θ)/τ_θ,
 ///
 /// with R(φ, θ, ψ) = R_z(ψ) R_y(θ) R_x(φ) (ZYX Euler angles, ENU world / FLU body as
 /// models::Quadrotor), g = (0, 0, −|g|) and the yaw ψ a constant of the model (the current
@@ -54,6 +55,7 @@
 #include <cmath>
 #include <memory>
 
+#include "ommpc/control/drag.hpp"
 #include "ommpc/control/quadrotor_controller.hpp"
 #include "ommpc/manifold/rn.hpp"
 #include "ommpc/qp/ocp_qp.hpp"
@@ -69,7 +71,9 @@ struct AttitudeCommandModelParams {
   double yaw = 0.0;               ///< ψ held over the horizon, rad
   double discretizationDt = 0.0;  ///< h, s; 0: flow() is the continuous vector field
   int substeps = 1;               ///< RK4 steps per h
-  void validate() const;          ///< throws ConfigError
+  /// Linear rotor drag D (body frame, 1/s): v̇ gains −R D Rᵀ v (drag.hpp). Zero: none.
+  Eigen::Vector3d drag = Eigen::Vector3d::Zero();
+  void validate() const;  ///< throws ConfigError
 };
 
 class AttitudeCommandModel {
@@ -130,6 +134,11 @@ class AttitudeCommandModel {
     f[kVel + 0] = u[kThrust] * (cy_ * bx - sy_ * by);
     f[kVel + 1] = u[kThrust] * (sy_ * bx + cy_ * by);
     f[kVel + 2] = u[kThrust] * (cp * cr) - params_.gravity;
+    if (hasDrag_) {
+      const Eigen::Matrix<T, 3, 3> R = drag::zyx<T>(x[kRoll], x[kPitch], T(params_.yaw));
+      f.template segment<3>(kVel) +=
+          drag::acceleration<T>(R, params_.drag, x.template segment<3>(kVel).eval());
+    }
     f[kRoll] = (params_.gainRoll * u[kRollCmd] - x[kRoll]) / params_.tauRoll;
     f[kPitch] = (params_.gainPitch * u[kPitchCmd] - x[kPitch]) / params_.tauPitch;
     return f;
@@ -152,6 +161,7 @@ class AttitudeCommandModel {
   Params params_{};
   State state_{};
   double cy_ = 1.0, sy_ = 0.0;  // cos ψ, sin ψ
+  bool hasDrag_ = false;
 };
 
 struct AttitudeMpcParams {
@@ -162,6 +172,8 @@ struct AttitudeMpcParams {
   double gainRoll = 1.0;   ///< k_φ
   double gainPitch = 1.0;  ///< k_θ
   double gravity = 9.81;   ///< |g|, m/s²
+  /// Linear rotor drag D the model assumes (models::QuadrotorParams::drag), 1/s.
+  Eigen::Vector3d drag = Eigen::Vector3d::Zero();
   // --- MPC
   int horizon = 20;  ///< N
   double dt = 0.05;  ///< Δt, s (prediction step)

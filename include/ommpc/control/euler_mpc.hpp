@@ -8,7 +8,7 @@
 /// reference ("Euler-angle MPC linearized along the reference").
 ///
 /// Model (ENU world / FLU body, g = (0, 0, −g)):
-///   ṗ = v,  v̇ = g + a_T R(η) e₃,  η̇ = W(η)⁻¹ ω,
+///   ṗ = v,  v̇ = g + a_T R(η) e₃ (− R(η) D R(η)ᵀ v with rotor drag),  η̇ = W(η)⁻¹ ω,
 ///   W(η)⁻¹ = [[1, sφ tθ, cφ tθ], [0, cφ, −sφ], [0, sφ/cθ, cφ/cθ]],
 /// with analytic Jacobians (and flowLocal<T> for automatic differentiation). W(η)⁻¹ is singular
 /// at cos θ = 0 (pitch ±90°, gimbal lock): flow() and its Jacobians are not finite there, and
@@ -26,6 +26,7 @@
 #include <memory>
 #include <string>
 
+#include "ommpc/control/drag.hpp"
 #include "ommpc/control/quadrotor_controller.hpp"
 #include "ommpc/manifold/product.hpp"
 #include "ommpc/manifold/rn.hpp"
@@ -89,11 +90,13 @@ class EulerQuadrotor {
   using JacobianU = Eigen::Matrix<double, 9, 4>;
 
   EulerQuadrotor() = default;
-  /// |g| in m/s²; ConfigError unless positive and finite.
-  explicit EulerQuadrotor(double gravity);
+  /// |g| in m/s²; ConfigError unless positive and finite. drag: the linear rotor drag D
+  /// (body frame, 1/s, each >= 0), v̇ gains −R(η) D R(η)ᵀ v (drag.hpp); zero: none.
+  explicit EulerQuadrotor(double gravity, const Eigen::Vector3d& drag = Eigen::Vector3d::Zero());
 
   const State& manifold() const { return state_; }
   double gravity() const { return gravity_; }
+  const Eigen::Vector3d& drag() const { return drag_; }
 
   /// f = (v, g + a_T R(η) e₃, W(η)⁻¹ ω). Not finite at cos θ = 0.
   Flow flow(const Point& x, const Input& u) const;
@@ -125,6 +128,10 @@ class EulerQuadrotor {
     f[6] = u[1] + (st / ct) * a;
     f[7] = cf * u[2] - sf * u[3];
     f[8] = a / ct;
+    if (hasDrag_) {
+      f.template segment<3>(3) += drag::acceleration<T>(drag::zyx<T>(eta[0], eta[1], eta[2]), drag_,
+                                                        f.template segment<3>(0).eval());
+    }
     return f;
   }
 
@@ -136,6 +143,8 @@ class EulerQuadrotor {
  private:
   State state_{};
   double gravity_ = 9.81;
+  Eigen::Vector3d drag_ = Eigen::Vector3d::Zero();
+  bool hasDrag_ = false;
 };
 
 // ---- the controller -----------------------------------------------------------------------
@@ -148,7 +157,9 @@ struct EulerMpcParams {
   Eigen::Matrix<double, 9, 1> q = models::paperStateWeight().diagonal();
   Eigen::Vector4d r = models::paperInputWeight().diagonal();
   Eigen::Matrix<double, 9, 1> p = models::paperStateWeight().diagonal();
-  double gravity = 9.81;   ///< |g|, m/s²
+  double gravity = 9.81;  ///< |g|, m/s²
+  /// Linear rotor drag D the model assumes (models::QuadrotorParams::drag), 1/s.
+  Eigen::Vector3d drag = Eigen::Vector3d::Zero();
   double thrustMin = 0.5;  ///< a_T bounds, m/s²
   double thrustMax = 39.0;
   double rateMax = 12.0;  ///< |ω_i| bound, rad/s

@@ -28,6 +28,10 @@
 ///   k_i e_p + j^d and ė_v from the model (g + s a_T R e₃ − a^d), not from a differentiated
 ///   measurement. Better attitude tracking on the realistic plant's flips, worse position
 ///   tracking (it feeds the rate loop's lag back through the tilt error); not the default.
+/// Rotor drag: if the reference's model has drag D (models::QuadrotorParams::drag, the
+/// drag-aware reference of flatness.hpp), A gains R^d D R^dᵀ v^d (Faessler et al. 2018: the
+/// desired force also cancels the reference's drag, so A = â − g at zero error), the lead
+/// and Ȧ its rate, and ė_v the model's −R D Rᵀ v. With D = 0 nothing changes.
 /// τ = leadFraction · period advances the feed-forward to the middle of the zero-order hold
 /// (first-order Taylor with j^d and ω̇^d). At zero tracking error (x = x^d, no integral)
 /// R_c = R^d, e_R = 0 and the command is exactly (a_T^d, ω^d) advanced by τ.

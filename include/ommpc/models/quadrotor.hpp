@@ -15,6 +15,12 @@
 /// f(x, u) = [v; g + s a_T R e₃; ω] (eq. 15c) and the Jacobians of eq. (16):
 ///   ∂f/∂δx = [[0, I, 0], [0, 0, −s a_T R⌊e₃⌋], [0, 0, 0]],
 ///   ∂f/∂δu = [[0, 0], [s R e₃, 0], [0, I]].
+///
+/// Optional linear rotor drag (QuadrotorParams::drag, D = diag(d_x, d_y, d_z) in the body
+/// frame, Faessler et al. 2018): v̇ = g + s a_T R e₃ − R D Rᵀ v. With b = Rᵀv and the right
+/// perturbation R Exp(δθ) (R Exp(δθ) D Exp(−δθ) Rᵀ v ≈ R (D b + ⌊δθ⌋ D b − D ⌊δθ⌋ b)) the
+/// velocity rows of ∂f/∂δx gain −R D Rᵀ (δv) and R (⌊D b⌋ − D ⌊b⌋) (δθ). D = 0 (the default)
+/// skips the term: the numbers are those of the model without drag, bit for bit.
 #include <Eigen/Core>
 
 #include "ommpc/manifold/product.hpp"
@@ -33,7 +39,10 @@ struct QuadrotorParams {
   double thrustMax = 39.0;  ///< a_T upper bound, m/s² (≈ 4 g)
   double rateMax = 14.0;    ///< |ω_i| bound, rad/s (≈ 800°/s)
   double hoverThrottle =
-      0.5;                ///< normalized throttle at hover: throttle = k_T a_T, k_T = thr_h/|g|
+      0.5;  ///< normalized throttle at hover: throttle = k_T a_T, k_T = thr_h/|g|
+  /// Linear rotor drag D = diag(d_x, d_y, d_z), 1/s per unit mass, body frame, each >= 0:
+  /// the acceleration −R D Rᵀ v. Zero: no drag (the paper's model).
+  Eigen::Vector3d drag = Eigen::Vector3d::Zero();
   void validate() const;  ///< throws ConfigError
 };
 
@@ -53,11 +62,28 @@ class Quadrotor {
   /// The gravity vector in the world frame and the thrust-axis sign s.
   Eigen::Vector3d gravityVector() const { return g_; }
   double thrustSign() const { return s_; }
+  /// The drag diagonal D (body frame) and whether any of it is nonzero.
+  const Eigen::Vector3d& drag() const { return params_.drag; }
+  bool hasDrag() const { return hasDrag_; }
+
+  /// The drag acceleration −R D Rᵀ v.
+  Eigen::Vector3d dragAcceleration(const Eigen::Matrix3d& R, const Eigen::Vector3d& v) const {
+    return -(R * params_.drag.cwiseProduct(R.transpose() * v));
+  }
+  /// Its Jacobians: ∂/∂δv = −R D Rᵀ, ∂/∂δθ = R (⌊D b⌋ − D ⌊b⌋), b = Rᵀv (added to Jv, Jth).
+  void addDragJacobians(const Eigen::Matrix3d& R, const Eigen::Vector3d& v,
+                        Eigen::Ref<Eigen::Matrix3d> Jv, Eigen::Ref<Eigen::Matrix3d> Jth) const {
+    const Eigen::Vector3d b = R.transpose() * v;
+    const Eigen::Vector3d Db = params_.drag.cwiseProduct(b);
+    Jv.noalias() -= R * params_.drag.asDiagonal() * R.transpose();
+    Jth.noalias() += R * (so3::hat(Db) - params_.drag.asDiagonal() * so3::hat(b));
+  }
 
   Flow flow(const Point& x, const Input& u) const {
     Flow f;
     f.segment<3>(0) = x.get<"v">();
     f.segment<3>(3) = g_ + (s_ * u[0]) * (x.get<"R">() * Eigen::Vector3d::UnitZ());
+    if (hasDrag_) f.segment<3>(3) += dragAcceleration(x.get<"R">().matrix(), x.get<"v">());
     f.segment<3>(6) = u.tail<3>();
     return f;
   }
@@ -70,6 +96,7 @@ class Quadrotor {
     // −s a_T R ⌊e₃⌋: columns (−s a_T)(R e₂, −R e₁, 0)
     Jx.block<3, 1>(3, 6) = (-s_ * u[0]) * R.col(1);
     Jx.block<3, 1>(3, 7) = (s_ * u[0]) * R.col(0);
+    if (hasDrag_) addDragJacobians(R, x.get<"v">(), Jx.block<3, 3>(3, 3), Jx.block<3, 3>(3, 6));
     Ju.setZero();
     Ju.block<3, 1>(3, 0) = s_ * R.col(2);
     Ju.block<3, 3>(6, 1).setIdentity();
@@ -81,6 +108,7 @@ class Quadrotor {
     flowJacobians(x, u, Jx, Ju);
     f.segment<3>(0) = x.get<"v">();
     f.segment<3>(3) = g_ + u[0] * Ju.block<3, 1>(3, 0);  // Ju(3:6, 0) = s R e3
+    if (hasDrag_) f.segment<3>(3) += dragAcceleration(x.get<"R">().matrix(), x.get<"v">());
     f.segment<3>(6) = u.tail<3>();
   }
 
@@ -91,10 +119,22 @@ class Quadrotor {
     const Eigen::Matrix<T, 3, 3> R =
         x.get<"R">().matrix().cast<T>() * so3::expMatrixT<T>(dx.template segment<3>(6));
     Eigen::Matrix<T, 9, 1> f;
-    f.template segment<3>(0) = x.get<"v">().cast<T>() + dx.template segment<3>(3);
+    const Eigen::Matrix<T, 3, 1> v = x.get<"v">().cast<T>() + dx.template segment<3>(3);
+    f.template segment<3>(0) = v;
     f.template segment<3>(3) = g_.cast<T>() + (T(s_) * u[0]) * R.col(2);
+    if (hasDrag_) f.template segment<3>(3) += dragAccelerationT<T>(R, v);
     f.template segment<3>(6) = u.template tail<3>();
     return f;
+  }
+
+  /// −R D Rᵀ v for a generic scalar.
+  template <class T>
+  Eigen::Matrix<T, 3, 1> dragAccelerationT(const Eigen::Matrix<T, 3, 3>& R,
+                                           const Eigen::Matrix<T, 3, 1>& v) const {
+    const Eigen::Matrix<T, 3, 1> b = R.transpose() * v;
+    Eigen::Matrix<T, 3, 1> Db;
+    for (int i = 0; i < 3; ++i) Db[i] = T(params_.drag[i]) * b[i];
+    return -(R * Db);
   }
 
   /// Hover input (a_T = |g|, ω = 0).
@@ -113,6 +153,7 @@ class Quadrotor {
   State state_{};
   Eigen::Vector3d g_ = Eigen::Vector3d(0.0, 0.0, -9.81);
   double s_ = 1.0;
+  bool hasDrag_ = false;
 };
 
 /// The paper's MPC weights for its trajectories (a) and (b) (Sec. VI-A-4), in the error

@@ -14,6 +14,8 @@
 ///   ∂f/∂δx: rows v: −s a_T R⌊e₃⌋ (δθ), s R e₃ (δa); rows p: I (δv); rows θ: I (δω);
 ///           rows ω: −I/τ_ω (δω); row a: −1/τ_T (δa);
 ///   ∂f/∂δu: rows ω: I/τ_ω (δω_c); row a: 1/τ_T (δa_c).
+/// With the kinematic model's rotor drag D (QuadrotorParams::drag) v̇ gains −R D Rᵀ v and its
+/// rows v gain −R D Rᵀ (δv) and R (⌊D b⌋ − D ⌊b⌋) (δθ), b = Rᵀv, as in models::Quadrotor.
 #include <Eigen/Core>
 
 #include "ommpc/manifold/product.hpp"
@@ -32,8 +34,8 @@ struct RateLoopParams {
 
 class QuadrotorRateLoop {
  public:
-  using State = Product<Named<"p", R3>, Named<"v", R3>, Named<"R", SO3>, Named<"w", R3>,
-                        Named<"a", R1>>;
+  using State =
+      Product<Named<"p", R3>, Named<"v", R3>, Named<"R", SO3>, Named<"w", R3>, Named<"a", R1>>;
   using Point = State::Point;
   static constexpr int kInputDim = 4;
   using Input = Eigen::Matrix<double, 4, 1>;
@@ -52,6 +54,8 @@ class QuadrotorRateLoop {
     const double a = x.get<"a">()[0];
     f.segment<3>(0) = x.get<"v">();
     f.segment<3>(3) = g_ + (s_ * a) * (x.get<"R">() * Eigen::Vector3d::UnitZ());
+    if (kin_.hasDrag())
+      f.segment<3>(3) += kin_.dragAcceleration(x.get<"R">().matrix(), x.get<"v">());
     f.segment<3>(6) = x.get<"w">();
     f.segment<3>(9) = (u.tail<3>() - x.get<"w">()) * invTauW_;
     f[12] = (u[0] - a) * invTauT_;
@@ -68,6 +72,8 @@ class QuadrotorRateLoop {
     Jx.block<3, 1>(3, 6) = (-s_ * a) * R.col(1);
     Jx.block<3, 1>(3, 7) = (s_ * a) * R.col(0);
     Jx.block<3, 1>(3, 12) = s_ * R.col(2);
+    if (kin_.hasDrag())
+      kin_.addDragJacobians(R, x.get<"v">(), Jx.block<3, 3>(3, 3), Jx.block<3, 3>(3, 6));
     Jx.block<3, 3>(6, 9).setIdentity();
     Jx.block<3, 3>(9, 9).diagonal().setConstant(-invTauW_);
     Jx(12, 12) = -invTauT_;
@@ -91,8 +97,10 @@ class QuadrotorRateLoop {
     const Eigen::Matrix<T, 3, 1> w = x.get<"w">().cast<T>() + dx.template segment<3>(9);
     const T a = T(x.get<"a">()[0]) + dx[12];
     Eigen::Matrix<T, n, 1> f;
-    f.template segment<3>(0) = x.get<"v">().cast<T>() + dx.template segment<3>(3);
+    const Eigen::Matrix<T, 3, 1> v = x.get<"v">().cast<T>() + dx.template segment<3>(3);
+    f.template segment<3>(0) = v;
     f.template segment<3>(3) = g_.cast<T>() + (T(s_) * a) * R.col(2);
+    if (kin_.hasDrag()) f.template segment<3>(3) += kin_.dragAccelerationT<T>(R, v);
     f.template segment<3>(6) = w;
     f.template segment<3>(9) = (u.template tail<3>() - w) * T(invTauW_);
     f[12] = (u[0] - a) * T(invTauT_);

@@ -56,6 +56,16 @@
 /// nodes, where the attitude is undefined, is a DomainError regardless). sample() never throws
 /// and never allocates.
 ///
+/// Rotor drag. If the model has linear drag D = diag(d, d, d_z) (models::QuadrotorParams::drag;
+/// d_x ≠ d_y is a ConfigError), v̇ = g + s a_T R e₃ − R D Rᵀ v and R D Rᵀ = d I + (d_z − d) z_b
+/// z_bᵀ, so the thrust axis is that of the effective acceleration â = a + d v (Faessler et al.
+/// 2018):
+///   ẑ = (â − g)/c,  c = |â − g|,  a_T^d = c + (d_z − d)(ẑ·v),
+/// and ż_b, z̈_b, ω, ω̇ follow from the formulas above with â and its derivatives
+/// ĵ = j + d a, ŝ = s + d j in place of a, j, s (ż_b = s (I − ẑẑᵀ) ĵ / c). Full::thrustRate is
+/// ȧ_T^d = ẑ·ĵ + (d_z − d)(ẑ̇·v + ẑ·a). Then (x^d, u^d) satisfies the model's flow with drag. With
+/// D = 0 nothing changes (the same numbers bit for bit).
+///
 /// Time outside [0, duration()] is clamped: the reference holds its end state and input.
 #include <Eigen/Core>
 #include <vector>
@@ -88,6 +98,7 @@ class QuadrotorReference {
     Point x;
     Input u = Input::Zero();
     Eigen::Vector3d omegaDot = Eigen::Vector3d::Zero();
+    double thrustRate = 0.0;  ///< ȧ_T^d, m/s³
     FlatOutput flat;
   };
 
@@ -117,12 +128,15 @@ class QuadrotorReference {
   static double twistHeading(const Eigen::Quaterniond& q);
 
  private:
-  struct Kin {  // thrust quantities of the flat output at one time
-    double aT = 0.0;
+  struct Kin {        // thrust quantities of the flat output at one time
+    double aT = 0.0;  // a_T = c + (d_z − d)(ẑ·v)
+    double c = 0.0;   // |a + d v − g|
     Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
     Eigen::Vector3d zdot = Eigen::Vector3d::Zero();
   };
   Kin kinematics(const FlatOutput& f, const Eigen::Vector3d& zFallback) const;
+  // The flat output with the drag-effective a + d v, j + d a, s + d j (f itself without drag).
+  FlatOutput effective(const FlatOutput& f) const;
   double yawRate(const Eigen::Quaterniond& q, const Eigen::Matrix3d& R, double wx, double wy,
                  const FlatOutput& f) const;
   double yawAcceleration(const Eigen::Quaterniond& q, const Eigen::Matrix3d& R,
@@ -137,7 +151,7 @@ class QuadrotorReference {
   static Eigen::Quaterniond projectOnto(const Eigen::Quaterniond& q, const Eigen::Vector3d& z);
   double clampTime(double t) const;
   Eigen::Quaterniond attitudeAt(double t, FlatOutput& f) const;
-  void checkThrust(double t, double aT) const;
+  void checkThrust(double t, double c, double aT) const;
   void checkRates(double t, const Eigen::Vector3d& w) const;
 
   TrajectoryPtr traj_;
@@ -148,6 +162,9 @@ class QuadrotorReference {
   int intervals_ = 0;
   Eigen::Vector3d g_ = Eigen::Vector3d::Zero();
   double s_ = 1.0;
+  bool hasDrag_ = false;
+  double drag_ = 0.0;   // d = d_x = d_y
+  double dragZ_ = 0.0;  // d_z − d
   struct Node {
     Eigen::Quaterniond q;  // R at t_k = k dt_ (projected)
     Eigen::Vector3d w;     // ω at t_k

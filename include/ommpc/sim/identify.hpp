@@ -9,6 +9,12 @@
 /// against (c_{k−d} − y_k), τ = −Δ / ln(1 − β); the delay d (in samples) is the one with the
 /// smallest residual over 0..maxDelay. Roll and pitch rates are fitted together (τ_ω), yaw is
 /// reported alone.
+///
+/// Rotor drag (when the log has the columns v.x..v.z, R.qw..R.qz): with a = the central
+/// difference of v, the residual r = a − g − a_T,actual R e₃ (ENU, g = (0, 0, −9.81)) of the
+/// model without drag is −R D Rᵀ v; in the body frame (Rᵀ r)_i = −d_i b_i, b = Rᵀv, so each
+/// d_i is a one-parameter least-squares fit, d_i = −Σ (Rᵀr)_i b_i / Σ b_i² (mpc.drag).
+#include <array>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -22,11 +28,25 @@ struct LagFit {
   int samples = 0;  ///< increments used
 };
 
+struct DragFit {
+  bool fitted = false;                  ///< false: the log lacks v or R (or they do not excite it)
+  std::array<double, 3> linear{0, 0, 0};  ///< d_x, d_y, d_z, 1/s
+  double rmsResidual = 0.0;             ///< m/s², of the body-frame residual after the fit
+  int samples = 0;
+};
+
 struct InnerLoopFit {
   LagFit rate;    ///< roll and pitch rate together (the τ_ω of the model)
   LagFit yaw;     ///< yaw rate alone
   LagFit thrust;  ///< collective thrust
+  DragFit drag;   ///< linear rotor drag (see the file comment)
 };
+
+/// The drag fit of the file comment from sampled t-grid columns (uniform step dt): the
+/// velocity v, the attitude quaternion q = (w, x, y, z) and the actual collective thrust.
+DragFit fitLinearDrag(const std::vector<std::array<double, 3>>& v,
+                      const std::vector<std::array<double, 4>>& q,
+                      const std::vector<double>& thrust, double dt, double gravity = 9.81);
 
 /// One first-order lag with delay from sampled command c and response y on a uniform grid Δ.
 /// Throws ConfigError when the excitation is too small to fit (a flat command).

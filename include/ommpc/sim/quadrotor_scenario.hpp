@@ -50,6 +50,9 @@ struct QuadrotorMpcConfig {
   }
   double tauRate = 0.03;
   double tauThrust = 0.02;
+  /// Linear rotor drag D = diag(d_x, d_y, d_z), 1/s (d_x == d_y), that the MPC's model and the
+  /// shared flatness reference (vehicleModel) assume; [0, 0, 0]: none (the paper's model).
+  Eigen::Vector3d drag = Eigen::Vector3d::Zero();
   /// Weights on the lag states' errors (δω_x, δω_y, δω_z, δa_T) of the rate-loop model
   /// (with weights: custom; the presets have their own).
   Eigen::Vector4d qInner = Eigen::Vector4d(1.0, 1.0, 1.0, 1.0);
