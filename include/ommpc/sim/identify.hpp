@@ -29,9 +29,9 @@ struct LagFit {
 };
 
 struct DragFit {
-  bool fitted = false;                  ///< false: the log lacks v or R (or they do not excite it)
+  bool fitted = false;  ///< false: the log lacks v or R (or they do not excite it)
   std::array<double, 3> linear{0, 0, 0};  ///< d_x, d_y, d_z, 1/s
-  double rmsResidual = 0.0;             ///< m/s², of the body-frame residual after the fit
+  double rmsResidual = 0.0;               ///< m/s², of the body-frame residual after the fit
   int samples = 0;
 };
 
