@@ -110,6 +110,18 @@ std::string terminalTable(const char* setName, sim::PlantMode plant,
   return o.str();
 }
 
+// The line under a study's table: the floor the estimate's biases set (sim::estimateBiasFloor).
+std::string floorLine(const sim::QuadrotorSimConfig& cfg,
+                      const std::vector<std::uint64_t>& seeds) {
+  const sim::BiasFloor f = sim::estimateBiasFloor(cfg, seeds);
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "\nThe estimate's bias over these seeds, the floor under every controller's "
+                "error:\nmean |b_p| = %.4f m, mean |b_theta| = %.2f deg.\n",
+                f.position, f.attitudeDeg);
+  return buf;
+}
+
 }  // namespace
 
 int runTune(const StudyOptions& opt) {
@@ -150,10 +162,11 @@ int runAblation(const StudyOptions& opt) {
   std::ostringstream legend;
   legend << "\nVariants:\n\n";
   for (const auto& v : variants) legend << "- **" << v.name << "**: " << v.description << "\n";
-  md << resultsTable(cfg.plant, seeds, names, results) << legend.str();
+  const std::string floor = floorLine(cfg, seeds);
+  md << resultsTable(cfg.plant, seeds, names, results) << floor << legend.str();
   if (!opt.out.empty()) io::writeFileAtomic(opt.out, md.str());
   std::cout << terminalTable("variant", cfg.plant, seeds, names, results, opt.wide, false)
-            << legend.str();
+            << floor << legend.str();
   return 0;
 }
 
@@ -183,12 +196,13 @@ int runSeeds(const StudyOptions& opt) {
                      {"step_us_p99_max", c.stepUsP99}});
     out << a.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
   } else {
-    out << resultsTable(cfg.plant, seeds, ctrls, results);
+    out << resultsTable(cfg.plant, seeds, ctrls, results) << floorLine(cfg, seeds);
   }
   if (!opt.out.empty()) io::writeFileAtomic(opt.out, out.str());
   std::cout << (opt.json ? out.str()
                          : terminalTable("controller", cfg.plant, seeds, ctrls, results, opt.wide,
-                                         true));
+                                         true) +
+                               floorLine(cfg, seeds));
   return 0;
 }
 

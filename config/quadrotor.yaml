@@ -9,9 +9,10 @@ mpc:
                            # kinematic on the ideal one)
   tau_rate: 0.03           # s: rate-loop time constant of the rate-loop model (ommpc identify)
   tau_thrust: 0.02         # s: collective-thrust time constant of the rate-loop model
-  drag: [0, 0, 0]          # 1/s: linear rotor drag D = diag(dx, dy, dz) (dx = dy) of the MPC's
-                           # model and of the flatness reference every controller tracks;
-                           # [0.4, 0.4, 0.1] is the realistic plant's (docs/tracking.md)
+  drag: auto               # 1/s: linear rotor drag D = diag(dx, dy, dz) (dx = dy) of the MPC's
+                           # model and of the flatness reference every controller tracks; auto:
+                           # the realistic plant's plant.drag.linear (what ommpc identify fits
+                           # from a log), none on the ideal plant; [0, 0, 0]: the paper's model
   weights: default         # default | paper | paper-ab | paper-c | custom (paper: the paper's
                            # choice per trajectory, paper-c on accelerating-circle, polynomial
                            # and min-snap, paper-ab elsewhere; default: found by ommpc tune)

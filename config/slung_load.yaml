@@ -43,7 +43,7 @@ unaware:                     # the quadrotor-only MPC (R3 x R3 x SO3), total mas
   horizon: 20
   dt: 0.01
   q_pos: 30.0                # a 24-point grid on the ideal plant (docs/slung-load.md); the
-  q_vel: 5.0                 # quadrotor's own defaults (19000, 17.6, 35.1) swing the load more
+  q_vel: 5.0                 # quadrotor's drag-free defaults (19000, 17.6, 35.1) swing the load more
   q_att: 10.0
   r_thrust: 0.22
   r_rate: 0.854

@@ -360,6 +360,12 @@ bool Reader::has(const std::string& key) const {
   return map[key].IsDefined();
 }
 
+bool Reader::isScalar(const std::string& key) const {
+  if (!has(key)) return false;
+  const YAML::Node& map = impl_->node;
+  return map[key].IsScalar();
+}
+
 std::vector<std::string> Reader::keys() const {
   std::vector<std::string> out;
   if (!impl_->node.IsMap()) return out;

@@ -39,7 +39,7 @@ control::QuadrotorControllerPtr makeEulerMpcLikePaper(const QuadrotorSimConfig& 
   p.thrustMax = cfg.mpc.thrustMax;
   p.rateMax = cfg.mpc.rateMax;
   p.defect = cfg.mpc.defect;
-  p.drag = cfg.mpc.drag;  // the rotor drag of the shared reference's model (mpc.drag)
+  p.drag = cfg.modelDrag();  // the rotor drag of the shared reference's model (mpc.drag)
   return control::makeEulerMpc(p);
 }
 

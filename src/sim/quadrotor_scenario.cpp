@@ -30,17 +30,18 @@ Vec9 paperQc() {
   return (Vec9() << 100000, 100000, 25000, 80, 80, 80, 200, 200, 100).finished();
 }
 
-// The default weights: `ommpc tune --seeds 1,2 --sweeps 3` on the realistic plant with the default
-// model (rate-loop, N = 20, dt = 10 ms, 400 Hz, midpoint) from the paper's (a)/(b) set, rounded to
-// three digits (docs/tracking.md).
+// The default weights: `ommpc tune --seeds 1,2` (3 sweeps, then 2 more from its result) on the
+// realistic plant with the default model (rate-loop with the plant's rotor drag, N = 20,
+// dt = 10 ms, 400 Hz, midpoint, about the plan), from the previous defaults, rounded to three
+// digits (docs/tracking.md, "Weights").
 Vec9 defaultQ() {
-  return (Vec9() << 19000, 19000, 34100, 17.6, 17.6, 17.6, 35.1, 35.1, 63.2).finished();
+  return (Vec9() << 21400, 21400, 38400, 40.1, 40.1, 81.1, 162, 162, 114).finished();
 }
 Eigen::Vector4d defaultR() {
-  return Eigen::Vector4d(0.22, 0.854, 0.854, 0.675);
+  return Eigen::Vector4d(0.0478, 1.54, 1.54, 3.11);
 }
 Eigen::Vector4d defaultQInner() {
-  return Eigen::Vector4d(0.556, 0.556, 0.556, 0.439);
+  return Eigen::Vector4d(0.217, 0.217, 0.217, 0.217);
 }
 
 }  // namespace
@@ -121,7 +122,13 @@ void QuadrotorMpcConfig::read(const config::Reader& s) {
   s.get("model", model, {"auto", "kinematic", "rate-loop"});
   s.get("tau_rate", tauRate, 1e-3, 1.0);
   s.get("tau_thrust", tauThrust, 1e-3, 1.0);
-  s.get("drag", drag, 0.0, 100.0);
+  if (s.isScalar("drag")) {
+    std::string word;
+    s.get("drag", word, {"auto"});
+    dragAuto = true;
+  } else if (s.get("drag", drag, 0.0, 100.0)) {
+    dragAuto = false;
+  }
   s.get("weights", weights, {"default", "paper", "paper-ab", "paper-c", "custom"});
   Eigen::VectorXd tmp;
   if (s.getVector("q", tmp, 9, 1e-9, 1e12)) q = tmp;
@@ -149,7 +156,10 @@ void QuadrotorMpcConfig::write(config::Writer& w) const {
   w.set("model", model);
   w.set("tau_rate", tauRate);
   w.set("tau_thrust", tauThrust);
-  w.set("drag", drag);
+  if (dragAuto)
+    w.set("drag", "auto");
+  else
+    w.set("drag", drag);
   w.set("weights", weights);
   w.set("q", Eigen::VectorXd(q));
   w.set("r", Eigen::VectorXd(r));
@@ -204,8 +214,16 @@ models::Quadrotor vehicleModel(const QuadrotorSimConfig& cfg) {
   vp.thrustMin = cfg.mpc.thrustMin;
   vp.thrustMax = cfg.mpc.thrustMax;
   vp.rateMax = cfg.mpc.rateMax;
-  vp.drag = cfg.mpc.drag;
+  vp.drag = cfg.modelDrag();
   return models::Quadrotor(vp);
+}
+
+Eigen::Vector3d QuadrotorSimConfig::modelDrag() const {
+  if (!mpc.dragAuto) return mpc.drag;
+  if (plant != PlantMode::Realistic) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d& d = plantParams.drag.linear;
+  const double dxy = 0.5 * (d.x() + d.y());
+  return Eigen::Vector3d(dxy, dxy, d.z());
 }
 
 reference::TrajectoryOptions trajectoryOptions(const QuadrotorSimConfig& cfg) {

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <numbers>
 #include <sstream>
 
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/flatness.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/compare.hpp"
+#include "ommpc/sim/quadrotor_plant.hpp"
 
 namespace ommpc::sim {
 
@@ -46,6 +48,21 @@ std::vector<StudyCell> evaluateController(const QuadrotorSimConfig& base,
     cells.push_back(c);
   }
   return cells;
+}
+
+BiasFloor estimateBiasFloor(const QuadrotorSimConfig& cfg,
+                            const std::vector<std::uint64_t>& seeds) {
+  BiasFloor f;
+  if (seeds.empty()) return f;
+  for (const std::uint64_t seed : seeds) {
+    const QuadrotorPlant plant(cfg.plantParams, cfg.plant, seed);
+    const Eigen::Matrix<double, 9, 1> b = plant.estimateBias();
+    f.position += b.head<3>().norm();
+    f.attitudeDeg += b.tail<3>().norm() * 180.0 / std::numbers::pi;
+  }
+  f.position /= static_cast<double>(seeds.size());
+  f.attitudeDeg /= static_cast<double>(seeds.size());
+  return f;
 }
 
 double trackingCost(const std::vector<StudyCell>& cells) {
@@ -87,12 +104,13 @@ TuneResult tuneWeights(const QuadrotorSimConfig& cfg, const TuneOptions& opt,
   QuadrotorSimConfig work = cfg;
   // start from the weights the configuration resolves (for the first trajectory)
   Eigen::Matrix<double, 9, 1> Q, P;
-  Eigen::Vector4d R;
-  cfg.mpc.resolveWeights(trajs.front(), Q, R, P);
+  Eigen::Vector4d R, qIn;
+  cfg.mpc.resolveWeights(trajs.front(), Q, R, P, &qIn);
   work.mpc.weights = "custom";
   work.mpc.q = Q;
   work.mpc.r = R;
   work.mpc.p = Q;
+  work.mpc.qInner = qIn;
   const bool lagged = work.mpc.model != "kinematic";
   TuneResult res;
   auto cost = [&](const QuadrotorSimConfig& c) {
@@ -147,7 +165,10 @@ std::vector<AblationVariant> ablationVariants(const QuadrotorMpcConfig& tuned) {
   m.weights = "paper";
   m.linearize = "reference";
   m.iterations = 1;  // the reference linearization is one QP per step
-  v.push_back({"paper", "the paper: N = 8, dt = 10 ms, 100 Hz, x + dt f, kinematic model", m});
+  m.dragAuto = false;
+  m.drag.setZero();
+  v.push_back({"paper",
+               "the paper: N = 8, dt = 10 ms, 100 Hz, x + dt f, kinematic model without drag", m});
   m.rate = 400.0;
   v.push_back({"+ rate", "+ control at 400 Hz (prediction still dt = 10 ms, N = 8)", m});
   m.discretization = "midpoint";
@@ -161,6 +182,12 @@ std::vector<AblationVariant> ablationVariants(const QuadrotorMpcConfig& tuned) {
            ", the paper's (a)/(b) weights on every trajectory (its (c) weights make this "
            "longer-horizon MPC diverge)",
        m});
+  m.dragAuto = tuned.dragAuto;
+  m.drag = tuned.drag;
+  v.push_back({"+ rotor drag",
+               "+ the rotor drag in the model and the shared reference (mpc.drag, default auto: "
+               "the plant's)",
+               m});
   m = tuned;
   m.linearize = "reference";
   m.iterations = 1;

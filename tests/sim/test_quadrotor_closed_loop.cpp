@@ -218,15 +218,48 @@ TEST(QuadrotorSimConfig, BadValuesNameTheKey) {
 
 TEST(QuadrotorSimConfig, DragSetsTheSharedReferenceModel) {
   const auto tmp = std::filesystem::temp_directory_path() / "ommpc_drag_config_test.yaml";
-  {
-    std::ofstream os(tmp);
-    os << "mpc:\n  drag: [0.4, 0.4, 0.1]\n";
+  const auto load = [&](const std::string& text) {
+    {
+      std::ofstream os(tmp);
+      os << text;
+    }
+    QuadrotorSimConfig c = QuadrotorSimConfig::load(tmp.string());
+    std::filesystem::remove(tmp);
+    return c;
+  };
+  const QuadrotorSimConfig cfg = load("mpc:\n  drag: [0.3, 0.3, 0.1]\n");
+  EXPECT_FALSE(cfg.mpc.dragAuto);
+  EXPECT_EQ(cfg.mpc.drag, Eigen::Vector3d(0.3, 0.3, 0.1));
+  EXPECT_EQ(ommpc::sim::vehicleModel(cfg).drag(), Eigen::Vector3d(0.3, 0.3, 0.1));
+  // an explicit drag holds on the ideal plant too
+  QuadrotorSimConfig ideal = cfg;
+  ideal.plant = PlantMode::Ideal;
+  EXPECT_EQ(ommpc::sim::vehicleModel(ideal).drag(), Eigen::Vector3d(0.3, 0.3, 0.1));
+  EXPECT_FALSE(ommpc::sim::vehicleModel(load("mpc:\n  drag: [0, 0, 0]\n")).hasDrag());
+  // auto (the default): the realistic plant's drag, none on the ideal plant
+  const QuadrotorSimConfig dflt;
+  EXPECT_TRUE(dflt.mpc.dragAuto);
+  EXPECT_EQ(ommpc::sim::vehicleModel(dflt).drag(), dflt.plantParams.drag.linear);
+  EXPECT_EQ(ommpc::sim::vehicleModel(dflt).drag(), Eigen::Vector3d(0.4, 0.4, 0.1));
+  QuadrotorSimConfig idealAuto;
+  idealAuto.plant = PlantMode::Ideal;
+  EXPECT_FALSE(ommpc::sim::vehicleModel(idealAuto).hasDrag());
+  // a plant with d_x != d_y: auto averages them (the drag-aware reference needs d_x == d_y)
+  const QuadrotorSimConfig uneven =
+      load("mpc:\n  drag: auto\nplant:\n  drag:\n    linear: [0.5, 0.3, 0.2]\n");
+  EXPECT_TRUE(uneven.mpc.dragAuto);
+  EXPECT_TRUE(ommpc::sim::vehicleModel(uneven).drag().isApprox(Eigen::Vector3d(0.4, 0.4, 0.2)));
+  // the resolved configuration writes auto back
+  std::ostringstream os;
+  uneven.write(os);
+  EXPECT_NE(os.str().find("drag: auto"), std::string::npos) << os.str();
+  try {
+    load("mpc:\n  drag: 0.4\n");
+    ADD_FAILURE() << "drag: 0.4 accepted";
+  } catch (const ommpc::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("mpc.drag"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("auto"), std::string::npos) << e.what();
   }
-  const QuadrotorSimConfig cfg = QuadrotorSimConfig::load(tmp.string());
-  std::filesystem::remove(tmp);
-  EXPECT_EQ(cfg.mpc.drag, Eigen::Vector3d(0.4, 0.4, 0.1));
-  EXPECT_EQ(ommpc::sim::vehicleModel(cfg).drag(), Eigen::Vector3d(0.4, 0.4, 0.1));
-  EXPECT_FALSE(ommpc::sim::vehicleModel(QuadrotorSimConfig()).hasDrag());
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ TEST(TrackingOrder, OmmpcBeatsGeometricOnTheFlips) {
 TEST(TrackingOrder, RateAndModelEachHelpOnAFlip) {
   QuadrotorSimConfig cfg;
   const auto variants = ablationVariants(cfg.mpc);
-  ASSERT_EQ(variants.size(), 6u);
+  ASSERT_EQ(variants.size(), 7u);
   std::vector<double> err;
   for (const auto& v : variants) {
     QuadrotorSimConfig c = cfg;
@@ -43,9 +43,27 @@ TEST(TrackingOrder, RateAndModelEachHelpOnAFlip) {
   EXPECT_LT(err[1], err[0]);  // + rate
   EXPECT_LT(err[2], err[1]);  // + midpoint
   EXPECT_LT(err[3], err[2]);  // + rate-loop model
-  EXPECT_LT(err[4], err[3]);  // + tuned weights
+  EXPECT_LT(err[4], err[3]);  // + rotor drag
+  EXPECT_LT(err[5], err[4]);  // + tuned weights
   // + plan linearization: it is for large errors; on a flip it must not cost accuracy
-  EXPECT_LT(err[5], 1.02 * err[4]);
+  EXPECT_LT(err[6], 1.02 * err[5]);
+}
+
+// The weight search starts from the configuration's own weights (its first cost is the study's
+// cost of the configuration as given, lag-state weights included) and never ends worse.
+TEST(TrackingOrder, TuneStartsFromTheConfigurationAndImproves) {
+  const QuadrotorSimConfig cfg;
+  TuneOptions t;
+  t.sweeps = 1;
+  t.seeds = {1};
+  t.trajectories = {"hover"};
+  const TuneResult r = tuneWeights(cfg, t, {});
+  EXPECT_DOUBLE_EQ(r.initialCost, trackingCost(evaluateController(cfg, "ommpc", {"hover"}, {1})));
+  EXPECT_LE(r.bestCost, r.initialCost);
+  EXPECT_EQ(r.best.weights, "custom");
+  QuadrotorSimConfig tuned = cfg;
+  tuned.mpc = r.best;
+  EXPECT_DOUBLE_EQ(r.bestCost, trackingCost(evaluateController(tuned, "ommpc", {"hover"}, {1})));
 }
 
 // A 1 m set-point step is a large error: linearized along the reference the default MPC

@@ -101,6 +101,9 @@ class Reader {
 
   /// Whether `key` is present; marks it as known (for finish()), like the getters.
   bool has(const std::string& key) const;
+  /// Whether `key` is present and a scalar (for a key that takes a word or a sequence, such as
+  /// `drag: auto | [dx, dy, dz]`); marks it as known, like has().
+  bool isScalar(const std::string& key) const;
   /// The keys present in this section, in document order.
   std::vector<std::string> keys() const;
   /// True when the section is absent or has no keys.

@@ -2,16 +2,17 @@
 /// \file
 /// Linear rotor drag −R D Rᵀ v (D = diag(d_x, d_y, d_z), body frame, models::QuadrotorParams::
 /// drag) for the baselines whose attitude is a set of ZYX Euler angles (the attitude-command and
-/// Euler-angle MPCs): the acceleration for a generic scalar and its analytic Jacobians.
+/// Euler-angle MPCs): the acceleration and its Jacobians of models/rotor_drag.hpp, and the
+/// Jacobian in Euler angles.
 ///
-/// With b = Rᵀv, ∂(−R D Rᵀ v)/∂v = −R D Rᵀ and, for a rotation perturbed on the right,
-/// R Exp(δθ), ∂/∂δθ = R (⌊D b⌋ − D ⌊b⌋) =: M. For R = R_z(ψ) R_y(θ) R_x(φ),
+/// With M = ∂(−R D Rᵀ v)/∂δθ for the right perturbation R Exp(δθ) (rotor_drag.hpp) and
+/// R = R_z(ψ) R_y(θ) R_x(φ),
 /// ∂R/∂φ = R ⌊e₁⌋, ∂R/∂θ = R ⌊R_xᵀ e₂⌋, ∂R/∂ψ = R ⌊Rᵀ e₃⌋, so ∂/∂(φ, θ, ψ) = M (e₁, R_xᵀ e₂, Rᵀ
 /// e₃).
 #include <Eigen/Core>
 #include <cmath>
 
-#include "ommpc/manifold/so3.hpp"
+#include "ommpc/models/rotor_drag.hpp"
 
 namespace ommpc::control::drag {
 
@@ -29,26 +30,13 @@ Eigen::Matrix<T, 3, 3> zyx(const T& roll, const T& pitch, const T& yaw) {
   return R;
 }
 
-/// −R D Rᵀ v.
-template <class T>
-Eigen::Matrix<T, 3, 1> acceleration(const Eigen::Matrix<T, 3, 3>& R, const Eigen::Vector3d& D,
-                                    const Eigen::Matrix<T, 3, 1>& v) {
-  const Eigen::Matrix<T, 3, 1> b = R.transpose() * v;
-  Eigen::Matrix<T, 3, 1> Db;
-  for (int i = 0; i < 3; ++i) Db[i] = T(D[i]) * b[i];
-  return -(R * Db);
-}
-
-/// ∂(−R D Rᵀ v)/∂v = −R D Rᵀ.
-inline Eigen::Matrix3d velocityJacobian(const Eigen::Matrix3d& R, const Eigen::Vector3d& D) {
-  return -(R * D.asDiagonal() * R.transpose());
-}
+using models::rotor_drag::acceleration;
+using models::rotor_drag::velocityJacobian;
 
 /// ∂(−R D Rᵀ v)/∂(φ, θ, ψ) for R = zyx(φ, θ, ψ) (columns: roll, pitch, yaw).
 inline Eigen::Matrix3d eulerJacobian(const Eigen::Matrix3d& R, const Eigen::Vector3d& D,
                                      const Eigen::Vector3d& v, double roll) {
-  const Eigen::Vector3d b = R.transpose() * v;
-  const Eigen::Matrix3d M = R * (so3::hat(D.cwiseProduct(b)) - D.asDiagonal() * so3::hat(b));
+  const Eigen::Matrix3d M = models::rotor_drag::rotationJacobian(R, D, v);
   Eigen::Matrix3d K;
   K.col(0) = Eigen::Vector3d::UnitX();
   K.col(1) = Eigen::Vector3d(0.0, std::cos(roll), -std::sin(roll));

@@ -27,6 +27,7 @@
 #include "ommpc/manifold/rn.hpp"
 #include "ommpc/manifold/so3.hpp"
 #include "ommpc/manifold/so3_generic.hpp"
+#include "ommpc/models/rotor_drag.hpp"
 
 namespace ommpc::models {
 
@@ -66,17 +67,15 @@ class Quadrotor {
   const Eigen::Vector3d& drag() const { return params_.drag; }
   bool hasDrag() const { return hasDrag_; }
 
-  /// The drag acceleration −R D Rᵀ v.
+  /// The drag acceleration −R D Rᵀ v (models/rotor_drag.hpp).
   Eigen::Vector3d dragAcceleration(const Eigen::Matrix3d& R, const Eigen::Vector3d& v) const {
-    return -(R * params_.drag.cwiseProduct(R.transpose() * v));
+    return rotor_drag::acceleration<double>(R, params_.drag, v);
   }
   /// Its Jacobians: ∂/∂δv = −R D Rᵀ, ∂/∂δθ = R (⌊D b⌋ − D ⌊b⌋), b = Rᵀv (added to Jv, Jth).
   void addDragJacobians(const Eigen::Matrix3d& R, const Eigen::Vector3d& v,
                         Eigen::Ref<Eigen::Matrix3d> Jv, Eigen::Ref<Eigen::Matrix3d> Jth) const {
-    const Eigen::Vector3d b = R.transpose() * v;
-    const Eigen::Vector3d Db = params_.drag.cwiseProduct(b);
-    Jv.noalias() -= R * params_.drag.asDiagonal() * R.transpose();
-    Jth.noalias() += R * (so3::hat(Db) - params_.drag.asDiagonal() * so3::hat(b));
+    Jv.noalias() += rotor_drag::velocityJacobian(R, params_.drag);
+    Jth.noalias() += rotor_drag::rotationJacobian(R, params_.drag, v);
   }
 
   Flow flow(const Point& x, const Input& u) const {
@@ -131,10 +130,7 @@ class Quadrotor {
   template <class T>
   Eigen::Matrix<T, 3, 1> dragAccelerationT(const Eigen::Matrix<T, 3, 3>& R,
                                            const Eigen::Matrix<T, 3, 1>& v) const {
-    const Eigen::Matrix<T, 3, 1> b = R.transpose() * v;
-    Eigen::Matrix<T, 3, 1> Db;
-    for (int i = 0; i < 3; ++i) Db[i] = T(params_.drag[i]) * b[i];
-    return -(R * Db);
+    return rotor_drag::acceleration<T>(R, params_.drag, v);
   }
 
   /// Hover input (a_T = |g|, ω = 0).

@@ -51,8 +51,13 @@ struct QuadrotorMpcConfig {
   double tauRate = 0.03;
   double tauThrust = 0.02;
   /// Linear rotor drag D = diag(d_x, d_y, d_z), 1/s (d_x == d_y), that the MPC's model and the
-  /// shared flatness reference (vehicleModel) assume; [0, 0, 0]: none (the paper's model).
+  /// shared flatness reference (vehicleModel) assume, when dragAuto is false; [0, 0, 0]: none
+  /// (the paper's model).
   Eigen::Vector3d drag = Eigen::Vector3d::Zero();
+  /// `drag: auto` (the default): the realistic plant's linear drag (plant.drag.linear, d_x and
+  /// d_y averaged), as `ommpc identify` recovers it from a log; none on the ideal plant, which
+  /// has no drag. QuadrotorSimConfig::modelDrag resolves it.
+  bool dragAuto = true;
   /// Weights on the lag states' errors (δω_x, δω_y, δω_z, δa_T) of the rate-loop model
   /// (with weights: custom; the presets have their own).
   Eigen::Vector4d qInner = Eigen::Vector4d(1.0, 1.0, 1.0, 1.0);
@@ -107,6 +112,10 @@ struct QuadrotorSimConfig {
   static QuadrotorSimConfig load(const std::string& path);
   void read(const config::Reader& root);
   void write(std::ostream& os) const;  ///< the resolved configuration as YAML
+  /// The rotor drag of the MPC's model and of the shared reference: mpc.drag, or with
+  /// `drag: auto` the plant's linear drag on the realistic plant (d_x, d_y averaged, as the
+  /// drag-aware reference needs d_x == d_y) and none on the ideal plant.
+  Eigen::Vector3d modelDrag() const;
 };
 
 /// One control period of the log (written as CSV by writeCsvLog).
