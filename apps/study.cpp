@@ -110,14 +110,14 @@ std::string terminalTable(const char* setName, sim::PlantMode plant,
   return o.str();
 }
 
-// The line under a study's table: the floor the estimate's biases set (sim::estimateBiasFloor).
-std::string floorLine(const sim::QuadrotorSimConfig& cfg,
-                      const std::vector<std::uint64_t>& seeds) {
+// The line under a study's table: the level the estimate's biases set (sim::estimateBiasFloor).
+std::string floorLine(const sim::QuadrotorSimConfig& cfg, const std::vector<std::uint64_t>& seeds) {
   const sim::BiasFloor f = sim::estimateBiasFloor(cfg, seeds);
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "\nThe estimate's bias over these seeds, the floor under every controller's "
-                "error:\nmean |b_p| = %.4f m, mean |b_theta| = %.2f deg.\n",
+                "\nThe estimate's bias, which no controller flying on the estimate can see (the "
+                "errors of\nsmooth flights sit near it): mean |b_p| = %.4f m, mean |b_theta| = "
+                "%.2f deg over these seeds.\n",
                 f.position, f.attitudeDeg);
   return buf;
 }
@@ -165,8 +165,8 @@ int runAblation(const StudyOptions& opt) {
   const std::string floor = floorLine(cfg, seeds);
   md << resultsTable(cfg.plant, seeds, names, results) << floor << legend.str();
   if (!opt.out.empty()) io::writeFileAtomic(opt.out, md.str());
-  std::cout << terminalTable("variant", cfg.plant, seeds, names, results, opt.wide, false)
-            << floor << legend.str();
+  std::cout << terminalTable("variant", cfg.plant, seeds, names, results, opt.wide, false) << floor
+            << legend.str();
   return 0;
 }
 

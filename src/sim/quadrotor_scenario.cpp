@@ -33,12 +33,13 @@ Vec9 paperQc() {
 // The default weights: `ommpc tune --seeds 1,2` (3 sweeps, then 2 more from its result) on the
 // realistic plant with the default model (rate-loop with the plant's rotor drag, N = 20,
 // dt = 10 ms, 400 Hz, midpoint, about the plan), from the previous defaults, rounded to three
-// digits (docs/tracking.md, "Weights").
+// digits, except the thrust weight: the search's 0.0478 made the thrust command chatter for at
+// most 0.4 mm, and the previous 0.22 is kept (docs/tracking.md, "Weights").
 Vec9 defaultQ() {
   return (Vec9() << 21400, 21400, 38400, 40.1, 40.1, 81.1, 162, 162, 114).finished();
 }
 Eigen::Vector4d defaultR() {
-  return Eigen::Vector4d(0.0478, 1.54, 1.54, 3.11);
+  return Eigen::Vector4d(0.22, 1.54, 1.54, 3.11);
 }
 Eigen::Vector4d defaultQInner() {
   return Eigen::Vector4d(0.217, 0.217, 0.217, 0.217);

@@ -167,8 +167,8 @@ std::vector<AblationVariant> ablationVariants(const QuadrotorMpcConfig& tuned) {
   m.iterations = 1;  // the reference linearization is one QP per step
   m.dragAuto = false;
   m.drag.setZero();
-  v.push_back({"paper",
-               "the paper: N = 8, dt = 10 ms, 100 Hz, x + dt f, kinematic model without drag", m});
+  v.push_back(
+      {"paper", "the paper: N = 8, dt = 10 ms, 100 Hz, x + dt f, kinematic model without drag", m});
   m.rate = 400.0;
   v.push_back({"+ rate", "+ control at 400 Hz (prediction still dt = 10 ms, N = 8)", m});
   m.discretization = "midpoint";

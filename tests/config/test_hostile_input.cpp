@@ -3,6 +3,7 @@
 // short.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ommpc/config/reader.hpp>
 #include <ommpc/errors.hpp>
@@ -92,13 +93,29 @@ TEST(HostileYaml, AKeyAtTheWrongLevelNamesItsSection) {
   EXPECT_TRUE(contains(msg, "'mass' belongs in section 'plant'")) << msg;
 }
 
+// Linear, not quadratic: 4x the keys take about 4x the time (a quadratic check: 16x). A ratio of
+// two back-to-back loads, not a wall-clock limit, so that a busy machine or a sanitizer build
+// does not fail it; the best of three of each evens out the noise.
 TEST(HostileYaml, TheDuplicateKeyCheckIsLinear) {
-  std::string text;
-  for (int i = 0; i < 160000; ++i) text += "k" + std::to_string(i) + ": 1\n";
-  const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(errorOf([&] { Reader::loadString(text, "big.yaml"); }), "");
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(s, 5.0) << "160000 keys took " << s << " s (quadratic duplicate check?)";
+  const auto keys = [](int n) {
+    std::string text;
+    for (int i = 0; i < n; ++i) text += "k" + std::to_string(i) + ": 1\n";
+    return text;
+  };
+  const auto seconds = [](const std::string& text) {
+    double best = 1e9;
+    for (int rep = 0; rep < 3; ++rep) {
+      const auto t0 = std::chrono::steady_clock::now();
+      EXPECT_EQ(errorOf([&] { Reader::loadString(text, "big.yaml"); }), "");
+      best = std::min(best,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return best;
+  };
+  std::string text = keys(160000);
+  const double small = seconds(keys(40000)), large = seconds(text);
+  EXPECT_LT(large, 8.0 * small) << "40000 keys: " << small << " s, 160000 keys: " << large
+                                << " s (quadratic duplicate check?)";
   text += "k7: 2\n";
   EXPECT_TRUE(contains(errorOf([&] { Reader::loadString(text, "big.yaml"); }),
                        "big.yaml:160001: duplicate key 'k7' (first at line 8)"));
@@ -126,7 +143,8 @@ TEST(HostileYaml, NodeAndSizeLimitsAreNamed) {
   const auto t0 = std::chrono::steady_clock::now();
   std::string msg = errorOf([&] { Reader::loadString(text, "laughs.yaml"); });
   EXPECT_TRUE(contains(msg, "ReaderLimits::maxNodes")) << msg;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  // a guard against expanding the 10^10 nodes, not a speed test: it stops after 10^6
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);
   ReaderLimits l;
   l.maxBytes = 8;
   msg = errorOf([&] { Reader::loadString("mass: 1.0\n", "s.yaml", l); });

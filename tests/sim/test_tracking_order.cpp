@@ -1,8 +1,8 @@
 // The comparison's ordering on the realistic plant: the default ommpc tracks the two flipping
 // trajectories with a lower mean position error than the geometric controller (by at least 20 %)
-// and an attitude error no higher, the ablation's pieces each help on a flip, the default holds a
-// set-point step that the reference linearization diverges on, and a trajectory that ends in
-// motion is reported.
+// and an attitude error no higher, and two upright ones with lower errors of both kinds, the
+// ablation's pieces each help on a flip, the default holds a set-point step that the reference
+// linearization diverges on, and a trajectory that ends in motion is reported.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -27,6 +27,22 @@ TEST(TrackingOrder, OmmpcBeatsGeometricOnTheFlips) {
     EXPECT_LT(om[i].posErrMean, 0.8 * ge[i].posErrMean);
     EXPECT_LE(om[i].attErrMeanDeg, ge[i].attErrMeanDeg);
     EXPECT_LT(om[i].posErrMean, 0.025);
+  }
+}
+
+// On the upright trajectories, with the rotor drag known to every controller (the default,
+// mpc.drag: auto), ommpc has the lower position and attitude error than the geometric controller.
+TEST(TrackingOrder, OmmpcBeatsGeometricUpright) {
+  const QuadrotorSimConfig cfg;
+  const std::vector<std::string> trajs{"accelerating-circle", "min-snap"};
+  const auto om = evaluateController(cfg, "ommpc", trajs, {1, 2});
+  const auto ge = evaluateController(cfg, "geometric", trajs, {1, 2});
+  for (std::size_t i = 0; i < trajs.size(); ++i) {
+    SCOPED_TRACE(trajs[i]);
+    EXPECT_EQ(om[i].failedRuns, 0);
+    EXPECT_LT(om[i].posErrMean, ge[i].posErrMean);
+    EXPECT_LT(om[i].attErrMeanDeg, ge[i].attErrMeanDeg);
+    EXPECT_LT(om[i].attErrMeanDeg, 1.0);
   }
 }
 
@@ -64,6 +80,20 @@ TEST(TrackingOrder, TuneStartsFromTheConfigurationAndImproves) {
   QuadrotorSimConfig tuned = cfg;
   tuned.mpc = r.best;
   EXPECT_DOUBLE_EQ(r.bestCost, trackingCost(evaluateController(tuned, "ommpc", {"hover"}, {1})));
+}
+
+// The estimate's position bias is what a hover's error settles to: on seed 3 (|b_p| = 2.2 cm,
+// larger than the other biases' effect) the mean hover error is within 10 % of it; none on the
+// ideal plant.
+TEST(TrackingOrder, HoverErrorSitsAtTheEstimateBias) {
+  QuadrotorSimConfig cfg;
+  const BiasFloor f = estimateBiasFloor(cfg, {3});
+  EXPECT_GT(f.position, 0.01);
+  const double err = evaluateController(cfg, "ommpc", {"hover"}, {3})[0].posErrMean;
+  EXPECT_NEAR(err, f.position, 0.1 * f.position);
+  cfg.plant = PlantMode::Ideal;
+  EXPECT_EQ(estimateBiasFloor(cfg, {3}).position, 0.0);
+  EXPECT_EQ(estimateBiasFloor(cfg, {3}).attitudeDeg, 0.0);
 }
 
 // A 1 m set-point step is a large error: linearized along the reference the default MPC

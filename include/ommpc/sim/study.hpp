@@ -27,16 +27,16 @@ std::vector<StudyCell> evaluateController(const QuadrotorSimConfig& cfg,
                                           const std::vector<std::string>& trajectories,
                                           const std::vector<std::uint64_t>& seeds);
 
-/// The floor that the estimate's biases set under the tracking errors: the mean over the seeds
+/// The level that the estimate's biases set under the tracking errors: the mean over the seeds
 /// of the plant's position bias |b_p| (m) and attitude bias angle |b_θ| (°), drawn once per seed
 /// (QuadrotorPlant::estimateBias; zero on the ideal plant). A controller that flies on the
-/// estimate holds p + b_p on the reference, so no controller's mean position error on a smooth
-/// trajectory falls much below |b_p|.
+/// estimate holds p + b_p on the reference, so a hover's mean position error is about |b_p| (the
+/// velocity and attitude biases move it by a few millimetres either way) and no controller's
+/// error on a smooth trajectory falls far below it.
 struct BiasFloor {
   double position = 0.0, attitudeDeg = 0.0;
 };
-BiasFloor estimateBiasFloor(const QuadrotorSimConfig& cfg,
-                            const std::vector<std::uint64_t>& seeds);
+BiasFloor estimateBiasFloor(const QuadrotorSimConfig& cfg, const std::vector<std::uint64_t>& seeds);
 
 /// The objective of the weight search: mean over the cells of posErrMean / 1 cm +
 /// attErrMeanDeg / 5°, plus 100 per failed run.
