@@ -172,8 +172,33 @@ def expand(spec) -> List[Dict[str, Any]]:
     return rows
 
 
-def _config_for(base, params):
+def _nominal_model_drag(base, plant):
+    """The rotor drag ``mpc.drag: auto`` gives the model for the base configuration: its plant's
+    ``plant.drag.linear`` with d_x and d_y averaged on the realistic plant, none on the ideal."""
+    if plant == "ideal":
+        return [0.0, 0.0, 0.0]
+    import yaml
+
+    import ommpc
+
+    d = yaml.safe_load(ommpc.sim.resolved_config(base))["plant"]["drag"]["linear"]
+    dxy = 0.5 * (float(d[0]) + float(d[1]))
+    return [dxy, dxy, float(d[2])]
+
+
+def config_for(base, params, plant="realistic"):
+    """The configuration of one run: the base with the draw's values set by dotted key. A draw of
+    the plant's drag (``plant.drag.*``) under ``mpc.drag: auto`` (the default) would hand the drawn
+    drag to the controllers' model as well, and the campaign would not test robustness to it:
+    the model's drag is then pinned to the base configuration's nominal one."""
     cfg = json.loads(json.dumps(base))  # a deep copy of plain data
+    mpc = cfg.get("mpc") or {}
+    drag_auto = mpc.get("drag", "auto") == "auto" and "mpc.drag" not in params
+    if drag_auto and any(k.startswith("plant.drag") for k in params):
+        cfg.setdefault("mpc", {})
+        if cfg["mpc"] is None:
+            cfg["mpc"] = {}
+        cfg["mpc"]["drag"] = _nominal_model_drag(base, plant)
     for key, value in params.items():
         node = cfg
         parts = key.split(".")
@@ -193,7 +218,7 @@ def run_row(row: Dict[str, Any], base_config: Dict[str, Any]) -> Dict[str, Any]:
         out[f"param.{k}"] = v
     t0 = time.perf_counter()
     try:
-        cfg = _config_for(base_config, row["parameters"])
+        cfg = config_for(base_config, row["parameters"], row["plant"])
         r = ommpc.sim.compare(
             [row["trajectory"]], [row["controller"]], plant=row["plant"], seed=row["seed"], config=cfg
         )[0]

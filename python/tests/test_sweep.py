@@ -145,3 +145,31 @@ def test_spec_errors():
         sweep.load_spec({"runz": 3})
     with pytest.raises(ValueError, match="parameters.plant.mass"):
         sweep.load_spec({"parameters": {"plant.mass": {"uniform": [1]}}})
+
+
+def test_a_drawn_plant_drag_keeps_the_nominal_model_drag():
+    """With mpc.drag: auto the model follows the plant's drag; a draw of the plant's drag must not
+    reach the model, or the campaign would not test robustness to it."""
+    import ommpc
+
+    config_for = sweep.config_for
+    drawn = {"plant.drag.linear": [0.6, 0.6, 0.2]}
+    cfg = config_for({}, drawn)
+    assert cfg["mpc"]["drag"] == pytest.approx([0.4, 0.4, 0.1])  # the default plant's
+    assert cfg["plant"]["drag"]["linear"] == [0.6, 0.6, 0.2]
+    assert config_for({}, drawn, "ideal")["mpc"]["drag"] == [0.0, 0.0, 0.0]
+    # the base's own plant drag is the nominal one (d_x, d_y averaged)
+    base = {"plant": {"drag": {"linear": [0.5, 0.3, 0.2]}}}
+    assert config_for(base, drawn)["mpc"]["drag"] == pytest.approx([0.4, 0.4, 0.2])
+    # an explicit model drag, or a draw of it, is left alone; other draws change nothing
+    explicit = {"mpc": {"drag": [0.3, 0.3, 0.1]}}
+    assert config_for(explicit, drawn)["mpc"]["drag"] == [0.3, 0.3, 0.1]
+    both = dict(drawn, **{"mpc.drag": [0.2, 0.2, 0.0]})
+    assert config_for({}, both)["mpc"]["drag"] == [0.2, 0.2, 0.0]
+    assert "mpc" not in config_for({}, {"plant.mass": 1.2})
+    # the resolved configuration of the pinned run keeps the nominal model drag
+    import yaml
+
+    resolved = yaml.safe_load(ommpc.sim.resolved_config(cfg))
+    assert resolved["mpc"]["drag"] == pytest.approx([0.4, 0.4, 0.1])
+    assert resolved["plant"]["drag"]["linear"] == pytest.approx([0.6, 0.6, 0.2])
