@@ -40,14 +40,7 @@ double pitchDeg(const Eigen::Matrix3d& R) {
 // ---- Euler angles -------------------------------------------------------------------------
 
 Eigen::Matrix3d eulerToRotation(const Eigen::Vector3d& eta) {
-  const double sf = std::sin(eta[0]), cf = std::cos(eta[0]);
-  const double st = std::sin(eta[1]), ct = std::cos(eta[1]);
-  const double sp = std::sin(eta[2]), cp = std::cos(eta[2]);
-  Eigen::Matrix3d R;
-  R << cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf,  //
-      sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf,   //
-      -st, ct * sf, ct * cf;
-  return R;
+  return drag::zyx<double>(eta[0], eta[1], eta[2]);
 }
 
 double eulerCosPitch(const Eigen::Matrix3d& R) {
@@ -131,8 +124,7 @@ EulerQuadrotor::Flow EulerQuadrotor::flow(const Point& x, const Input& u) const 
   f[7] = cf * u[2] - sf * u[3];
   f[8] = a / ct;
   if (hasDrag_) {
-    f.segment<3>(3) +=
-        drag::acceleration<double>(drag::zyx<double>(eta[0], eta[1], eta[2]), drag_, x.get<"v">());
+    f.segment<3>(3) += drag::acceleration<double>(eulerToRotation(eta), drag_, x.get<"v">());
   }
   return f;
 }
@@ -184,7 +176,7 @@ void EulerQuadrotor::flowAndJacobians(const Point& x, const Input& u, Flow& f, J
   Ju(8, 2) = sf * ic;
   Ju(8, 3) = cf * ic;
   if (hasDrag_) {
-    const Eigen::Matrix3d R = drag::zyx<double>(eta[0], eta[1], eta[2]);
+    const Eigen::Matrix3d R = eulerToRotation(eta);
     f.segment<3>(3) += drag::acceleration<double>(R, drag_, x.get<"v">());
     Jx.block<3, 3>(3, 3) += drag::velocityJacobian(R, drag_);
     Jx.block<3, 3>(3, 6) += drag::eulerJacobian(R, drag_, x.get<"v">(), eta[0]);

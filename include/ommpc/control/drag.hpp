@@ -16,7 +16,7 @@
 
 namespace ommpc::control::drag {
 
-/// R_z(ψ) R_y(θ) R_x(φ) for a generic scalar.
+/// R_z(ψ) R_y(θ) R_x(φ) for a generic scalar (control::eulerToRotation is its double form).
 template <class T>
 Eigen::Matrix<T, 3, 3> zyx(const T& roll, const T& pitch, const T& yaw) {
   using std::cos;
