@@ -20,6 +20,7 @@ namespace {
 
 struct Tally {
   int solved = 0, infeasible = 0, stateActive = 0;
+  int interiorPoint = 0;  ///< solved QPs whose answer came from the interior point (polished)
   double worst = 0.0;
 };
 
@@ -47,6 +48,7 @@ Tally runFamily(SolverKind kind, int N, bool warm, int count) {
     ASSERT_TRUE(r.verified) << "qp " << n << ": no dense reference (" << qp::toString(s) << ")";
     ASSERT_EQ(s, Status::Solved) << "qp " << n << ": " << sol.info.message << " on a feasible QP";
     ++t.solved;
+    t.interiorPoint += sol.info.solver == SolverKind::InteriorPoint ? 1 : 0;
     const double dev = (sol.u[0] - r.u.head<4>()).cwiseAbs().maxCoeff();
     t.worst = std::max(t.worst, dev);
     ASSERT_LE(dev, 1e-6) << "qp " << n << ": Solved, but u_0 is not the optimum";
@@ -103,4 +105,22 @@ TEST(QpConstrainedFamily, InteriorPointNeverWrongWhenSolved) {
     const Tally t = runFamily(SolverKind::InteriorPoint, 20, warm, 200);
     EXPECT_GT(t.solved, 150);
   }
+}
+TEST(QpConstrainedFamily, InteriorPointColdN40PolishesItsNumericalFailures) {
+  // Near the optimum the barrier Hessian of QP 89 of this sequence loses definiteness in floating
+  // point; the active set, started from the last iterate, solves it exactly.
+  const Tally t = runFamily(SolverKind::InteriorPoint, 40, false, 120);
+  EXPECT_EQ(t.solved, 120);
+  EXPECT_EQ(t.interiorPoint, 120);
+}
+TEST(QpConstrainedFamily, AutoRunsTheInteriorPointColdAndTheActiveSetWarm) {
+  const Tally cold = runFamily(SolverKind::Auto, 20, false, 200);
+  EXPECT_EQ(cold.solved, 200);
+  EXPECT_EQ(cold.interiorPoint, 200);
+  const Tally warm = runFamily(SolverKind::Auto, 20, true, 200);
+  EXPECT_GE(warm.solved, 195);
+  EXPECT_EQ(warm.interiorPoint, 0);
+  const Tally shortCold = runFamily(SolverKind::Auto, 8, false, 100);  // below kAutoInteriorPointN
+  EXPECT_EQ(shortCold.solved, 100);
+  EXPECT_EQ(shortCold.interiorPoint, 0);
 }

@@ -38,7 +38,11 @@ void sequence(SolverKind kind, double& coldMean, double& warmMean, bool stateBou
   }
   SolverSettings st;
   st.kind = kind;
-  Solver<3, 2> cold(o.N, 0, st), warm(o.N, 0, st);
+  // Auto runs the interior point on a cold constrained solve (from kAutoInteriorPointN): the
+  // cold reference is then the active set, and so is every warm-started Auto step.
+  SolverSettings sc0 = st;
+  if (kind == SolverKind::Auto) sc0.kind = SolverKind::ActiveSet;
+  Solver<3, 2> cold(o.N, 0, sc0), warm(o.N, 0, st);
   Solution<3, 2> sc(o.N), sw(o.N);
   std::normal_distribution<double> nd(0.0, 0.01);
   long itc = 0, itw = 0;
@@ -46,18 +50,24 @@ void sequence(SolverKind kind, double& coldMean, double& warmMean, bool stateBou
   for (int t = 0; t < steps; ++t) {
     ASSERT_EQ(cold.solve(qp, sc), Status::Solved);
     ASSERT_EQ(warm.solve(qp, sw), Status::Solved);
-    ASSERT_EQ(sw.info.solver, kind == SolverKind::InteriorPoint ? SolverKind::InteriorPoint
-                                                                : SolverKind::ActiveSet);
+    const bool autoCold = kind == SolverKind::Auto && t == 0 && stateBounds &&
+                          o.N >= Solver<3, 2>::kAutoInteriorPointN;
+    ASSERT_EQ(sw.info.solver, kind == SolverKind::InteriorPoint || autoCold
+                                  ? SolverKind::InteriorPoint
+                                  : SolverKind::ActiveSet)
+        << "step " << t;
     ASSERT_LE((qptest::DenseBuilder<3, 2>::check(qp, sw).max()), 1e-8);
     ASSERT_LE((sc.u[0] - sw.u[0]).cwiseAbs().maxCoeff(), 1e-6);
-    itc += sc.info.iterations;
-    itw += sw.info.iterations;
+    if (t > 0) {  // the first solve is cold for both
+      itc += sc.info.iterations;
+      itw += sw.info.iterations;
+    }
     warm.warmStart(sw, 1);
     for (int i = 0; i < 3; ++i) qp.x0[i] = sw.x[1][i] + nd(rng);
     if (t % 20 == 19) qp.x0 *= -3.0;  // occasional large disturbance
   }
-  coldMean = static_cast<double>(itc) / steps;
-  warmMean = static_cast<double>(itw) / steps;
+  coldMean = static_cast<double>(itc) / (steps - 1);
+  warmMean = static_cast<double>(itw) / (steps - 1);
 }
 
 }  // namespace
@@ -76,9 +86,10 @@ TEST(QpWarmStart, InteriorPointNotWorse) {
 }
 
 TEST(QpWarmStart, AutoWithStateBoundsRunsTheActiveSetAndMatchesCold) {
-  // Auto on QPs with state bounds runs the augmented-Lagrangian active set every step (asserted
-  // in sequence()), warm-started through the facade; every warm solution passes the KKT check
-  // and matches the cold one, in fewer inner iterations.
+  // Auto on QPs with state bounds runs the augmented-Lagrangian active set on every warm-started
+  // step (the polished interior point on the first, cold one; asserted in sequence()); every
+  // warm solution passes the KKT check and matches the cold active set's, in fewer inner
+  // iterations.
   double c = 0, w = 0;
   sequence(SolverKind::Auto, c, w, true);
   EXPECT_LT(w, c) << "cold " << c << " warm " << w;

@@ -77,13 +77,8 @@ class ActiveSetSolver {
   /// settings.validateInput says). Solved only after the final check (detail/verify.hpp); no
   /// status leaves a NaN in `sol`.
   Status solve(const Qp& qp, Sol& sol) {
-    const std::int64_t t0 = settings.measureTime ? detail::nowNs() : 0;
-    const Status st = solveImpl(qp, sol);
-    if (st != Status::Solved) detail::clearNonFinite(qp, sol);
-    sol.info.status = st;
-    sol.info.solver = SolverKind::ActiveSet;
-    sol.info.solveTimeNs = settings.measureTime ? detail::nowNs() - t0 : 0;
-    return st;
+    return detail::framedSolve(settings, SolverKind::ActiveSet, qp, sol,
+                               [&] { return solveImpl(qp, sol); });
   }
 
  private:

@@ -117,13 +117,8 @@ class AugmentedLagrangianSolver {
 
   /// Solves a QP with any constraint types (one without state bounds or rows is one inner solve).
   Status solve(const Qp& qp, Sol& sol) {
-    const std::int64_t t0 = settings.measureTime ? detail::nowNs() : 0;
-    const Status st = solveImpl(qp, sol);
-    if (st != Status::Solved) detail::clearNonFinite(qp, sol);
-    sol.info.status = st;
-    sol.info.solver = SolverKind::ActiveSet;
-    sol.info.solveTimeNs = settings.measureTime ? detail::nowNs() - t0 : 0;
-    return st;
+    return detail::framedSolve(settings, SolverKind::ActiveSet, qp, sol,
+                               [&] { return solveImpl(qp, sol); });
   }
 
  private:

@@ -54,42 +54,61 @@ class Solver {
   int N() const { return N_; }
 
   /// Solves `qp` into `sol` (set `sol` up with the same N beforehand to avoid allocation).
-  /// ActiveSet (or Auto) on a QP with state bounds or general rows runs the augmented-Lagrangian
-  /// outer loop over the active set (alm_solver.hpp); Auto falls back to the interior point if
-  /// that fails (not if it proves the QP infeasible). InteriorPoint on such a QP polishes its
-  /// answer with the active set (see polish()).
+  /// ActiveSet on a QP with state bounds or general rows runs the augmented-Lagrangian outer
+  /// loop over the active set (alm_solver.hpp). InteriorPoint on such a QP polishes its answer
+  /// with the active set (see polish()). Auto on such a QP: a cold solve (no warmStart() since
+  /// the last solve) with N >= kAutoInteriorPointN and no soft constraints runs the polished
+  /// interior point, any other the augmented Lagrangian, and each falls back to the other where
+  /// it fails (not where it proved the QP infeasible). Measured on the constrained family of
+  /// shared/bench/qp-family.md: cold, the active set's tail grows with the number of active
+  /// state constraints (p99 198 us at N = 12, 2.6 ms at N = 20) while the interior point's stays
+  /// near 1.5x its median (192 and 366 us); warm, the active set is 5-10x faster.
   /// Throws ConfigError when the QP's horizon or stage-array sizes differ from the setup (checked
   /// whatever validateInput says). Solved means the final check passed (detail/verify.hpp): the
   /// solution is finite and a KKT point to the tolerance; no status leaves a NaN in `sol`.
   Status solve(const Qp& qp, Sol& sol) {
     detail::requireStructure(qp, N_, "qp::Solver::solve");
+    const bool warm = warm_;
+    warm_ = false;
+    const bool nonInput = detail::hasNonInputConstraints(qp);
+    lastAlm_ = nonInput;
     if (settings_.kind == SolverKind::InteriorPoint) {
       last_ = SolverKind::InteriorPoint;
-      const Status st = ipm_.solve(qp, sol);
-      return st == Status::Solved && detail::hasNonInputConstraints(qp) ? polish(qp, sol) : st;
+      return interiorPoint(qp, sol);
     }
-    last_ = SolverKind::ActiveSet;
-    if (!detail::hasNonInputConstraints(qp)) {
-      lastAlm_ = false;
+    if (!nonInput) {
+      last_ = SolverKind::ActiveSet;
       return as_.solve(qp, sol);
     }
-    lastAlm_ = true;
+    const bool ipmFirst = settings_.kind == SolverKind::Auto && !warm &&
+                          N_ >= kAutoInteriorPointN && !detail::hasSoftConstraints(qp);
+    if (ipmFirst) {
+      last_ = SolverKind::InteriorPoint;
+      ipm_.coldStart();
+      const Status st = interiorPoint(qp, sol);
+      if (st == Status::Solved || st == Status::Infeasible || st == Status::InvalidInput) return st;
+      alm_.coldStart();  // the active set where the interior point failed
+    }
+    last_ = SolverKind::ActiveSet;
     const Status st = alm_.solve(qp, sol);
-    if (settings_.kind != SolverKind::Auto || st == Status::Solved || st == Status::Infeasible ||
-        st == Status::InvalidInput || detail::hasSoftConstraints(qp))
+    if (settings_.kind != SolverKind::Auto || ipmFirst || st == Status::Solved ||
+        st == Status::Infeasible || st == Status::InvalidInput || detail::hasSoftConstraints(qp))
       return st;
     last_ = SolverKind::InteriorPoint;  // Auto: the interior point where the active set failed
     ipm_.coldStart();
-    return ipm_.solve(qp, sol);
+    return interiorPoint(qp, sol);
   }
+  /// Auto runs the interior point first on cold constrained solves from this horizon on.
+  static constexpr int kAutoInteriorPointN = 12;
   /// Next solve() starts from `prev` shifted by `shift` stages (receding horizon). Only the
   /// solver that will run is warm-started: the interior point when the settings name it, else
   /// the one that ran last (both before the first solve) — in a receding-horizon loop the next
   /// QP has the same constraint structure, so it runs the same solver.
   void warmStart(const Sol& prev, double shift = 1.0) {
+    warm_ = true;
     const bool ipmOnly = settings_.kind == SolverKind::InteriorPoint;
     if (ipmOnly || last_ != SolverKind::ActiveSet) ipm_.warmStart(prev, shift);
-    if (!ipmOnly && last_ != SolverKind::InteriorPoint) {
+    if (!ipmOnly && (last_ != SolverKind::InteriorPoint || lastAlm_)) {
       if (lastAlm_)
         alm_.warmStart(prev, shift);
       else
@@ -97,6 +116,7 @@ class Solver {
     }
   }
   void coldStart() {
+    warm_ = false;
     ipm_.coldStart();
     as_.coldStart();
     alm_.coldStart();
@@ -107,22 +127,35 @@ class Solver {
   AugmentedLagrangianSolver<NX, NU>& augmentedLagrangian() { return alm_; }
 
  private:
+  // The interior point, polished on a QP with state bounds or rows.
+  Status interiorPoint(const Qp& qp, Sol& sol) {
+    const Status st = ipm_.solve(qp, sol);
+    if (!detail::hasNonInputConstraints(qp)) return st;
+    if (st == Status::Solved || st == Status::NumericalFailure || st == Status::MaxIterations)
+      return polish(qp, sol, st);
+    return st;
+  }
   // An interior-point answer with state bounds or rows meets the KKT tolerance, but on the
   // ill-conditioned MPC QPs that can leave u_0 1e-5 from the optimum (measured on the
   // constrained family). The augmented-Lagrangian active set, started from its multipliers, makes
   // it exact in one or two inner solves; where that fails the interior point's answer stands.
-  Status polish(const Qp& qp, Sol& sol) {
+  // Near the optimum the barrier Hessian can lose definiteness in floating point (6 of 2000
+  // cold QPs at N = 40): the last iterate is as good a start, so a NumericalFailure or
+  // MaxIterations is polished too, and is Solved only if the active set solves it.
+  Status polish(const Qp& qp, Sol& sol, Status ipmStatus) {
     const int ipmIterations = sol.info.iterations;
     polished_ = sol;  // same sizes: no allocation
     alm_.warmStart(polished_, 0.0);
     if (alm_.solve(qp, sol) == Status::Solved) {
       sol.info.solver = SolverKind::InteriorPoint;
       sol.info.iterations += ipmIterations;
-      sol.info.message = "solved (interior point, made exact by the active set)";
+      sol.info.message = ipmStatus == Status::Solved
+                             ? "solved (interior point, made exact by the active set)"
+                             : "solved (active set from the interior point's last iterate)";
       return Status::Solved;
     }
     sol = polished_;
-    return Status::Solved;
+    return ipmStatus;
   }
 
   void applySettings() {
@@ -132,7 +165,8 @@ class Solver {
   }
   SolverSettings settings_;
   SolverKind last_ = SolverKind::Auto;  ///< the solver of the last solve() (Auto: none yet)
-  bool lastAlm_ = false;  ///< the last active-set solve had state bounds or rows (alm_)
+  bool lastAlm_ = false;  ///< the last QP had state bounds or rows (alm_ warm-starts next)
+  bool warm_ = false;     ///< warmStart() was called since the last solve()
   int N_ = 0, ngMax_ = 0;
   InteriorPointSolver<NX, NU> ipm_;
   ActiveSetSolver<NX, NU> as_;

@@ -216,6 +216,20 @@ void clearNonFinite(const OcpQp<NX, NU>& qp, Solution<NX, NU>& s) {
   s.info.objective = 0.0;
 }
 
+/// The frame of every solver's solve(): runs `impl` (the solver's solveImpl), clears what a
+/// failed solve left non-finite, and stamps status, solver and time into sol.info.
+template <int NX, int NU, class Impl>
+Status framedSolve(const SolverSettings& settings, SolverKind kind, const OcpQp<NX, NU>& qp,
+                   Solution<NX, NU>& sol, Impl&& impl) {
+  const std::int64_t t0 = settings.measureTime ? nowNs() : 0;
+  const Status st = impl();
+  if (st != Status::Solved) clearNonFinite(qp, sol);
+  sol.info.status = st;
+  sol.info.solver = kind;
+  sol.info.solveTimeNs = settings.measureTime ? nowNs() - t0 : 0;
+  return st;
+}
+
 /// True when the QP (as flagged) has state bounds with a finite entry or general rows.
 template <int NX, int NU>
 bool hasNonInputConstraints(const OcpQp<NX, NU>& qp) {
