@@ -32,6 +32,9 @@ class InteriorPointSolver {
   using VecG = Eigen::VectorXd;
 
   SolverSettings settings;
+  /// false: a Solved answer skips the final check, which the caller then runs with check()
+  /// where it keeps that answer (qp::Solver does when its polish replaces it).
+  bool finalCheck = true;
 
   InteriorPointSolver() = default;
   explicit InteriorPointSolver(int N, int ngMax = 0) { setup(N, ngMax); }
@@ -72,6 +75,12 @@ class InteriorPointSolver {
     haveGuess_ = false;
   }
   int N() const { return N_; }
+
+  /// The final check of a Solved answer of the last solve() (detail/verify.hpp): null when
+  /// `sol` is finite and a KKT point of `qp` to the tolerance, else what failed.
+  const char* check(const Qp& qp, const Sol& sol) const {
+    return detail::verifySolution(qp, sol, pattern_, settings.tolerance);
+  }
 
   /// Start the next solve() from `prev` shifted by `shift` stages (last stage repeated):
   /// primal x, u and dynamics multipliers; slacks and bound multipliers are re-centred.
@@ -675,8 +684,8 @@ Status InteriorPointSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
       return finish(qp, sol, it, res, Status::NumericalFailure, "non-finite iterate");
     if (res.stat <= tol && res.prim <= tol && res.comp <= tol) {
       finish(qp, sol, it, res, Status::Solved, "solved");
-      if (const char* msg = detail::verifySolution(qp, sol, pattern_, tol))
-        return fail(sol, Status::NumericalFailure, msg);
+      if (!finalCheck) return Status::Solved;
+      if (const char* msg = check(qp, sol)) return fail(sol, Status::NumericalFailure, msg);
       return Status::Solved;
     }
     if (res.infeasible)

@@ -128,9 +128,13 @@ class Solver {
 
  private:
   // The interior point, polished on a QP with state bounds or rows.
+  // The polish re-validates nothing (the interior point validated the same QP) and the
+  // interior point's final check runs only where its answer is kept.
   Status interiorPoint(const Qp& qp, Sol& sol) {
+    if (!detail::hasNonInputConstraints(qp)) return ipm_.solve(qp, sol);
+    ipm_.finalCheck = false;
     const Status st = ipm_.solve(qp, sol);
-    if (!detail::hasNonInputConstraints(qp)) return st;
+    ipm_.finalCheck = true;
     if (st == Status::Solved || st == Status::NumericalFailure || st == Status::MaxIterations)
       return polish(qp, sol, st);
     return st;
@@ -146,7 +150,10 @@ class Solver {
     const int ipmIterations = sol.info.iterations;
     polished_ = sol;  // same sizes: no allocation
     alm_.warmStart(polished_, 0.0);
-    if (alm_.solve(qp, sol) == Status::Solved) {
+    alm_.settings.validateInput = false;
+    const Status ps = alm_.solve(qp, sol);
+    alm_.settings.validateInput = settings_.validateInput;
+    if (ps == Status::Solved) {
       sol.info.solver = SolverKind::InteriorPoint;
       sol.info.iterations += ipmIterations;
       sol.info.message = ipmStatus == Status::Solved
@@ -155,6 +162,13 @@ class Solver {
       return Status::Solved;
     }
     sol = polished_;
+    if (ipmStatus == Status::Solved) {
+      if (const char* msg = ipm_.check(qp, sol)) {
+        sol.info.message = msg;
+        sol.info.status = Status::NumericalFailure;
+        return Status::NumericalFailure;
+      }
+    }
     return ipmStatus;
   }
 
