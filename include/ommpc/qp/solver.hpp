@@ -61,8 +61,8 @@ class Solver {
   /// interior point, any other the augmented Lagrangian, and each falls back to the other where
   /// it fails (not where it proved the QP infeasible). Measured on the constrained family of
   /// shared/bench/qp-family.md: cold, the active set's tail grows with the number of active
-  /// state constraints (p99 198 us at N = 12, 2.6 ms at N = 20) while the interior point's stays
-  /// near 1.5x its median (192 and 366 us); warm, the active set is 5-10x faster.
+  /// state constraints (p99 198 us at N = 12, 2.5 ms at N = 20) while the interior point's stays
+  /// near 1.5x its median (192 and 366 us); warm, the active set is ~7x faster in median.
   /// Throws ConfigError when the QP's horizon or stage-array sizes differ from the setup (checked
   /// whatever validateInput says). Solved means the final check passed (detail/verify.hpp): the
   /// solution is finite and a KKT point to the tolerance; no status leaves a NaN in `sol`.
