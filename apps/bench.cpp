@@ -33,8 +33,7 @@ int runBench(const BenchOptions& opt) {
   }
   for (int N : {8, 20, 40}) {
     for (bool warm : {false, true}) {
-      const auto s =
-          bench::runQpFamilyCase(N, warm, qp::SolverKind::Auto, opt.qps, 20240601, true);
+      const auto s = bench::runQpFamilyCase(N, warm, qp::SolverKind::Auto, opt.qps, 20240601, true);
       rows.push_back({"qp-family-constrained/N=" + std::to_string(N) + (warm ? "/warm" : "/cold"),
                       s.median_us, s.p99_us, s.max_us, s.iters_mean, s.count - s.solved,
                       s.state_active_fraction, s.infeasible});

@@ -63,8 +63,8 @@ void familyArgs(benchmark::internal::Benchmark* b) {
 
 // The constrained family also with Auto (the interior point cold from N = 12, the active set warm).
 void constrainedArgs(benchmark::internal::Benchmark* b) {
-  for (int kind : {static_cast<int>(SolverKind::ActiveSet), static_cast<int>(SolverKind::InteriorPoint),
-                   static_cast<int>(SolverKind::Auto)})
+  for (int kind : {static_cast<int>(SolverKind::ActiveSet),
+                   static_cast<int>(SolverKind::InteriorPoint), static_cast<int>(SolverKind::Auto)})
     for (int N : {8, 20, 40})
       for (int warm : {0, 1}) b->Args({N, warm, kind});
   b->ArgNames({"N", "warm", "solver(0=ipm,1=as,2=auto)"});
