@@ -164,6 +164,7 @@ class Solver {
     sol = polished_;
     if (ipmStatus == Status::Solved) {
       if (const char* msg = ipm_.check(qp, sol)) {
+        detail::clearNonFinite(qp, sol);
         sol.info.message = msg;
         sol.info.status = Status::NumericalFailure;
         return Status::NumericalFailure;
