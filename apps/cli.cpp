@@ -549,7 +549,7 @@ void addSeedsCommand(Cli& cli, CLI::App& app, StudyOptions& opt) {
 void addIdentifyCommand(CLI::App& app, IdentifyOptions& opt) {
   CLI::App* c = app.add_subcommand(
       "identify",
-      "fit the rate-loop and thrust time constants (mpc.tau_rate, mpc.tau_thrust) "
+      "fit the rate-loop and thrust time constants (mpc.tau_rate, mpc.tau_yaw, mpc.tau_thrust) "
       "from a CSV flight log of sim quadrotor --out");
   c->add_option("log", opt.log, "the CSV log")
       ->type_name("LOG.csv")

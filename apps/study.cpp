@@ -221,6 +221,7 @@ int runIdentify(const IdentifyOptions& opt) {
                 f.drag.samples);
   }
   std::printf("mpc:\n  tau_rate: %.4f\n  tau_thrust: %.4f\n", f.rate.tau, f.thrust.tau);
+  if (f.yaw.samples > 0) std::printf("  tau_yaw: %.4f\n", f.yaw.tau);
   if (f.drag.fitted) {
     const double dxy = 0.5 * (f.drag.linear[0] + f.drag.linear[1]);  // the reference: dx = dy
     std::printf("  drag: [%.3f, %.3f, %.3f]\n", dxy, dxy, f.drag.linear[2]);

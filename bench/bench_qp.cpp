@@ -4,6 +4,8 @@
 // as counters.
 #include <benchmark/benchmark.h>
 
+#include <initializer_list>
+
 #include "ommpc/models/instances.hpp"  // links the library's 9x4 and 3x2 solvers
 #include "ommpc/qp/solver.hpp"
 #include "qp_family.hpp"
@@ -53,28 +55,27 @@ void BM_QpScaling(benchmark::State& state) {
   reportCase(state, N, warm, kind, N >= 64 ? 200 : 500);
 }
 
-void familyArgs(benchmark::internal::Benchmark* b) {
-  for (int kind :
-       {static_cast<int>(SolverKind::ActiveSet), static_cast<int>(SolverKind::InteriorPoint)})
-    for (int N : {8, 20, 40})
-      for (int warm : {0, 1}) b->Args({N, warm, kind});
-  b->ArgNames({"N", "warm", "solver(0=ipm,1=as)"});
+// Every (N, warm, solver) of the lists, in that nesting (solver outermost).
+void cases(benchmark::internal::Benchmark* b, std::initializer_list<SolverKind> kinds,
+           std::initializer_list<int> horizons, std::initializer_list<int> warms,
+           const char* solverName) {
+  for (SolverKind kind : kinds)
+    for (int N : horizons)
+      for (int warm : warms) b->Args({N, warm, static_cast<int>(kind)});
+  b->ArgNames({"N", "warm", solverName});
 }
-
+void familyArgs(benchmark::internal::Benchmark* b) {
+  cases(b, {SolverKind::ActiveSet, SolverKind::InteriorPoint}, {8, 20, 40}, {0, 1},
+        "solver(0=ipm,1=as)");
+}
 // The constrained family also with Auto (the interior point cold from N = 12, the active set warm).
 void constrainedArgs(benchmark::internal::Benchmark* b) {
-  for (int kind : {static_cast<int>(SolverKind::ActiveSet),
-                   static_cast<int>(SolverKind::InteriorPoint), static_cast<int>(SolverKind::Auto)})
-    for (int N : {8, 20, 40})
-      for (int warm : {0, 1}) b->Args({N, warm, kind});
-  b->ArgNames({"N", "warm", "solver(0=ipm,1=as,2=auto)"});
+  cases(b, {SolverKind::ActiveSet, SolverKind::InteriorPoint, SolverKind::Auto}, {8, 20, 40},
+        {0, 1}, "solver(0=ipm,1=as,2=auto)");
 }
-
 void scalingArgs(benchmark::internal::Benchmark* b) {
-  for (int kind :
-       {static_cast<int>(SolverKind::ActiveSet), static_cast<int>(SolverKind::InteriorPoint)})
-    for (int N : {8, 16, 32, 64, 128, 200}) b->Args({N, 1, kind});
-  b->ArgNames({"N", "warm", "solver(0=ipm,1=as)"});
+  cases(b, {SolverKind::ActiveSet, SolverKind::InteriorPoint}, {8, 16, 32, 64, 128, 200}, {1},
+        "solver(0=ipm,1=as)");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@ mpc:
                            # kinematic on the ideal one)
   tau_rate: 0.03           # s: rate-loop time constant of the rate-loop model (ommpc identify)
   tau_thrust: 0.02         # s: collective-thrust time constant of the rate-loop model
+  tau_yaw: 0.0             # s: yaw-rate time constant of the rate-loop model (0: tau_rate)
   drag: auto               # 1/s: linear rotor drag D = diag(dx, dy, dz) (dx = dy) of the MPC's
                            # model and of the flatness reference every controller tracks; auto:
                            # the realistic plant's plant.drag.linear (what ommpc identify fits

@@ -5,9 +5,15 @@
 # 25 ms (1 s) and position weights near the velocity and tilt weights (the tracking default,
 # 15000 on position, makes the MPC flip again to brake). Yaw matters least. The floor z = 0 is
 # added by the study as a soft state constraint (mpc.constraints.floor).
+# The rate loop as it responds in a recovery, where the mixer saturates: roll and pitch slower
+# than in tracking (45 ms), yaw hardly at all (3 s: its torque is what roll, pitch and thrust
+# leave). `ommpc identify` on a recovery log gives 70-75 ms and 2.8-2.9 s; the tracking values
+# (30 ms for every axis) recover 95.9 % of the study's starts, these 97.4 % (docs/large-errors.md).
 mpc:
   horizon: 40
   dt: 0.025
+  tau_rate: 0.045
+  tau_yaw: 3.0
   weights: custom
   q: [100.0, 100.0, 100.0, 40.0, 40.0, 40.0, 40.0, 40.0, 2.0]
   p: [100.0, 100.0, 100.0, 40.0, 40.0, 40.0, 40.0, 40.0, 2.0]

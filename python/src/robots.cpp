@@ -182,14 +182,15 @@ void bindRobots(pyb::module_& m) {
       "The quadrotor with its first-order rate loop and thrust lag (the model `ommpc sim "
       "quadrotor` plans with on the realistic plant): states (14,) = p, v, quaternion (w, x, "
       "y, z), body rate w (3), thrust a_T; inputs (4,) = commanded (a_T, body rates).");
-  rl.def(pyb::init([](const models::Quadrotor& q, double tauRate, double tauThrust) {
+  rl.def(pyb::init([](const models::Quadrotor& q, double tauRate, double tauThrust, double tauYaw) {
            models::RateLoopParams p;
            p.tauRate = tauRate;
            p.tauThrust = tauThrust;
+           p.tauYaw = tauYaw;
            return RateModel(q, p);
          }),
          pyb::arg("quadrotor") = models::Quadrotor(), pyb::kw_only(), pyb::arg("tau_rate") = 0.03,
-         pyb::arg("tau_thrust") = 0.02)
+         pyb::arg("tau_thrust") = 0.02, pyb::arg("tau_yaw") = 0.0)
       .def_property_readonly_static("state_dim", [](pyb::object) { return 14; })
       .def_property_readonly_static("input_dim", [](pyb::object) { return 4; });
   bindCommon<RateLoopTraits, RateModel>(rl, "QuadrotorRateLoop");

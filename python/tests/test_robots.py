@@ -71,6 +71,9 @@ def test_rate_loop_model_lags_the_command():
     u = np.array([9.81, 1.0, 0.0, 0.0])
     f = model.flow(x, u)
     assert f[9] == pytest.approx(1.0 / 0.05)  # dw/dt = (w_cmd - w) / tau_rate
+    yawed = ommpc.models.QuadrotorRateLoop(quad, tau_rate=0.05, tau_yaw=0.2)
+    fy = yawed.flow(x, np.array([9.81, 1.0, 0.0, 1.0]))
+    assert fy[9] == pytest.approx(1.0 / 0.05) and fy[11] == pytest.approx(1.0 / 0.2)
     np.testing.assert_allclose(f[3:6], 0.0, atol=1e-12)  # hovering thrust
     mpc = ommpc.models.QuadrotorRateLoopMpc(model, horizon=6, u_min=quad.input_lower_bound(),
                                             u_max=quad.input_upper_bound())

@@ -86,9 +86,11 @@ void OmmpcRateLoopController::sampleReference(const Model& model,
 }
 
 void OmmpcRateLoopController::advanceLags(double t) {
-  const double tauW = model_.lag().tauRate, tauT = model_.lag().tauThrust;
+  const Eigen::Vector3d tauW = model_.lag().rateTimeConstants();
+  const double tauT = model_.lag().tauThrust;
   issued_.forEachSegment(lagTime_, t, [&](const Model::Input& u, double h) {
-    w_ = u.tail<3>() + (w_ - u.tail<3>()) * std::exp(-h / tauW);
+    w_ = u.tail<3>() +
+         (w_ - u.tail<3>()).cwiseProduct((-h * tauW.cwiseInverse()).array().exp().matrix());
     a_ = u[0] + (a_ - u[0]) * std::exp(-h / tauT);
   });
   lagTime_ = std::max(lagTime_, t);

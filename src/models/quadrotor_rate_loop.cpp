@@ -14,6 +14,9 @@ void RateLoopParams::validate() const {
   if (!(std::isfinite(tauThrust) && tauThrust >= 1e-4 && tauThrust <= 10.0))
     throw ConfigError("RateLoopParams: tauThrust must lie in [1e-4, 10] s, got " +
                       std::to_string(tauThrust));
+  if (!(std::isfinite(tauYaw) && (tauYaw == 0.0 || (tauYaw >= 1e-4 && tauYaw <= 10.0))))
+    throw ConfigError("RateLoopParams: tauYaw must be 0 (= tauRate) or lie in [1e-4, 10] s, got " +
+                      std::to_string(tauYaw));
 }
 
 QuadrotorRateLoop::QuadrotorRateLoop(const Quadrotor& kinematic, const RateLoopParams& lag)
@@ -21,7 +24,7 @@ QuadrotorRateLoop::QuadrotorRateLoop(const Quadrotor& kinematic, const RateLoopP
   lag_.validate();
   g_ = kin_.gravityVector();
   s_ = kin_.thrustSign();
-  invTauW_ = 1.0 / lag_.tauRate;
+  invTauW_ = lag_.rateTimeConstants().cwiseInverse();
   invTauT_ = 1.0 / lag_.tauThrust;
 }
 

@@ -86,6 +86,8 @@ void QuadrotorMpcConfig::validate() const {
     throw ConfigError("mpc.model must be auto, kinematic or rate-loop");
   if (!(tauRate > 0.0 && tauThrust > 0.0))
     throw ConfigError("mpc.tau_rate and mpc.tau_thrust must be positive");
+  if (!(tauYaw == 0.0 || (tauYaw >= 1e-3 && tauYaw <= 10.0)))
+    throw ConfigError("mpc.tau_yaw must be 0 (= tau_rate) or lie in [0.001, 10] s");
   if (!(drag.allFinite() && (drag.array() >= 0.0).all()))
     throw ConfigError("mpc.drag must be finite and >= 0");
   if (drag.x() != drag.y())
@@ -123,6 +125,7 @@ void QuadrotorMpcConfig::read(const config::Reader& s) {
   s.get("model", model, {"auto", "kinematic", "rate-loop"});
   s.get("tau_rate", tauRate, 1e-3, 1.0);
   s.get("tau_thrust", tauThrust, 1e-3, 1.0);
+  s.get("tau_yaw", tauYaw, 0.0, 10.0);
   if (s.isScalar("drag")) {
     std::string word;
     s.get("drag", word, {"auto"});
@@ -157,6 +160,7 @@ void QuadrotorMpcConfig::write(config::Writer& w) const {
   w.set("model", model);
   w.set("tau_rate", tauRate);
   w.set("tau_thrust", tauThrust);
+  w.set("tau_yaw", tauYaw);
   if (dragAuto)
     w.set("drag", "auto");
   else
@@ -261,7 +265,7 @@ control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cf
   c.resolveWeights(trajectory, Q, R, P, &qIn);
   if (c.resolvedModel(cfg.plant) == "rate-loop") {
     using Ctrl = control::OmmpcRateLoopController;
-    const Ctrl::Model lagged(model, models::RateLoopParams{c.tauRate, c.tauThrust});
+    const Ctrl::Model lagged(model, models::RateLoopParams{c.tauRate, c.tauThrust, c.tauYaw});
     Ctrl::Mpc::Settings ms;
     commonSettings(c, ms);
     Eigen::Matrix<double, 13, 1> q13, p13;

@@ -21,7 +21,8 @@ TEST(QuadrotorRateLoop, AnalyticEqualsAutoDiffAndFiniteDifferences) {
       QuadrotorParams p;
       p.frame = frame;
       p.drag = drag;
-      const QuadrotorRateLoop q(Quadrotor(p), RateLoopParams{0.035, 0.018});
+      // a yaw time constant of its own, so that an axis mixed up shows
+      const QuadrotorRateLoop q(Quadrotor(p), RateLoopParams{0.035, 0.018, 0.09});
       std::mt19937_64 rng(31);
       std::uniform_real_distribution<double> a(0.5, 39.0), w(-14.0, 14.0);
       std::normal_distribution<double> vel(0.0, 5.0);
@@ -69,10 +70,30 @@ TEST(QuadrotorRateLoop, KinematicPartAndLagResponse) {
   EXPECT_NEAR(fr[12], 5.0, 1e-12);
 }
 
+TEST(QuadrotorRateLoop, YawHasItsOwnTimeConstant) {
+  const Quadrotor kin;
+  const QuadrotorRateLoop q(kin, RateLoopParams{0.03, 0.02, 0.12});
+  EXPECT_EQ(q.lag().rateTimeConstants(), Eigen::Vector3d(0.03, 0.03, 0.12));
+  EXPECT_EQ(RateLoopParams{}.rateTimeConstants(), Eigen::Vector3d::Constant(0.03));  // 0: τ_ω
+  std::mt19937_64 rng(33);
+  const Eigen::Vector3d w(1.0, -2.0, 0.5);
+  const auto x = QuadrotorRateLoop::extend(kin.manifold().random(rng), w, 9.0);
+  const QuadrotorRateLoop::Input u(9.0, 3.0, 0.0, -1.0);
+  const auto f = q.flow(x, u);
+  EXPECT_NEAR(f[9], (3.0 - 1.0) / 0.03, 1e-12);
+  EXPECT_NEAR(f[10], (0.0 + 2.0) / 0.03, 1e-12);
+  EXPECT_NEAR(f[11], (-1.0 - 0.5) / 0.12, 1e-12);
+  // the reference command leads each axis by its own time constant
+  const auto c = q.referenceCommand(w, Eigen::Vector3d(2, -1, 3), 9.0, 0.0);
+  EXPECT_LT((q.flow(x, c).segment<3>(9) - Eigen::Vector3d(2, -1, 3)).norm(), 1e-12);
+}
+
 TEST(QuadrotorRateLoop, RejectsBadTimeConstants) {
   EXPECT_THROW(QuadrotorRateLoop(Quadrotor(), RateLoopParams{0.0, 0.02}), ConfigError);
   EXPECT_THROW(QuadrotorRateLoop(Quadrotor(), RateLoopParams{0.03, -1.0}), ConfigError);
   EXPECT_THROW(QuadrotorRateLoop(Quadrotor(), RateLoopParams{std::nan(""), 0.02}), ConfigError);
+  EXPECT_THROW(QuadrotorRateLoop(Quadrotor(), RateLoopParams{0.03, 0.02, -0.1}), ConfigError);
+  EXPECT_THROW(QuadrotorRateLoop(Quadrotor(), RateLoopParams{0.03, 0.02, 1e-6}), ConfigError);
 }
 
 }  // namespace

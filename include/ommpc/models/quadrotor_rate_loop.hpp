@@ -5,15 +5,17 @@
 ///
 /// The kinematic model (quadrotor.hpp) applies the commanded thrust and body rate at once. A
 /// real vehicle reaches them through its rate controller and its motors; to first order,
-///   ṗ = v,  v̇ = g + s a_T R e₃,  Ṙ = R⌊ω⌋,  ω̇ = (ω_c − ω)/τ_ω,  ȧ_T = (a_c − a_T)/τ_T,
-/// with τ_ω the closed rate loop's time constant and τ_T the motors' (docs/tracking.md says how
-/// to identify both from a logged step response; `ommpc identify` fits them). An MPC on this
-/// model plans through the lags it commands through. Frames and s as models::Quadrotor.
+///   ṗ = v,  v̇ = g + s a_T R e₃,  Ṙ = R⌊ω⌋,  ω̇ = T_ω⁻¹ (ω_c − ω),  ȧ_T = (a_c − a_T)/τ_T,
+/// with T_ω = diag(τ_ω, τ_ω, τ_ψ) the closed rate loop's time constants (roll and pitch, yaw)
+/// and τ_T the motors' (docs/tracking.md says how to identify them from a logged step response;
+/// `ommpc identify` fits them). Yaw is the slow axis of a quadrotor: its torque comes from the
+/// rotors' drag moment, and a mixer that saturates gives it what roll, pitch and thrust leave. An
+/// MPC on this model plans through the lags it commands through. Frames and s as models::Quadrotor.
 ///
 /// Jacobians (tangent order δp, δv, δθ, δω, δa; flow order the same):
 ///   ∂f/∂δx: rows v: −s a_T R⌊e₃⌋ (δθ), s R e₃ (δa); rows p: I (δv); rows θ: I (δω);
-///           rows ω: −I/τ_ω (δω); row a: −1/τ_T (δa);
-///   ∂f/∂δu: rows ω: I/τ_ω (δω_c); row a: 1/τ_T (δa_c).
+///           rows ω: −T_ω⁻¹ (δω); row a: −1/τ_T (δa);
+///   ∂f/∂δu: rows ω: T_ω⁻¹ (δω_c); row a: 1/τ_T (δa_c).
 /// With the kinematic model's rotor drag D (QuadrotorParams::drag) v̇ gains −R D Rᵀ v and its
 /// rows v gain −R D Rᵀ (δv) and R (⌊D b⌋ − D ⌊b⌋) (δθ), b = Rᵀv, as in models::Quadrotor.
 #include <Eigen/Core>
@@ -27,9 +29,14 @@
 namespace ommpc::models {
 
 struct RateLoopParams {
-  double tauRate = 0.03;    ///< τ_ω, s: closed rate loop, first order
+  double tauRate = 0.03;    ///< τ_ω, s: closed rate loop (roll and pitch), first order
   double tauThrust = 0.02;  ///< τ_T, s: collective thrust (motor lag)
-  void validate() const;    ///< throws ConfigError
+  double tauYaw = 0.0;      ///< τ_ψ, s: the yaw axis of the rate loop; 0: τ_ω
+  /// (τ_ω, τ_ω, τ_ψ): the rate loop's time constant per body axis.
+  Eigen::Vector3d rateTimeConstants() const {
+    return {tauRate, tauRate, tauYaw > 0.0 ? tauYaw : tauRate};
+  }
+  void validate() const;  ///< throws ConfigError
 };
 
 class QuadrotorRateLoop {
@@ -57,7 +64,7 @@ class QuadrotorRateLoop {
     if (kin_.hasDrag())
       f.segment<3>(3) += kin_.dragAcceleration(x.get<"R">().matrix(), x.get<"v">());
     f.segment<3>(6) = x.get<"w">();
-    f.segment<3>(9) = (u.tail<3>() - x.get<"w">()) * invTauW_;
+    f.segment<3>(9) = (u.tail<3>() - x.get<"w">()).cwiseProduct(invTauW_);
     f[12] = (u[0] - a) * invTauT_;
     return f;
   }
@@ -75,11 +82,11 @@ class QuadrotorRateLoop {
     if (kin_.hasDrag())
       kin_.addDragJacobians(R, x.get<"v">(), Jx.block<3, 3>(3, 3), Jx.block<3, 3>(3, 6));
     Jx.block<3, 3>(6, 9).setIdentity();
-    Jx.block<3, 3>(9, 9).diagonal().setConstant(-invTauW_);
+    Jx.block<3, 3>(9, 9).diagonal() = -invTauW_;
     Jx(12, 12) = -invTauT_;
     Ju.setZero();
     Ju(12, 0) = invTauT_;
-    Ju.block<3, 3>(9, 1).diagonal().setConstant(invTauW_);
+    Ju.block<3, 3>(9, 1).diagonal() = invTauW_;
   }
 
   void flowAndJacobians(const Point& x, const Input& u, Flow& f, Eigen::Matrix<double, n, n>& Jx,
@@ -102,7 +109,7 @@ class QuadrotorRateLoop {
     f.template segment<3>(3) = g_.cast<T>() + (T(s_) * a) * R.col(2);
     if (kin_.hasDrag()) f.template segment<3>(3) += kin_.dragAccelerationT<T>(R, v);
     f.template segment<3>(6) = w;
-    f.template segment<3>(9) = (u.template tail<3>() - w) * T(invTauW_);
+    f.template segment<3>(9) = (u.template tail<3>() - w).cwiseProduct(invTauW_.cast<T>());
     f[12] = (u[0] - a) * T(invTauT_);
     return f;
   }
@@ -112,12 +119,12 @@ class QuadrotorRateLoop {
     return Point(x.get<"p">(), x.get<"v">(), x.get<"R">(), w, Eigen::Matrix<double, 1, 1>(a));
   }
   /// The command that makes the lag states follow a reference (ω^d, a_T^d) with derivatives
-  /// (ω̇^d, ȧ_T^d): ω_c = ω^d + τ_ω ω̇^d, a_c = a_T^d + τ_T ȧ_T^d.
+  /// (ω̇^d, ȧ_T^d): ω_c = ω^d + T_ω ω̇^d, a_c = a_T^d + τ_T ȧ_T^d.
   Input referenceCommand(const Eigen::Vector3d& w, const Eigen::Vector3d& wDot, double a,
                          double aDot) const {
     Input u;
     u[0] = a + lag_.tauThrust * aDot;
-    u.tail<3>() = w + lag_.tauRate * wDot;
+    u.tail<3>() = w + lag_.rateTimeConstants().cwiseProduct(wDot);
     return u;
   }
 
@@ -127,7 +134,8 @@ class QuadrotorRateLoop {
   State state_{};
   Eigen::Vector3d g_;
   double s_ = 1.0;
-  double invTauW_ = 1.0, invTauT_ = 1.0;
+  Eigen::Vector3d invTauW_ = Eigen::Vector3d::Ones();
+  double invTauT_ = 1.0;
 };
 
 }  // namespace ommpc::models

@@ -137,34 +137,45 @@ class InteriorPointSolver {
     }
   }
 
-  // slack t = max(h - Gz, thr), multiplier l = l0 (masked). Multipliers that start well above
-  // the slacks' floor took 10.3 Mehrotra iterations on the constrained family at N = 20 cold
-  // where t = l = 1 took 12.2 (15.3 -> 12.2 at N = 40; N = 8 unchanged at 6.9-7.4).
+  // C_k.row(i) x + D_k.row(i) u over the row's nonzeros; stage 0 has no C term (C_0 x_0 is in
+  // the row's bound b) and stage N no D term.
+  double rowValue(const Qp& qp, int k, int i, const VecX& x, const VecU& u) const {
+    double v = k >= 1 ? rowPat_.dotC(qp.C[k], i, x) : 0.0;
+    if (k < N_) v += rowPat_.dotD(qp.D[k], i, u);
+    return v;
+  }
+
+  // Slack t = max(h - Gz, thr) and a centred multiplier l = min(mu0 / t, lmax) (masked), so that
+  // every product t l starts at mu0 (where the slack is not tiny). On the constrained family
+  // this took 9.3 Mehrotra iterations at N = 20 cold, 10.7 at N = 40, where a constant l = 10
+  // took 10.3 and 12.2 (and t = l = 1 took 12.2 and 15.3); warm 5.5 against 6.1 at every N.
+  // mu0 from a sweep of 1 to 1000: 100-300 are best, 1 is worse than a constant l.
+  static constexpr double kInitMu = 300.0, kInitLambdaMax = 1e3;
+  template <class V>
+  static V centred(const V& t, const V& mask) {
+    return (kInitMu * t.cwiseInverse()).cwiseMin(kInitLambdaMax).cwiseProduct(mask);
+  }
   void initSlacks(const Qp& qp) {
-    constexpr double thr = 1e-2, l0 = 10.0;
+    constexpr double thr = 1e-2;
     for (int k = 0; k <= N_; ++k) {
       if (k < N_) {
         Box<NU>& b = bu_[k];
         b.lo.t = (u_[k] - b.lo.b).cwiseMax(thr).cwiseProduct(b.lo.m) + (VecU::Ones() - b.lo.m);
         b.up.t = (b.up.b - u_[k]).cwiseMax(thr).cwiseProduct(b.up.m) + (VecU::Ones() - b.up.m);
-        b.lo.l = l0 * b.lo.m;
-        b.up.l = l0 * b.up.m;
+        b.lo.l = centred(b.lo.t, b.lo.m);
+        b.up.l = centred(b.up.t, b.up.m);
       }
       Box<NX>& bx = bx_[k];
       bx.lo.t = (x_[k] - bx.lo.b).cwiseMax(thr).cwiseProduct(bx.lo.m) + (VecX::Ones() - bx.lo.m);
       bx.up.t = (bx.up.b - x_[k]).cwiseMax(thr).cwiseProduct(bx.up.m) + (VecX::Ones() - bx.up.m);
-      bx.lo.l = l0 * bx.lo.m;
-      bx.up.l = l0 * bx.up.m;
+      bx.lo.l = centred(bx.lo.t, bx.lo.m);
+      bx.up.l = centred(bx.up.t, bx.up.m);
       General& g = gc_[k];
       if (g.ng > 0) {
         const int m = g.ng;
-        for (int i = 0; i < m; ++i) {
-          double v = k == 0 ? 0.0 : rowPat_.dotC(qp.C[k], i, x_[k]);  // C_0 x_0 is in b
-          if (k < N_) v += rowPat_.dotD(qp.D[k], i, u_[k]);
-          g.w[i] = v;
-        }
+        for (int i = 0; i < m; ++i) g.w[i] = rowValue(qp, k, i, x_[k], u_[k]);
         g.t.head(m) = (g.b.head(m) - g.w.head(m)).cwiseMax(thr);
-        g.l.head(m).setConstant(l0);
+        g.l.head(m) = (kInitMu * g.t.head(m).cwiseInverse()).cwiseMin(kInitLambdaMax);
       }
     }
   }
@@ -260,11 +271,7 @@ class InteriorPointSolver {
       // ---- general rows
       if (m > 0) {
         General& gg = gc_[k];
-        for (int i = 0; i < m; ++i) {
-          double v = k >= 1 ? rowPat_.dotC(qp.C[k], i, x_[k]) : 0.0;
-          if (k < N) v += rowPat_.dotD(qp.D[k], i, u_[k]);
-          gg.w[i] = v;
-        }
+        for (int i = 0; i < m; ++i) gg.w[i] = rowValue(qp, k, i, x_[k], u_[k]);
         gg.rt.head(m) = gg.t.head(m) - (gg.b.head(m) - gg.w.head(m));
         const double bs =
             std::max({1.0, gg.b.head(m).cwiseAbs().maxCoeff(), gg.w.head(m).cwiseAbs().maxCoeff()});
@@ -337,11 +344,12 @@ class InteriorPointSolver {
     }
   }
 
-  // rc = t.*l (+ dt.*dl - sigma mu if corrector), masked.
-  void setComplementarityRhs(double sigma, double mu, bool corr) {
+  // rc = t.*l (+ so dt.*dl - sigma mu if corrector), masked; so scales Mehrotra's second-order
+  // term (0: a pure centring step).
+  void setComplementarityRhs(double sigma, double mu, bool corr, double so = 1.0) {
     auto side = [&](auto& sd) {
       sd.rc = sd.t.cwiseProduct(sd.l);
-      if (corr) sd.rc += (sd.dt.cwiseProduct(sd.dl)).cwiseProduct(sd.m) - (sigma * mu) * sd.m;
+      if (corr) sd.rc += (so * sd.dt.cwiseProduct(sd.dl)).cwiseProduct(sd.m) - (sigma * mu) * sd.m;
     };
     for (int k = 0; k <= N_; ++k) {
       if (k < N_) {
@@ -357,7 +365,7 @@ class InteriorPointSolver {
       if (m > 0) {
         for (int i = 0; i < m; ++i) {
           g.rc[i] = g.t[i] * g.l[i];
-          if (corr) g.rc[i] += g.dt[i] * g.dl[i] - sigma * mu;
+          if (corr) g.rc[i] += so * g.dt[i] * g.dl[i] - sigma * mu;
         }
       }
     }
@@ -422,9 +430,7 @@ class InteriorPointSolver {
       const int m = g.ng;
       if (m > 0) {
         for (int i = 0; i < m; ++i) {
-          double v = -g.rt[i];
-          if (k >= 1) v -= rowPat_.dotC(qp.C[k], i, dx_[k]);
-          if (k < N) v -= rowPat_.dotD(qp.D[k], i, du_[k]);
+          const double v = -g.rt[i] - rowValue(qp, k, i, dx_[k], du_[k]);
           g.dt[i] = v;
           g.dl[i] = -(g.rc[i] + g.l[i] * v) / g.t[i];
         }
@@ -712,11 +718,15 @@ Status InteriorPointSolver<NX, NU>::solveImpl(const Qp& qp, Sol& sol) {
     const double mu = res.mu;
     double sigma = mu > 0.0 ? std::pow(std::max(0.0, muAff) / mu, 3) : 0.0;
     sigma = std::min(sigma, 1.0);
-    // corrector
-    setComplementarityRhs(sigma, mu, true);
+    // corrector; after a short predictor step (< 0.1) its second-order term extrapolates a bad
+    // direction and can trap the iterates in a cycle (mu alternating 0.014 / 0.031 for 100
+    // iterations on a random 3x2 QP with the centred start): centre only
+    setComplementarityRhs(sigma, mu, true, aAff < 0.1 ? 0.0 : 1.0);
     newtonStep(qp, st);
     const double amax = maxStep();
-    alpha = std::min(1.0, 0.995 * amax);
+    // fraction to the boundary 0.995, closer to 1 as mu -> 0 (9.9 against 10.3 iterations at
+    // N = 20 cold: the last iterations take nearly full steps)
+    alpha = std::min(1.0, std::max(0.995, 1.0 - mu) * amax);
     if (nIneq_ == 0) alpha = 1.0;
     smallSteps = alpha < 1e-9 ? smallSteps + 1 : 0;
     update(alpha);

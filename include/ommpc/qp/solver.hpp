@@ -71,7 +71,7 @@ class Solver {
     const bool warm = warm_;
     warm_ = false;
     const bool nonInput = detail::hasNonInputConstraints(qp);
-    lastAlm_ = nonInput;
+    lastNonInput_ = nonInput;
     if (settings_.kind == SolverKind::InteriorPoint) {
       last_ = SolverKind::InteriorPoint;
       return interiorPoint(qp, sol);
@@ -108,8 +108,8 @@ class Solver {
     warm_ = true;
     const bool ipmOnly = settings_.kind == SolverKind::InteriorPoint;
     if (ipmOnly || last_ != SolverKind::ActiveSet) ipm_.warmStart(prev, shift);
-    if (!ipmOnly && (last_ != SolverKind::InteriorPoint || lastAlm_)) {
-      if (lastAlm_)
+    if (!ipmOnly && (last_ != SolverKind::InteriorPoint || lastNonInput_)) {
+      if (lastNonInput_)
         alm_.warmStart(prev, shift);
       else
         as_.warmStart(prev, shift);
@@ -180,8 +180,8 @@ class Solver {
   }
   SolverSettings settings_;
   SolverKind last_ = SolverKind::Auto;  ///< the solver of the last solve() (Auto: none yet)
-  bool lastAlm_ = false;  ///< the last QP had state bounds or rows (alm_ warm-starts next)
-  bool warm_ = false;     ///< warmStart() was called since the last solve()
+  bool lastNonInput_ = false;  ///< the last QP had state bounds or rows (alm_ warm-starts next)
+  bool warm_ = false;          ///< warmStart() was called since the last solve()
   int N_ = 0, ngMax_ = 0;
   InteriorPointSolver<NX, NU> ipm_;
   ActiveSetSolver<NX, NU> as_;

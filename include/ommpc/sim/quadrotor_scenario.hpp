@@ -50,6 +50,9 @@ struct QuadrotorMpcConfig {
   }
   double tauRate = 0.03;
   double tauThrust = 0.02;
+  /// The yaw axis's rate-loop time constant, s (0: tau_rate). Yaw is slow on a quadrotor (drag
+  /// moment, last in the mixer's priority); config/recovery.yaml sets it.
+  double tauYaw = 0.0;
   /// Linear rotor drag D = diag(d_x, d_y, d_z), 1/s (d_x == d_y), that the MPC's model and the
   /// shared flatness reference (vehicleModel) assume, when dragAuto is false; [0, 0, 0]: none
   /// (the paper's model).

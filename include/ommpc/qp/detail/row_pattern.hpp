@@ -56,62 +56,60 @@ class RowPattern {
   /// C.row(i) x and D.row(i) u.
   template <class MatC, class V>
   double dotC(const MatC& C, int i, const V& x) const {
-    double v = 0.0;
-    const int* c = colsC(i);
-    for (int t = 0, n = nc_[static_cast<std::size_t>(i)]; t < n; ++t) v += C(i, c[t]) * x[c[t]];
-    return v;
+    return dot(C, i, colsC(i), nC(i), x);
   }
   template <class MatD, class V>
   double dotD(const MatD& D, int i, const V& u) const {
-    double v = 0.0;
-    const int* c = colsD(i);
-    for (int t = 0, n = nd_[static_cast<std::size_t>(i)]; t < n; ++t) v += D(i, c[t]) * u[c[t]];
-    return v;
+    return dot(D, i, colsD(i), nD(i), u);
   }
   /// w += a C.row(i)' and w += a D.row(i)'.
   template <class MatC, class V>
   void addCt(const MatC& C, int i, double a, V& w) const {
-    const int* c = colsC(i);
-    for (int t = 0, n = nc_[static_cast<std::size_t>(i)]; t < n; ++t) w[c[t]] += a * C(i, c[t]);
+    addT(C, i, colsC(i), nC(i), a, w);
   }
   template <class MatD, class V>
   void addDt(const MatD& D, int i, double a, V& w) const {
-    const int* c = colsD(i);
-    for (int t = 0, n = nd_[static_cast<std::size_t>(i)]; t < n; ++t) w[c[t]] += a * D(i, c[t]);
+    addT(D, i, colsD(i), nD(i), a, w);
   }
   /// Q += s c c', R += s d d', S += s d c' for c = C.row(i)', d = D.row(i)' (over the nonzeros).
   template <class MatC, class MatQ>
   void addCC(const MatC& C, int i, double s, MatQ& Q) const {
-    const int* c = colsC(i);
-    const int n = nc_[static_cast<std::size_t>(i)];
-    for (int a = 0; a < n; ++a) {
-      const double va = s * C(i, c[a]);
-      for (int b = 0; b < n; ++b) Q(c[b], c[a]) += va * C(i, c[b]);
-    }
+    addOuter(C, colsC(i), nC(i), C, colsC(i), nC(i), i, s, Q);
   }
   template <class MatD, class MatR>
   void addDD(const MatD& D, int i, double s, MatR& R) const {
-    const int* d = colsD(i);
-    const int n = nd_[static_cast<std::size_t>(i)];
-    for (int a = 0; a < n; ++a) {
-      const double va = s * D(i, d[a]);
-      for (int b = 0; b < n; ++b) R(d[b], d[a]) += va * D(i, d[b]);
-    }
+    addOuter(D, colsD(i), nD(i), D, colsD(i), nD(i), i, s, R);
   }
   template <class MatC, class MatD, class MatS>
   void addDC(const MatD& D, const MatC& C, int i, double s, MatS& S) const {
-    const int* c = colsC(i);
-    const int* d = colsD(i);
-    const int nc = nc_[static_cast<std::size_t>(i)], nd = nd_[static_cast<std::size_t>(i)];
-    for (int a = 0; a < nc; ++a) {
-      const double va = s * C(i, c[a]);
-      for (int b = 0; b < nd; ++b) S(d[b], c[a]) += va * D(i, d[b]);
-    }
+    addOuter(C, colsC(i), nC(i), D, colsD(i), nD(i), i, s, S);
   }
 
  private:
   const int* colsC(int i) const { return colC_.data() + static_cast<std::size_t>(i) * NX; }
   const int* colsD(int i) const { return colD_.data() + static_cast<std::size_t>(i) * NU; }
+  int nC(int i) const { return nc_[static_cast<std::size_t>(i)]; }
+  int nD(int i) const { return nd_[static_cast<std::size_t>(i)]; }
+  // M.row(i) over its n nonzero columns c: the dot product with x, w += a M.row(i)', and
+  // Out(r, c) += s M1(i, c) M2(i, r) over the nonzeros of both rows.
+  template <class M, class V>
+  static double dot(const M& A, int i, const int* c, int n, const V& x) {
+    double v = 0.0;
+    for (int t = 0; t < n; ++t) v += A(i, c[t]) * x[c[t]];
+    return v;
+  }
+  template <class M, class V>
+  static void addT(const M& A, int i, const int* c, int n, double a, V& w) {
+    for (int t = 0; t < n; ++t) w[c[t]] += a * A(i, c[t]);
+  }
+  template <class M1, class M2, class Out>
+  static void addOuter(const M1& A1, const int* c1, int n1, const M2& A2, const int* c2, int n2,
+                       int i, double s, Out& O) {
+    for (int a = 0; a < n1; ++a) {
+      const double va = s * A1(i, c1[a]);
+      for (int b = 0; b < n2; ++b) O(c2[b], c1[a]) += va * A2(i, c2[b]);
+    }
+  }
   int ngMax_ = 0;
   bool anyD_ = false;
   std::vector<int> nc_, nd_, colC_, colD_;
