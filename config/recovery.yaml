@@ -5,10 +5,11 @@
 # 25 ms (1 s) and position weights near the velocity and tilt weights (the tracking default,
 # 15000 on position, makes the MPC flip again to brake). Yaw matters least. The floor z = 0 is
 # added by the study as a soft state constraint (mpc.constraints.floor).
-# The rate loop as it responds in a recovery, where the mixer saturates: roll and pitch slower
-# than in tracking (45 ms), yaw hardly at all (3 s: its torque is what roll, pitch and thrust
-# leave). `ommpc identify` on a recovery log gives 70-75 ms and 2.8-2.9 s; the tracking values
-# (30 ms for every axis) recover 95.9 % of the study's starts, these 97.4 % (docs/large-errors.md).
+# Rate-loop time constants tuned for a recovery, where the mixer saturates: roll and pitch
+# slower than in tracking (45 ms), yaw hardly responding (3 s: its torque is what roll, pitch and
+# thrust leave). `ommpc identify` on recovery logs gives 72.5-75.5 ms and 2.8-2.9 s (75 ms
+# recovered fewer starts than 45); the tracking values (30 ms for every axis) recover 95.9 % of
+# the study's starts, these 97.4 % (docs/large-errors.md).
 mpc:
   horizon: 40
   dt: 0.025

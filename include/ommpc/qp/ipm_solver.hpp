@@ -146,9 +146,10 @@ class InteriorPointSolver {
   }
 
   // Slack t = max(h - Gz, thr) and a centred multiplier l = min(mu0 / t, lmax) (masked), so that
-  // every product t l starts at mu0 (where the slack is not tiny). On the constrained family
+  // every product t l starts at mu0 where t >= mu0 / lmax = 0.3. On the constrained family
   // this took 9.3 Mehrotra iterations at N = 20 cold, 10.7 at N = 40, where a constant l = 10
-  // took 10.3 and 12.2 (and t = l = 1 took 12.2 and 15.3); warm 5.5 against 6.1 at every N.
+  // took 10.3 and 12.2 (and t = l = 1 took 12.2 and 15.3); warm 5.0 / 5.5 / 5.5 against 6.0 / 6.1 /
+  // 6.1 at N = 8 / 20 / 40.
   // mu0 from a sweep of 1 to 1000: 100-300 are best, 1 is worse than a constant l.
   static constexpr double kInitMu = 300.0, kInitLambdaMax = 1e3;
   template <class V>

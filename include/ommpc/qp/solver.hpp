@@ -143,7 +143,7 @@ class Solver {
   // ill-conditioned MPC QPs that can leave u_0 1e-5 from the optimum (measured on the
   // constrained family). The augmented-Lagrangian active set, started from its multipliers, makes
   // it exact in one or two inner solves; where that fails the interior point's answer stands.
-  // Near the optimum the barrier Hessian can lose definiteness in floating point (6 of 2000
+  // Near the optimum the barrier Hessian can lose definiteness in floating point (12 of 2000
   // cold QPs at N = 40): the last iterate is as good a start, so a NumericalFailure or
   // MaxIterations is polished too, and is Solved only if the active set solves it.
   Status polish(const Qp& qp, Sol& sol, Status ipmStatus) {
