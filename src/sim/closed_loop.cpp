@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
 
 #include "closed_loop_util.hpp"
 #include "ommpc/sim/quadrotor_plant.hpp"  // kMaxRunSteps
@@ -16,11 +17,20 @@ int loopSteps(const LoopOptions& opt) {
     throw ConfigError("runClosedLoop: the control period must be positive and finite");
   if (!(std::isfinite(opt.duration) && opt.duration > 0.0))
     throw ConfigError("runClosedLoop: the duration must be positive and finite");
-  const double n = std::ceil(opt.duration / opt.period - 1e-9);
+  if (!(std::isfinite(opt.samplePeriod) && opt.samplePeriod >= 0.0))
+    throw ConfigError("runClosedLoop: the sample period must be finite and >= 0 (0: the period)");
+  const double Ts = opt.samplePeriod > 0.0 ? opt.samplePeriod : opt.period;
+  const double n = std::ceil(opt.duration / Ts - 1e-9);
   if (n > kMaxRunSteps)
     throw ConfigError("runClosedLoop: the run would take " + std::to_string(n) +
-                      " control steps, more than the limit of 1000000 (sim::kMaxRunSteps)");
+                      " samples, more than the limit of 1000000 (sim::kMaxRunSteps)");
   return static_cast<int>(n);
+}
+
+std::string failureText(double t, const std::string& why) {
+  std::ostringstream msg;
+  msg << "t = " << t << " s: " << why;
+  return msg.str();
 }
 }  // namespace detail
 
@@ -78,10 +88,9 @@ std::string loopSummaryJson(const LoopResult& r) {
     o[c + "_mean"] = s.mean;
     o[c + "_max"] = s.max;
   }
-  const std::vector<double> us = r.rows() ? r.series("step_us") : std::vector<double>{};
-  o["step_us_median"] = detail::percentile(us, 0.5);
-  o["step_us_p99"] = detail::percentile(us, 0.99);
-  o["step_us_max"] = detail::percentile(us, 1.0);
+  o["step_us_median"] = detail::percentile(r.stepUs, 0.5);
+  o["step_us_p99"] = detail::percentile(r.stepUs, 0.99);
+  o["step_us_max"] = detail::percentile(r.stepUs, 1.0);
   o["solver_failures"] = r.solverFailures;
   o["diverged"] = r.diverged;
   if (r.diverged) o["diverge_reason"] = r.divergeReason;

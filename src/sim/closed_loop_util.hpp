@@ -1,13 +1,7 @@
 #pragma once
 // Internal helpers shared by the closed loops of src/sim/ (not installed).
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <functional>
-#include <utility>
 #include <vector>
-
-#include "ommpc/sim/closed_loop.hpp"
 
 namespace ommpc::sim::detail {
 
@@ -20,9 +14,5 @@ inline double percentile(std::vector<double> v, double p) {
   const double f = pos - static_cast<double>(i);
   return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
 }
-
-/// The generic loop's latency predictor (ommpc/sim/closed_loop.hpp).
-template <class Model>
-using LatencyPredictor = sim::LatencyPredictor<Model>;
 
 }  // namespace ommpc::sim::detail

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <ostream>
+#include <span>
 #include <sstream>
 #include <utility>
 
@@ -16,6 +17,7 @@
 #include "ommpc/control/ommpc_controller.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/flatness.hpp"
+#include "ommpc/sim/closed_loop.hpp"
 
 namespace ommpc::sim {
 
@@ -323,6 +325,213 @@ QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
   return runQuadrotorClosedLoop(cfg, ref, *ctrl, log, progress);
 }
 
+namespace {
+
+using QPoint = models::Quadrotor::Point;
+using QInput = models::Quadrotor::Input;
+
+/// QuadrotorPlant as a Plant of the generic loop (closed_loop.hpp): its true state as the
+/// model's point (its body rates are the rate part of actualInput()), its command latency on the
+/// realistic plant.
+class LoopPlant {
+ public:
+  LoopPlant(QuadrotorPlant& plant, double latency) : p_(plant), latency_(latency) {}
+  void reset(const QPoint& x, const QInput& u) { p_.reset(x, u); }
+  void command(const QInput& u) { p_.command(u); }
+  void advance(double dt) { p_.advance(dt); }
+  QPoint trueState() const { return p_.trueModelState(); }
+  QPoint estimate() { return p_.estimate(); }
+  QInput actualInput() const { return p_.actualInput(); }
+  QInput appliedCommand() const { return p_.appliedCommand(); }
+  double latency() const { return latency_; }
+
+ private:
+  QuadrotorPlant& p_;
+  double latency_;
+};
+static_assert(Plant<LoopPlant, models::Quadrotor>);
+static_assert(PlantWithAppliedCommand<LoopPlant, models::Quadrotor>);
+
+/// Any controller of the comparison as a Controller of the generic loop; it samples the
+/// flatness reference itself (ω̇ and the flat output, beyond x^d and u^d).
+class LoopController final : public Controller<models::Quadrotor> {
+ public:
+  LoopController(control::QuadrotorController& c, const reference::QuadrotorReference& ref)
+      : c_(c), ref_(ref) {}
+  std::string name() const override { return c_.name(); }
+  ControlOutput<models::Quadrotor> step(const Point& x, double t,
+                                        const Reference<models::Quadrotor>&) override {
+    control::ControlOutput o = c_.step(t, x, ref_);
+    return {o.u, o.ok, o.iterations, o.ok ? 0 : 1, std::move(o.failure)};
+  }
+  void reset() override { c_.reset(); }
+  bool compensatesLatency() const override { return c_.compensatesLatency(); }
+  void setCommandLatency(double seconds) override { c_.setCommandLatency(seconds); }
+
+ private:
+  control::QuadrotorController& c_;
+  const reference::QuadrotorReference& ref_;
+};
+
+class LoopReference final : public Reference<models::Quadrotor> {
+ public:
+  explicit LoopReference(const reference::QuadrotorReference& ref) : ref_(ref) {}
+  void sample(double t, Point& x, Input& u) const override { ref_.sample(t, x, u); }
+  double duration() const override { return ref_.duration(); }
+  std::string name() const override { return ref_.trajectory().name(); }
+
+ private:
+  const reference::QuadrotorReference& ref_;
+};
+
+/// The quadrotor's scores of the true state per sample (the summary's and the log's columns).
+struct QuadrotorMetrics {
+  enum Column : std::size_t {
+    kPos,
+    kAtt,
+    kThrust,
+    kThrustG,
+    kRate,
+    kOmega,  // three
+    kTilt = kOmega + 3,
+    kSpeed,
+    kClearance,
+    kFloor,
+    kGeofence,
+  };
+  double gravity = 9.81, divergeDistance = 5.0;
+  const QuadrotorConstraintConfig* cons = nullptr;
+
+  std::vector<std::string> columns() const {
+    return {"pos_err",   "att_err_deg",  "thrust_actual",  "thrust_g", "rate_dps",
+            "omega_x",   "omega_y",      "omega_z",        "tilt_deg", "speed",
+            "clearance", "floor_margin", "geofence_excess"};
+  }
+  void sample(double, const QPoint& x, const QPoint& xr, const QInput& ua, const QInput&,
+              std::span<double> out) const {
+    const Eigen::Matrix3d Rt = x.get<"R">().matrix();
+    const Eigen::Matrix3d Rr = xr.get<"R">().matrix();
+    const Eigen::Vector3d w = ua.tail<3>();  // the true body rates
+    out[kPos] = (x.get<"p">() - xr.get<"p">()).norm();
+    out[kAtt] = so3::logMatrix(Rr.transpose() * Rt).norm() * 180.0 / std::numbers::pi;
+    out[kThrust] = ua[0];
+    out[kThrustG] = ua[0] / gravity;
+    out[kRate] = w.norm() * 180.0 / std::numbers::pi;
+    for (int i = 0; i < 3; ++i) out[kOmega + i] = w[i];
+    const ConstraintMargins cm = constraintMargins(*cons, x.get<"p">(), x.get<"v">(), Rt);
+    out[kTilt] = cm.tiltDeg;
+    out[kSpeed] = cm.speed;
+    out[kClearance] = cm.clearance;
+    out[kFloor] = cm.floorMargin;
+    out[kGeofence] = cm.geofenceExcess;
+  }
+  std::string diverged(std::span<const double> row) const {
+    if (std::isfinite(row[kPos]) && row[kPos] <= divergeDistance) return {};
+    std::ostringstream msg;
+    msg << "position error " << row[kPos] << " m exceeds sim.diverge_distance";
+    return msg.str();
+  }
+};
+static_assert(Metrics<QuadrotorMetrics, models::Quadrotor>);
+
+/// The summary of a run from its samples.
+void summarize(const LoopResult& r, QuadrotorSummary& s) {
+  using M = QuadrotorMetrics;
+  s.solverFailures = r.solverFailures;
+  s.firstFailure = r.firstFailure;
+  s.diverged = r.diverged;
+  s.divergeReason = r.divergeReason;
+  s.simTime = r.simTime;
+  const std::size_t n = r.rows();
+  const int m0 = r.column("pos_err");
+  const auto at = [&](std::size_t k, std::size_t c) { return r.at(k, m0 + static_cast<int>(c)); };
+  double sumErr = 0, sumErr2 = 0, sumAtt = 0, rollInt = 0, pitchInt = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double pe = at(k, M::kPos), ae = at(k, M::kAtt);
+    sumErr += pe;
+    sumErr2 += pe * pe;
+    sumAtt += ae;
+    s.posErrMax = std::max(s.posErrMax, pe);
+    s.attErrMaxDeg = std::max(s.attErrMaxDeg, ae);
+    s.maxThrustG = std::max(s.maxThrustG, at(k, M::kThrustG));
+    s.maxRateDps = std::max(s.maxRateDps, at(k, M::kRate));
+    s.maxTiltDeg = std::max(s.maxTiltDeg, at(k, M::kTilt));
+    s.maxSpeed = std::max(s.maxSpeed, at(k, M::kSpeed));
+    s.minClearance = std::min(s.minClearance, at(k, M::kClearance));
+    s.minFloorMargin = std::min(s.minFloorMargin, at(k, M::kFloor));
+    s.geofenceExcess = std::max(s.geofenceExcess, at(k, M::kGeofence));
+    // |∫ω dt| by the trapezoid over each completed sample period (the next sample, or the
+    // state the run ended in).
+    const bool last = k + 1 == n;
+    if (last && r.endMetrics.empty()) continue;
+    const double wx1 = last ? r.endMetrics[M::kOmega] : at(k + 1, M::kOmega);
+    const double wy1 = last ? r.endMetrics[M::kOmega + 1] : at(k + 1, M::kOmega + 1);
+    rollInt += 0.5 * kMetricPeriod * (at(k, M::kOmega) + wx1);
+    pitchInt += 0.5 * kMetricPeriod * (at(k, M::kOmega + 1) + wy1);
+  }
+  s.metricsEnd = n > 0 ? static_cast<double>(n - 1) * kMetricPeriod : 0.0;
+  if (n > 0) {
+    s.posErrMean = sumErr / static_cast<double>(n);
+    s.posErrRms = std::sqrt(sumErr2 / static_cast<double>(n));
+    s.attErrMeanDeg = sumAtt / static_cast<double>(n);
+  }
+  s.rollTurnDeg = std::abs(rollInt) * 180.0 / std::numbers::pi;
+  s.pitchTurnDeg = std::abs(pitchInt) * 180.0 / std::numbers::pi;
+  s.stepUsMedian = detail::percentile(r.stepUs, 0.5);
+  s.stepUsP99 = detail::percentile(r.stepUs, 0.99);
+  s.stepUsMax = r.stepUs.empty() ? 0.0 : *std::max_element(r.stepUs.begin(), r.stepUs.end());
+  s.rateLimitRatio = r.rateLimitRatio;
+}
+
+/// The samples as log rows (the CSV's columns are unchanged: quadrotorLogTable).
+void appendLog(const LoopResult& r, std::vector<std::vector<Eigen::Vector3d>>& predicted,
+               std::vector<QuadrotorLogRow>& log) {
+  using M = QuadrotorMetrics;
+  const auto col = [&](const char* name) {
+    const int c = r.column(name);
+    if (c < 0) throw Error(std::string("quadrotor log: no column ") + name);
+    return c;
+  };
+  const int t = col("t"), m0 = col("pos_err"), p0 = col("p0"), v0 = col("v0"), R0 = col("R0"),
+            rp0 = col("ref_p0"), rv0 = col("ref_v0"), rR0 = col("ref_R0"), u0 = col("u0"),
+            ru0 = col("ref_u0"), us = col("step_us"), it = col("iterations"), st = col("status");
+  const auto vec3 = [&](std::size_t k, int c) {
+    return Eigen::Vector3d(r.at(k, c), r.at(k, c + 1), r.at(k, c + 2));
+  };
+  const auto vec4 = [&](std::size_t k, int c) {
+    return Eigen::Vector4d(r.at(k, c), r.at(k, c + 1), r.at(k, c + 2), r.at(k, c + 3));
+  };
+  const auto quat = [&](std::size_t k, int c) {
+    Eigen::Matrix3d R;
+    for (int i = 0; i < 9; ++i) R.data()[i] = r.at(k, c + i);  // column-major (SO3::ambient)
+    return Eigen::Quaterniond(R);
+  };
+  log.reserve(log.size() + r.rows());
+  for (std::size_t k = 0; k < r.rows(); ++k) {
+    QuadrotorLogRow row;
+    row.t = r.at(k, t);
+    row.p = vec3(k, p0);
+    row.pRef = vec3(k, rp0);
+    row.v = vec3(k, v0);
+    row.vRef = vec3(k, rv0);
+    row.omega = vec3(k, m0 + static_cast<int>(M::kOmega));
+    row.q = quat(k, R0);
+    row.qRef = quat(k, rR0);
+    row.u = vec4(k, u0);
+    row.uRef = vec4(k, ru0);
+    row.thrustActual = r.at(k, m0 + static_cast<int>(M::kThrust));
+    row.posErr = r.at(k, m0 + static_cast<int>(M::kPos));
+    row.attErrDeg = r.at(k, m0 + static_cast<int>(M::kAtt));
+    row.stepUs = r.at(k, us);
+    row.iterations = static_cast<int>(r.at(k, it));
+    row.status = static_cast<int>(r.at(k, st));
+    if (k < predicted.size()) row.predicted = std::move(predicted[k]);
+    log.push_back(std::move(row));
+  }
+}
+
+}  // namespace
+
 QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
                                         const reference::QuadrotorReference& ref,
                                         control::QuadrotorController& ctrl,
@@ -330,173 +539,55 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
                                         const std::function<void(double)>& progress,
                                         const PlantState* start) {
   using Clock = std::chrono::steady_clock;
-  using Point = models::Quadrotor::Point;
-  using Input = models::Quadrotor::Input;
   const auto wall0 = Clock::now();
   cfg.plantParams.validate();
   const models::Quadrotor& model = ref.model();
-  const double gravity = model.params().gravity;
-  ctrl.reset();
+  metricTicks(ref.trajectory().name(), ref.duration(), cfg.settle);
 
   QuadrotorPlant plant(cfg.plantParams, cfg.plant, cfg.seed);
-  Point xd0;
-  Input ud0;
+  QPoint xd0;
+  QInput ud0;
   ref.sample(0.0, xd0, ud0);
   if (start)
     plant.reset(*start, ud0);
   else
     plant.reset(xd0, ud0);
-
   const double Tc = ctrl.period();
   if (!(Tc > 0.0)) throw ConfigError("controller " + ctrl.name() + ": period must be positive");
-  const double T = ref.duration() + cfg.settle;
-  const int ticks = metricTicks(ref.trajectory().name(), ref.duration(), cfg.settle);
-  const double latency = cfg.plant == PlantMode::Realistic ? cfg.plantParams.latency : 0.0;
-  const bool compensate = cfg.mpc.latencyCompensation && latency > 0.0;
-  const bool own = ctrl.compensatesLatency();  // predicts its own state over the latency
-  if (own) ctrl.setCommandLatency(compensate ? latency : 0.0);
+
+  // The generic loop (closed_loop.hpp): metrics and log every 10 ms, the controller at its rate.
+  LoopPlant lp(plant, cfg.plant == PlantMode::Realistic ? cfg.plantParams.latency : 0.0);
+  LoopController lc(ctrl, ref);
+  const LoopReference lref(ref);
+  const QuadrotorMetrics metrics{model.params().gravity, cfg.divergeDistance, &cfg.mpc.constraints};
+  LoopOptions lo;
+  lo.period = Tc;
+  lo.samplePeriod = kMetricPeriod;
+  lo.duration = ref.duration() + cfg.settle;
+  lo.latencyCompensation = cfg.mpc.latencyCompensation;
+  const Eigen::Vector4d rateLimit = cfg.mpc.constraints.rateLimit();
+  lo.inputRateLimit.assign(rateLimit.data(), rateLimit.data() + 4);
+  lo.progress = progress;
+  std::vector<std::vector<Eigen::Vector3d>> predicted;
+  if (log && cfg.logPrediction)
+    lo.afterRow = [&](std::size_t) { ctrl.predictedPositions(predicted.emplace_back()); };
+  const LoopResult r = runClosedLoop(model, lp, lc, lref, metrics, lo);
 
   QuadrotorSummary s;
   s.trajectory = ref.trajectory().name();
   s.controller = ctrl.name();
   s.plant = toString(cfg.plant);
-  std::vector<double> stepUs;
-  stepUs.reserve(static_cast<std::size_t>(T / Tc) + 2);
-  if (log) log->reserve(log->size() + static_cast<std::size_t>(ticks));
-  detail::LatencyPredictor<models::Quadrotor> predictor(latency, ud0);
-  double sumErr = 0, sumErr2 = 0, sumAtt = 0, rollInt = 0, pitchInt = 0;
-  int samples = 0;
-  long long calls = 0;
-  control::ControlOutput out;
-  out.u = ud0;
-  double lastUs = 0.0;
-  detail::ProgressThrottle tick(progress);
-  const QuadrotorConstraintConfig& cons = cfg.mpc.constraints;
-  const Eigen::Vector4d rateLimit = cons.rateLimit();
-  Input lastCommand = Input::Zero();
-  double lastCommandTime = 0.0;
-
-  for (int k = 0; k < ticks; ++k) {
-    const double t = k * kMetricPeriod;
-    // ---- metrics on the true state at t
-    const PlantState& ts = plant.trueState();
-    Point xr;
-    Input ur;
-    ref.sample(t, xr, ur);
-    const double pe = (ts.p - xr.get<"p">()).norm();
-    const Eigen::Matrix3d Rt = ts.R.matrix();
-    const Eigen::Matrix3d Rr = xr.get<"R">().matrix();
-    const double ae = so3::logMatrix(Rr.transpose() * Rt).norm() * 180.0 / std::numbers::pi;
-    if (!std::isfinite(pe) || pe > cfg.divergeDistance) {
-      s.diverged = true;
-      std::ostringstream msg;
-      msg << "position error " << pe << " m at t = " << t << " s exceeds sim.diverge_distance";
-      s.divergeReason = msg.str();
-      break;
-    }
-    sumErr += pe;
-    sumErr2 += pe * pe;
-    sumAtt += ae;
-    ++samples;
-    s.posErrMax = std::max(s.posErrMax, pe);
-    s.attErrMaxDeg = std::max(s.attErrMaxDeg, ae);
-    const Input ua = plant.actualInput();
-    s.maxThrustG = std::max(s.maxThrustG, ua[0] / gravity);
-    s.maxRateDps = std::max(s.maxRateDps, ts.omega.norm() * 180.0 / std::numbers::pi);
-    const Eigen::Vector3d w0 = ts.omega, pT = ts.p, vT = ts.v;  // ts changes with the plant
-    const ConstraintMargins cm = constraintMargins(cons, ts.p, ts.v, Rt);
-    s.maxTiltDeg = std::max(s.maxTiltDeg, cm.tiltDeg);
-    s.maxSpeed = std::max(s.maxSpeed, cm.speed);
-    s.minClearance = std::min(s.minClearance, cm.clearance);
-    s.minFloorMargin = std::min(s.minFloorMargin, cm.floorMargin);
-    s.geofenceExcess = std::max(s.geofenceExcess, cm.geofenceExcess);
-
-    // ---- the controller's calls within this metric period, then the plant to its end
-    const double tEnd = (k + 1) * kMetricPeriod;
-    try {
-      for (double tc = calls * Tc; tc < tEnd - 1e-12; tc = calls * Tc) {
-        if (tc > plant.time() + 1e-12) plant.advance(tc - plant.time());
-        const auto c0 = Clock::now();
-        Point xh = plant.estimate();
-        if (compensate && !own) xh = predictor.predict(model, xh, tc);
-        out = ctrl.step(tc + (compensate && !own ? latency : 0.0), xh, ref);
-        lastUs = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
-        stepUs.push_back(lastUs);
-        if (!out.ok) {
-          ++s.solverFailures;
-          if (s.firstFailure.empty()) {
-            std::ostringstream msg;
-            msg << "t = " << tc << " s: " << out.failure;
-            s.firstFailure = msg.str();
-          }
-        }
-        if (calls > 0 && tc > lastCommandTime) {
-          for (int i = 0; i < 4; ++i)
-            if (std::isfinite(rateLimit[i]))
-              s.rateLimitRatio =
-                  std::max(s.rateLimitRatio, std::abs(out.u[i] - lastCommand[i]) /
-                                                 (rateLimit[i] * (tc - lastCommandTime)));
-        }
-        lastCommand = out.u;
-        lastCommandTime = tc;
-        plant.command(out.u);
-        if (compensate && !own) predictor.issued(tc, out.u);
-        ++calls;
-      }
-      if (tEnd > plant.time() + 1e-12) plant.advance(tEnd - plant.time());
-    } catch (const Error& e) {
-      s.diverged = true;
-      s.divergeReason = e.what();
-      break;
-    }
-    if (log) {
-      QuadrotorLogRow row;
-      row.t = t;
-      row.p = pT;
-      row.pRef = xr.get<"p">();
-      row.v = vT;
-      row.vRef = xr.get<"v">();
-      row.omega = w0;
-      row.q = Eigen::Quaterniond(Rt);
-      row.qRef = xr.get<"R">().quaternion();
-      row.u = out.u;
-      row.uRef = ur;
-      row.thrustActual = ua[0];
-      row.posErr = pe;
-      row.attErrDeg = ae;
-      row.stepUs = lastUs;
-      row.iterations = out.iterations;
-      row.status = out.ok ? 0 : 1;
-      if (cfg.logPrediction) ctrl.predictedPositions(row.predicted);
-      log->push_back(std::move(row));
-    }
-    const Eigen::Vector3d w1 = plant.trueState().omega;
-    rollInt += 0.5 * kMetricPeriod * (w0.x() + w1.x());
-    pitchInt += 0.5 * kMetricPeriod * (w0.y() + w1.y());
-    s.simTime = tEnd;
-    tick(static_cast<double>(k) / ticks);
-  }
-  s.metricsEnd = samples > 0 ? (samples - 1) * kMetricPeriod : 0.0;
+  summarize(r, s);
   s.trajectoryDuration = ref.duration();
   s.controlPeriod = Tc;
   {
-    Point xe;
-    Input ue;
+    QPoint xe;
+    QInput ue;
     ref.sample(ref.duration(), xe, ue);
     s.finalReferenceSpeed = xe.get<"v">().norm();
   }
-  if (samples > 0) {
-    s.posErrMean = sumErr / samples;
-    s.posErrRms = std::sqrt(sumErr2 / samples);
-    s.attErrMeanDeg = sumAtt / samples;
-  }
-  s.rollTurnDeg = std::abs(rollInt) * 180.0 / std::numbers::pi;
-  s.pitchTurnDeg = std::abs(pitchInt) * 180.0 / std::numbers::pi;
-  s.stepUsMedian = detail::percentile(stepUs, 0.5);
-  s.stepUsP99 = detail::percentile(stepUs, 0.99);
-  s.stepUsMax = stepUs.empty() ? 0.0 : *std::max_element(stepUs.begin(), stepUs.end());
+  if (log) appendLog(r, predicted, *log);
   s.wallTime = std::chrono::duration<double>(Clock::now() - wall0).count();
-  tick.done();
   return s;
 }
 

@@ -335,30 +335,17 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
   s.diverged = r.diverged;
   s.divergeReason = r.divergeReason;
   s.simTime = r.simTime;
-  const std::size_t rows = r.rows();
-  const int cPos = r.column("pos_err"), cYaw = r.column("yaw_err_deg"),
-            cSpeed = r.column("speed_err"), cLane = r.column("lane_offset"),
-            cLat = r.column("lateral_accel"), cUs = r.column("step_us");
-  std::vector<double> stepUs(rows);
-  double sumErr = 0, sumYaw = 0, sumSpeed = 0;
-  for (std::size_t k = 0; k < rows; ++k) {
-    sumErr += r.at(k, cPos);
-    sumYaw += r.at(k, cYaw);
-    sumSpeed += r.at(k, cSpeed);
-    s.posErrMax = std::max(s.posErrMax, r.at(k, cPos));
-    s.yawErrMaxDeg = std::max(s.yawErrMaxDeg, r.at(k, cYaw));
-    s.maxLaneOffset = std::max(s.maxLaneOffset, r.at(k, cLane));
-    s.maxLateralAccel = std::max(s.maxLateralAccel, r.at(k, cLat));
-    stepUs[k] = r.at(k, cUs);
-  }
-  if (rows > 0) {
-    s.posErrMean = sumErr / static_cast<double>(rows);
-    s.yawErrMeanDeg = sumYaw / static_cast<double>(rows);
-    s.speedErrMean = sumSpeed / static_cast<double>(rows);
-  }
-  s.stepUsMedian = detail::percentile(stepUs, 0.5);
-  s.stepUsP99 = detail::percentile(stepUs, 0.99);
-  s.stepUsMax = stepUs.empty() ? 0.0 : *std::max_element(stepUs.begin(), stepUs.end());
+  const LoopResult::Stats pos = r.stats("pos_err"), yaw = r.stats("yaw_err_deg");
+  s.posErrMean = pos.mean;
+  s.posErrMax = pos.max;
+  s.yawErrMeanDeg = yaw.mean;
+  s.yawErrMaxDeg = yaw.max;
+  s.speedErrMean = r.stats("speed_err").mean;
+  s.maxLaneOffset = r.stats("lane_offset").max;
+  s.maxLateralAccel = r.stats("lateral_accel").max;
+  s.stepUsMedian = detail::percentile(r.stepUs, 0.5);
+  s.stepUsP99 = detail::percentile(r.stepUs, 0.99);
+  s.stepUsMax = detail::percentile(r.stepUs, 1.0);
   if (log) appendUgvLog(r, *log);
   s.wallTime = std::chrono::duration<double>(Clock::now() - wall0).count();
   return s;

@@ -9,17 +9,21 @@
 ///                                                {.period = 0.01, .duration = 10.0});
 ///   sim::writeLoopCsv(os, r);  const std::string json = sim::loopSummaryJson(r);
 ///
-/// Each control period T: the true state is scored against the reference (Metrics::sample; a
-/// non-empty Metrics::diverged ends the run), the controller gets the plant's estimate —
-/// carried over the plant's latency L with the model and the commands in flight when latency
-/// compensation is on — and the time t + L at which its command acts, and the plant advances T.
-/// A DomainError from the controller's step or an ommpc::Error from the plant's advance ends
-/// the run cleanly as diverged, with the error's message as the reason.
+/// Each sample period T_s (LoopOptions::samplePeriod, the control period T by default): the true
+/// state is scored against the reference (Metrics::sample; a non-empty Metrics::diverged ends
+/// the run); then every control call due in [t, t + T_s) — one per period T, the plant advanced
+/// to each — gets the plant's estimate, carried over the plant's latency L with the model and
+/// the commands in flight when latency compensation is on, and the time t + L at which its
+/// command acts (a controller that compensates the latency itself gets the estimate and t, see
+/// Controller::compensatesLatency); the plant then advances to t + T_s and the sample is logged.
+/// An ommpc::Error from the controller's step or the plant's advance ends the run cleanly as
+/// diverged, with the error's message as the reason.
 #include <Eigen/Core>
 #include <chrono>
 #include <cmath>
 #include <concepts>
 #include <functional>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,6 +48,13 @@ concept Plant = System<S> && requires(P& p, const P& cp, const typename S::State
   { cp.latency() } -> std::convertible_to<double>;                    ///< s, ≥ 0
 };
 
+/// Optional Plant hook: the command the actuators use now (after the latency). The latency
+/// predictor starts from it; a plant without it starts the predictor from actualInput().
+template <class P, class S>
+concept PlantWithAppliedCommand = requires(const P& cp) {
+  { cp.appliedCommand() } -> std::convertible_to<typename S::Input>;
+};
+
 /// A reference trajectory of system S: x^d(t), u^d(t), defined for every t ≥ 0 (the MPC's
 /// window looks past duration(), the length of the run it was made for).
 template <System S>
@@ -63,6 +74,7 @@ struct ControlOutput {
   bool solved = true;
   int iterations = 0;
   int status = 0;  ///< the controller's status code (OnManifoldMpc: qp::Status, 0 = Solved)
+  std::string failure = {};  ///< why, when !solved (empty: the status says it)
 };
 
 /// A controller of system S; the loop calls step once per control period.
@@ -74,6 +86,14 @@ class Controller {
   virtual std::string name() const = 0;
   /// The command for state x (the estimate, carried over the latency) acting at time t.
   virtual ControlOutput<S> step(const Point& x, double t, const Reference<S>& ref) = 0;
+  /// Forget internal state (warm starts, plans) before a run; runClosedLoop calls it first.
+  virtual void reset() {}
+  /// A controller whose prediction model has states only it knows (an inner loop's lags)
+  /// predicts its own estimate over the latency: it returns true, runClosedLoop calls
+  /// setCommandLatency(L) (0 without compensation) before the run and hands it the estimate at
+  /// the measurement time t, not predicted and not shifted by L.
+  virtual bool compensatesLatency() const { return false; }
+  virtual void setCommandLatency(double /*seconds*/) {}
 };
 
 /// OnManifoldMpc<S> as a Controller.
@@ -85,6 +105,7 @@ class MpcController final : public Controller<S> {
   MpcController(S model, const typename OnManifoldMpc<S>::Settings& settings)
       : mpc_(std::move(model), settings) {}
   std::string name() const override { return "ommpc"; }
+  void reset() override { mpc_.reset(); }
   ControlOutput<S> step(const Point& x, double t, const Reference<S>& ref) override {
     const auto& r =
         mpc_.step(x, t, [&ref](double tk, Point& xk, Input& uk) { ref.sample(tk, xk, uk); });
@@ -134,8 +155,17 @@ concept Metrics = System<S> &&
 struct LoopOptions {
   double period = 0.01;    ///< control period T, s
   double duration = 10.0;  ///< s
+  /// Metrics and log rows every samplePeriod seconds (0: every control period); the controller
+  /// keeps its own period T (several calls per sample when T < samplePeriod).
+  double samplePeriod = 0.0;
   bool latencyCompensation = true;
+  /// Input-rate limits per input, |Δu_i| / Δt (absent or infinite entries: none), checked over
+  /// consecutive commands: LoopResult::rateLimitRatio.
+  std::vector<double> inputRateLimit = {};
   std::function<void(double)> progress = {};  ///< fraction done, at most every 200 ms
+  /// Called with the row's index after each log row, outside the timed step (e.g. to record a
+  /// controller's plan with the row).
+  std::function<void(std::size_t)> afterRow = {};
 };
 
 /// A run: the log as named columns (t, the metrics, the state's and the reference's ambient
@@ -147,9 +177,18 @@ struct LoopResult {
   std::vector<double> values;  ///< row-major, columns.size() per row
   std::vector<std::string> metricColumns;
   int solverFailures = 0;
+  std::string firstFailure;  ///< "t = <s> s: <why>" of the first failed step (empty: none)
   bool diverged = false;
   std::string divergeReason;
   double simTime = 0.0, wallTime = 0.0;
+  std::vector<double> stepUs;  ///< the time of every controller call, µs
+  /// The largest |Δu_i| / (limit_i · Δt) over consecutive commands (LoopOptions::inputRateLimit):
+  /// ≤ 1 when the limits held, 0 without limits.
+  double rateLimitRatio = 0.0;
+  /// The metrics of the state the run ended in when no error stopped it: the true state after
+  /// the last period, or the sample that diverged (neither is a log row). Empty when the
+  /// controller or the plant threw.
+  std::vector<double> endMetrics;
   /// Robot-specific summary entries (name, value), added by the caller after the run.
   std::vector<std::pair<std::string, double>> extra;
 
@@ -173,10 +212,10 @@ template <Manifold M>
 std::vector<std::string> ambientColumns(const M& man, const std::string& prefix) {
   std::vector<std::string> names;
   if constexpr (requires { M::kCount; }) {
-    detail::forIndex<M::kCount>([&](auto I) {
+    ::ommpc::detail::forIndex<M::kCount>([&](auto I) {
       using Mi = typename M::template Component<I>;
       const auto& mi = man.template component<I>();
-      std::string base(detail::componentName<Mi>());
+      std::string base(::ommpc::detail::componentName<Mi>());
       if (base.empty()) base = "x" + std::to_string(I);
       const auto n = mi.ambient(mi.identity()).size();
       for (Eigen::Index i = 0; i < n; ++i) names.push_back(prefix + base + std::to_string(i));
@@ -210,8 +249,10 @@ class ProgressThrottle {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-/// Checks the options and returns the number of control steps (ConfigError on bad values).
+/// Checks the options and returns the number of samples (ConfigError on bad values).
 int loopSteps(const LoopOptions& opt);
+/// "t = <t> s: <why>".
+std::string failureText(double t, const std::string& why);
 }  // namespace detail
 
 /// Runs the loop from the plant's current state (reset it first); see the file comment.
@@ -222,13 +263,23 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
   using Point = typename S::State::Point;
   using Input = typename S::Input;
   const auto wall0 = Clock::now();
-  const int steps = detail::loopSteps(opt);
+  const int samples = detail::loopSteps(opt);
+  const double Ts = opt.samplePeriod > 0.0 ? opt.samplePeriod : opt.period, Tc = opt.period;
   const auto& M = model.manifold();
   const double latency = plant.latency();
   if (!(std::isfinite(latency) && latency >= 0.0))
     throw ConfigError("runClosedLoop: the plant's latency must be finite and >= 0");
   const bool compensate = opt.latencyCompensation && latency > 0.0;
-  LatencyPredictor<S> predictor(latency, plant.actualInput());
+  ctrl.reset();
+  const bool own = ctrl.compensatesLatency();  // predicts its own state over the latency
+  if (own) ctrl.setCommandLatency(compensate ? latency : 0.0);
+  const bool predict = compensate && !own;
+  Input u0;
+  if constexpr (PlantWithAppliedCommand<P, S>)
+    u0 = plant.appliedCommand();
+  else
+    u0 = plant.actualInput();
+  LatencyPredictor<S> predictor(latency, u0);
 
   LoopResult res;
   res.reference = ref.name();
@@ -244,40 +295,75 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
   res.columns.push_back("iterations");
   res.columns.push_back("status");
   const std::size_t width = res.columns.size(), nm = res.metricColumns.size();
-  res.values.reserve(width * static_cast<std::size_t>(steps));
+  res.values.reserve(width * static_cast<std::size_t>(samples));
+  res.stepUs.reserve(static_cast<std::size_t>(samples * (Ts / Tc) + 2));
   std::vector<double> row(width);
+  const auto sampleMetrics = [&](double t, const Point& xt, Point& xr, Input& ur) {
+    ref.sample(t, xr, ur);
+    metrics.sample(t, xt, xr, plant.actualInput(), ur, std::span<double>(row.data() + 1, nm));
+  };
+  std::vector<double> rateLimit(S::kInputDim, std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < opt.inputRateLimit.size() && i < rateLimit.size(); ++i)
+    rateLimit[i] = opt.inputRateLimit[i];
 
   Point xr = M.identity();
   Input ur = Input::Zero();
+  ControlOutput<S> out;
+  out.u = u0;
+  double lastUs = 0.0, tPlant = 0.0, lastCommandTime = 0.0;
+  long long calls = 0;
   detail::ProgressThrottle tick(opt.progress);
-  for (int k = 0; k < steps; ++k) {
-    const double t = k * opt.period;
+  bool threw = false;
+  for (int k = 0; k < samples; ++k) {
+    const double t = k * Ts, tEnd = (k + 1) * Ts;
     const Point xt = plant.trueState();
-    const Input ua = plant.actualInput();
-    ref.sample(t, xr, ur);
     row[0] = t;
-    metrics.sample(t, xt, xr, ua, ur, std::span<double>(row.data() + 1, nm));
+    sampleMetrics(t, xt, xr, ur);
     if (std::string why = metrics.diverged(std::span<const double>(row.data() + 1, nm));
         !why.empty()) {
       res.diverged = true;
       res.divergeReason = why + " at t = " + std::to_string(t) + " s";
+      res.endMetrics.assign(row.begin() + 1, row.begin() + 1 + static_cast<std::ptrdiff_t>(nm));
       break;
     }
-    const auto c0 = Clock::now();
-    ControlOutput<S> out;
     try {
-      Point xh = plant.estimate();
-      if (compensate) xh = predictor.predict(model, xh, t);
-      out = ctrl.step(xh, t + (compensate ? latency : 0.0), ref);
+      for (double tc = calls * Tc; tc < tEnd - 1e-12; tc = calls * Tc) {
+        if (tc > tPlant + 1e-12) {
+          plant.advance(tc - tPlant);
+          tPlant += tc - tPlant;
+        }
+        const auto c0 = Clock::now();
+        Point xh = plant.estimate();
+        if (predict) xh = predictor.predict(model, xh, tc);
+        const Input uPrev = out.u;
+        out = ctrl.step(xh, tc + (predict ? latency : 0.0), ref);
+        lastUs = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
+        res.stepUs.push_back(lastUs);
+        if (!out.solved && res.solverFailures++ == 0)
+          res.firstFailure = detail::failureText(
+              tc, out.failure.empty() ? "status " + std::to_string(out.status) : out.failure);
+        if (calls > 0 && tc > lastCommandTime)
+          for (int i = 0; i < S::kInputDim; ++i)
+            if (std::isfinite(rateLimit[i]))
+              res.rateLimitRatio =
+                  std::max(res.rateLimitRatio,
+                           std::abs(out.u[i] - uPrev[i]) / (rateLimit[i] * (tc - lastCommandTime)));
+        lastCommandTime = tc;
+        plant.command(out.u);
+        if (predict) predictor.issued(tc, out.u);
+        ++calls;
+      }
+      if (tEnd > tPlant + 1e-12) {
+        plant.advance(tEnd - tPlant);
+        tPlant += tEnd - tPlant;
+      }
     } catch (const DomainError& e) {  // e.g. a vehicle at the edge of its surface
-      res.diverged = true;
+      res.diverged = threw = true;
       res.divergeReason = std::string("left the domain: ") + e.what();
-      break;
+    } catch (const Error& e) {  // the plant cannot go on (left its envelope, non-finite state)
+      res.diverged = threw = true;
+      res.divergeReason = e.what();
     }
-    const double us = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
-    if (!out.solved) ++res.solverFailures;
-    plant.command(out.u);
-    if (compensate) predictor.issued(t, out.u);
 
     std::size_t c = 1 + nm;
     const auto ax = M.ambient(xt), ar = M.ambient(xr);
@@ -285,20 +371,18 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
     for (Eigen::Index i = 0; i < ar.size(); ++i) row[c++] = ar[i];
     for (int j = 0; j < S::kInputDim; ++j) row[c++] = out.u[j];
     for (int j = 0; j < S::kInputDim; ++j) row[c++] = ur[j];
-    row[c++] = us;
+    row[c++] = lastUs;
     row[c++] = out.iterations;
     row[c++] = out.status;
     res.values.insert(res.values.end(), row.begin(), row.end());
-
-    try {
-      plant.advance(opt.period);
-    } catch (const Error& e) {  // the plant cannot go on (left its domain, non-finite state)
-      res.diverged = true;
-      res.divergeReason = e.what();
-      break;
-    }
-    res.simTime = (k + 1) * opt.period;
-    tick(static_cast<double>(k + 1) / steps);
+    if (opt.afterRow) opt.afterRow(res.rows() - 1);
+    if (threw) break;
+    res.simTime = tEnd;
+    tick(static_cast<double>(k + 1) / samples);
+  }
+  if (!res.diverged) {
+    sampleMetrics(res.simTime, plant.trueState(), xr, ur);
+    res.endMetrics.assign(row.begin() + 1, row.begin() + 1 + static_cast<std::ptrdiff_t>(nm));
   }
   tick.done();
   res.wallTime = std::chrono::duration<double>(Clock::now() - wall0).count();
