@@ -27,6 +27,12 @@ int loopSteps(const LoopOptions& opt) {
   return static_cast<int>(n);
 }
 
+void stepTimes(LoopResult& r) {
+  r.stepUsMedian = percentile(r.stepUs, 0.5);
+  r.stepUsP99 = percentile(r.stepUs, 0.99);
+  r.stepUsMax = percentile(r.stepUs, 1.0);
+}
+
 std::string failureText(double t, const std::string& why) {
   std::ostringstream msg;
   msg << "t = " << t << " s: " << why;
@@ -88,15 +94,8 @@ std::string loopSummaryJson(const LoopResult& r) {
     o[c + "_mean"] = s.mean;
     o[c + "_max"] = s.max;
   }
-  o["step_us_median"] = detail::percentile(r.stepUs, 0.5);
-  o["step_us_p99"] = detail::percentile(r.stepUs, 0.99);
-  o["step_us_max"] = detail::percentile(r.stepUs, 1.0);
-  o["solver_failures"] = r.solverFailures;
-  o["diverged"] = r.diverged;
-  if (r.diverged) o["diverge_reason"] = r.divergeReason;
   o["steps"] = r.rows();
-  o["sim_time_s"] = r.simTime;
-  o["wall_time_s"] = r.wallTime;
+  detail::writeTotals(o, r);
   for (const auto& [k, v] : r.extra) o[k] = v;
   return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }

@@ -1,7 +1,10 @@
 #pragma once
 // Internal helpers shared by the closed loops of src/sim/ (not installed).
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <vector>
+
+#include "ommpc/sim/closed_loop.hpp"
 
 namespace ommpc::sim::detail {
 
@@ -13,6 +16,19 @@ inline double percentile(std::vector<double> v, double p) {
   const auto i = static_cast<std::size_t>(pos);
   const double f = pos - static_cast<double>(i);
   return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
+}
+
+/// The totals as the last keys of a summary: step_us_median/p99/max, solver_failures, diverged,
+/// diverge_reason (when diverged), sim_time_s, wall_time_s.
+inline void writeTotals(nlohmann::ordered_json& o, const RunTotals& t) {
+  o["step_us_median"] = t.stepUsMedian;
+  o["step_us_p99"] = t.stepUsP99;
+  o["step_us_max"] = t.stepUsMax;
+  o["solver_failures"] = t.solverFailures;
+  o["diverged"] = t.diverged;
+  if (t.diverged) o["diverge_reason"] = t.divergeReason;
+  o["sim_time_s"] = t.simTime;
+  o["wall_time_s"] = t.wallTime;
 }
 
 }  // namespace ommpc::sim::detail

@@ -437,11 +437,7 @@ static_assert(Metrics<QuadrotorMetrics, models::Quadrotor>);
 /// The summary of a run from its samples.
 void summarize(const LoopResult& r, QuadrotorSummary& s) {
   using M = QuadrotorMetrics;
-  s.solverFailures = r.solverFailures;
-  s.firstFailure = r.firstFailure;
-  s.diverged = r.diverged;
-  s.divergeReason = r.divergeReason;
-  s.simTime = r.simTime;
+  static_cast<RunTotals&>(s) = r;
   const std::size_t n = r.rows();
   const int m0 = r.column("pos_err");
   const auto at = [&](std::size_t k, std::size_t c) { return r.at(k, m0 + static_cast<int>(c)); };
@@ -477,9 +473,6 @@ void summarize(const LoopResult& r, QuadrotorSummary& s) {
   }
   s.rollTurnDeg = std::abs(rollInt) * 180.0 / std::numbers::pi;
   s.pitchTurnDeg = std::abs(pitchInt) * 180.0 / std::numbers::pi;
-  s.stepUsMedian = detail::percentile(r.stepUs, 0.5);
-  s.stepUsP99 = detail::percentile(r.stepUs, 0.99);
-  s.stepUsMax = r.stepUs.empty() ? 0.0 : *std::max_element(r.stepUs.begin(), r.stepUs.end());
   s.rateLimitRatio = r.rateLimitRatio;
 }
 
@@ -654,14 +647,7 @@ std::string quadrotorSummaryJson(const QuadrotorSummary& s) {
   o["pitch_turn_deg"] = s.pitchTurnDeg;
   o["max_thrust_g"] = s.maxThrustG;
   o["max_rate_dps"] = s.maxRateDps;
-  o["step_us_median"] = s.stepUsMedian;
-  o["step_us_p99"] = s.stepUsP99;
-  o["step_us_max"] = s.stepUsMax;
-  o["solver_failures"] = s.solverFailures;
-  o["diverged"] = s.diverged;
-  if (s.diverged) o["diverge_reason"] = s.divergeReason;
-  o["sim_time_s"] = s.simTime;
-  o["wall_time_s"] = s.wallTime;
+  detail::writeTotals(o, s);
   o["metrics_span_s"] = {0.0, s.metricsEnd};
   o["trajectory_duration_s"] = s.trajectoryDuration;
   o["final_reference_speed_mps"] = s.finalReferenceSpeed;

@@ -331,10 +331,7 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
   s.surface = surfaceFn->name();
   s.path = path->name();
   s.plant = toString(cfg.plant);
-  s.solverFailures = r.solverFailures;
-  s.diverged = r.diverged;
-  s.divergeReason = r.divergeReason;
-  s.simTime = r.simTime;
+  static_cast<RunTotals&>(s) = r;
   const LoopResult::Stats pos = r.stats("pos_err"), yaw = r.stats("yaw_err_deg");
   s.posErrMean = pos.mean;
   s.posErrMax = pos.max;
@@ -343,9 +340,6 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
   s.speedErrMean = r.stats("speed_err").mean;
   s.maxLaneOffset = r.stats("lane_offset").max;
   s.maxLateralAccel = r.stats("lateral_accel").max;
-  s.stepUsMedian = detail::percentile(r.stepUs, 0.5);
-  s.stepUsP99 = detail::percentile(r.stepUs, 0.99);
-  s.stepUsMax = detail::percentile(r.stepUs, 1.0);
   if (log) appendUgvLog(r, *log);
   s.wallTime = std::chrono::duration<double>(Clock::now() - wall0).count();
   return s;
@@ -395,14 +389,7 @@ std::string ugvSummaryJson(const UgvSummary& s) {
   o["yaw_err_mean_deg"] = s.yawErrMeanDeg;
   o["yaw_err_max_deg"] = s.yawErrMaxDeg;
   o["speed_err_mean_mps"] = s.speedErrMean;
-  o["step_us_median"] = s.stepUsMedian;
-  o["step_us_p99"] = s.stepUsP99;
-  o["step_us_max"] = s.stepUsMax;
-  o["solver_failures"] = s.solverFailures;
-  o["diverged"] = s.diverged;
-  if (s.diverged) o["diverge_reason"] = s.divergeReason;
-  o["sim_time_s"] = s.simTime;
-  o["wall_time_s"] = s.wallTime;
+  detail::writeTotals(o, s);
   o["max_lane_offset_m"] = s.maxLaneOffset;
   o["max_lateral_accel_mps2"] = s.maxLateralAccel;
   return o.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);

@@ -31,6 +31,7 @@
 #include "ommpc/control/command_history.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/mpc/controller.hpp"
+#include "ommpc/sim/run_totals.hpp"
 #include "ommpc/system/system.hpp"
 
 namespace ommpc::sim {
@@ -171,17 +172,12 @@ struct LoopOptions {
 /// A run: the log as named columns (t, the metrics, the state's and the reference's ambient
 /// coordinates, the command and the reference input, step_us, iterations, status) and its
 /// totals.
-struct LoopResult {
+struct LoopResult : RunTotals {
   std::string robot, reference, controller, plant;
   std::vector<std::string> columns;
   std::vector<double> values;  ///< row-major, columns.size() per row
   std::vector<std::string> metricColumns;
-  int solverFailures = 0;
-  std::string firstFailure;  ///< "t = <s> s: <why>" of the first failed step (empty: none)
-  bool diverged = false;
-  std::string divergeReason;
-  double simTime = 0.0, wallTime = 0.0;
-  std::vector<double> stepUs;  ///< the time of every controller call, µs
+  std::vector<double> stepUs;  ///< the time of every controller call, µs (RunTotals: its median …)
   /// The largest |Δu_i| / (limit_i · Δt) over consecutive commands (LoopOptions::inputRateLimit):
   /// ≤ 1 when the limits held, 0 without limits.
   double rateLimitRatio = 0.0;
@@ -251,6 +247,8 @@ class ProgressThrottle {
 
 /// Checks the options and returns the number of samples (ConfigError on bad values).
 int loopSteps(const LoopOptions& opt);
+/// Fills the step-time statistics of r from r.stepUs.
+void stepTimes(LoopResult& r);
 /// "t = <t> s: <why>".
 std::string failureText(double t, const std::string& why);
 }  // namespace detail
@@ -385,6 +383,7 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
     res.endMetrics.assign(row.begin() + 1, row.begin() + 1 + static_cast<std::ptrdiff_t>(nm));
   }
   tick.done();
+  detail::stepTimes(res);
   res.wallTime = std::chrono::duration<double>(Clock::now() - wall0).count();
   return res;
 }
@@ -392,8 +391,8 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
 /// The log as CSV: a header of the column names, one row per control step.
 void writeLoopCsv(std::ostream& os, const LoopResult& r);
 /// The summary as JSON: robot, reference, controller, plant; <metric>_mean and <metric>_max per
-/// metric column; step_us_median/p99/max, solver_failures, diverged, diverge_reason, sim_time_s,
-/// wall_time_s, steps; then the extra entries.
+/// metric column; steps; step_us_median/p99/max, solver_failures, diverged, diverge_reason,
+/// sim_time_s, wall_time_s; then the extra entries.
 std::string loopSummaryJson(const LoopResult& r);
 
 }  // namespace ommpc::sim

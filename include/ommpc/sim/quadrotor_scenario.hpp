@@ -23,6 +23,7 @@
 #include "ommpc/reference/trajectory.hpp"
 #include "ommpc/sim/quadrotor_constraints_config.hpp"
 #include "ommpc/sim/quadrotor_plant.hpp"
+#include "ommpc/sim/run_totals.hpp"
 
 namespace ommpc::config {
 class Reader;
@@ -138,18 +139,12 @@ struct QuadrotorLogRow {
 };
 
 /// The summary printed by `ommpc sim quadrotor` (JSON keys in quadrotorSummaryJson).
-struct QuadrotorSummary {
+struct QuadrotorSummary : RunTotals {
   std::string trajectory, controller, plant;
   double posErrMean = 0, posErrRms = 0, posErrMax = 0;
   double attErrMeanDeg = 0, attErrMaxDeg = 0;
   double rollTurnDeg = 0, pitchTurnDeg = 0;  ///< |∫ω_x dt|, |∫ω_y dt| (body frame)
   double maxThrustG = 0, maxRateDps = 0;
-  double stepUsMedian = 0, stepUsP99 = 0, stepUsMax = 0;
-  int solverFailures = 0;    ///< controller steps that returned ok = false
-  std::string firstFailure;  ///< the first of them: time and reason
-  bool diverged = false;
-  std::string divergeReason;
-  double simTime = 0, wallTime = 0;
   /// The metrics are taken on [0, metricsEnd] (the trajectory, then sim.settle with the
   /// reference held; shorter when the run diverged).
   double metricsEnd = 0;

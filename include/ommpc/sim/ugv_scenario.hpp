@@ -17,6 +17,7 @@
 #include "ommpc/io/columns.hpp"
 #include "ommpc/manifold/surface.hpp"
 #include "ommpc/reference/path2d.hpp"
+#include "ommpc/sim/run_totals.hpp"
 #include "ommpc/sim/ugv_plant.hpp"
 
 namespace ommpc::config {
@@ -86,16 +87,11 @@ struct UgvLogRow {
   int iterations = 0, status = 0;
 };
 
-struct UgvSummary {
+struct UgvSummary : RunTotals {
   std::string surface, path, plant;
   double posErrMean = 0, posErrMax = 0;
   double yawErrMeanDeg = 0, yawErrMaxDeg = 0;
   double speedErrMean = 0;
-  double stepUsMedian = 0, stepUsP99 = 0, stepUsMax = 0;
-  int solverFailures = 0;
-  bool diverged = false;
-  std::string divergeReason;
-  double simTime = 0, wallTime = 0;
   /// The largest |lateral offset| from the reference (along its heading's normal), m, and
   /// |v_x ω_z| of the plant, m/s², over the samples.
   double maxLaneOffset = 0, maxLateralAccel = 0;
