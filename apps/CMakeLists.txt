@@ -130,6 +130,14 @@ if(OMMPC_BUILD_TESTS)
            COMMAND ommpc_cli sim quadrotor --scenario recovery --controllers pid)
   set_tests_properties(cli.sim_recovery_bad_controller PROPERTIES PASS_REGULAR_EXPRESSION
     "unknown controller 'pid'.*ommpc-reference")
+  # --keys: every key of sim, mpc (constraints too) and plant with default and range, exit 0
+  add_test(NAME cli.sim_quadrotor_keys COMMAND ommpc_cli sim quadrotor --keys)
+  set_tests_properties(cli.sim_quadrotor_keys PROPERTIES PASS_REGULAR_EXPRESSION
+    "sim\\.plant +realistic +ideal \\| realistic.*mpc\\.horizon +20 +\\[1, 400\\].*mpc\\.drag +auto +auto \\| 3 x .*mpc\\.q_inner +\\[1\\.0, 1\\.0, 1\\.0, 1\\.0\\] +4 x .*mpc\\.constraints\\.tilt_max +0\\.0 +\\[0\\.0, 89\\.9\\].*plant\\.motor\\.tau_up +0\\.015 .*plant\\.envelope\\.max_rate +200\\.0")
+  add_test(NAME cli.sim_quadrotor_keys_config
+           COMMAND ommpc_cli sim quadrotor --keys -c ${PROJECT_SOURCE_DIR}/config/paper.yaml)
+  set_tests_properties(cli.sim_quadrotor_keys_config PROPERTIES PASS_REGULAR_EXPRESSION
+    "mpc\\.horizon +8 +\\[1, 400\\]")
   add_test(NAME cli.sim_no_trajectory COMMAND ommpc_cli sim quadrotor)
   set_tests_properties(cli.sim_no_trajectory PROPERTIES PASS_REGULAR_EXPRESSION
     "give -t/--trajectory")
@@ -139,6 +147,9 @@ if(OMMPC_BUILD_TESTS)
   add_test(NAME cli.sim_ugv_json COMMAND ommpc_cli sim ugv -s hills -p figure-eight --plant ideal --json -q)
   set_tests_properties(cli.sim_ugv_json PROPERTIES PASS_REGULAR_EXPRESSION
     "\"path\": \"figure-eight\".*\"pos_err_mean_m\": .*\"yaw_err_mean_deg\": .*\"speed_err_mean_mps\": .*\"solver_failures\": 0")
+  add_test(NAME cli.sim_ugv_keys COMMAND ommpc_cli sim ugv --keys)
+  set_tests_properties(cli.sim_ugv_keys PROPERTIES PASS_REGULAR_EXPRESSION
+    "sim\\.speed +2\\.4 +\\[0\\.01, 30\\.0\\].*mpc\\.r +\\[0\\.5, 0\\.5\\] +2 x .*surface\\.pgm_origin +\\[-40\\.0, -40\\.0\\].*plant\\.kinematics +model +model \\| exact.*plant\\.localization\\.heading_bias +0\\.01")
   add_test(NAME cli.sim_ugv_outside COMMAND ommpc_cli sim ugv -s saddle -p road-loop -q)
   set_tests_properties(cli.sim_ugv_outside PROPERTIES PASS_REGULAR_EXPRESSION "domain")
   add_test(NAME cli.sim_ugv_plot COMMAND ommpc_cli sim ugv -s road -p s-curve --plant ideal -q --plot

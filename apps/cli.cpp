@@ -324,9 +324,10 @@ void addSimQuadrotorCommand(Cli& cli, CLI::App& sim, SimQuadrotorOptions& opt) {
                 "waypoint CSV file for the min-snap trajectory [default: the built-in waypoints]")
       ->type_name("FILE")
       ->check(CLI::ExistingFile);
-  addConfigOption(c, opt, "YAML configuration (sections plant, mpc, sim)");
+  addConfigOption(c, opt, "YAML configuration (sections plant, mpc, sim; see --keys)");
   addPlantOption(cli, c, opt);
   addSeedOption(c, opt, "random seed of the plant's noise");
+  c->add_flag("--keys", opt.keys, "list the configuration keys with defaults and ranges, and exit");
   addOut(c, opt.out,
          "write <trajectory>.csv logs, config.yaml (resolved) and summary.json here [default: "
          "no files]");
@@ -343,30 +344,32 @@ void addSimQuadrotorCommand(Cli& cli, CLI::App& sim, SimQuadrotorOptions& opt) {
       "  ommpc sim quadrotor -t helix-flips\n"
       "  ommpc sim quadrotor -t hover,polynomial --plant ideal --json -q\n"
       "  ommpc sim quadrotor -t helix-flips -o out --plot --replay\n"
-      "  ommpc sim quadrotor --scenario recovery --trials 100 --controllers ommpc-sqp");
+      "  ommpc sim quadrotor --scenario recovery --trials 100 --controllers ommpc-sqp\n"
+      "  ommpc sim quadrotor --keys -c config/recovery.yaml");
 }
 
 void addSimUgvCommand(Cli& cli, CLI::App& sim, SimUgvOptions& opt) {
   CLI::App* c = sim.add_subcommand(
       "ugv", "drive a ground vehicle on a curved surface with the on-manifold MPC (50 Hz, N = 45)");
-  CLI::Option* s = c->add_option("-s,--surface", opt.surface,
-                                 "plane, slope, hills, saddle, road, or a file: elevation grid "
-                                 "(.csv, .pgm) or point cloud (.ply, .xyz)")
-                       ->type_name("NAME|FILE")
-                       ->required();
+  CLI::Option* s =
+      c->add_option("-s,--surface", opt.surface,
+                    "plane, slope, hills, saddle, road, or a file: elevation grid "
+                    "(.csv, .pgm) or point cloud (.ply, .xyz) (required unless --keys)")
+          ->type_name("NAME|FILE");
   cli.values[s] = surfaces::analyticSurfaceNames();
   CLI::Option* p =
-      c->add_option("-p,--path", opt.path, "figure-eight, s-curve, road-loop, or a CSV path file")
-          ->type_name("NAME|FILE")
-          ->required();
+      c->add_option("-p,--path", opt.path,
+                    "figure-eight, s-curve, road-loop, or a CSV path file (required unless --keys)")
+          ->type_name("NAME|FILE");
   cli.values[p] = reference::pathNames();
   c->add_option("--speed", opt.speed,
                 "longitudinal speed v_x^d, m/s [default: the configuration's sim.speed]")
       ->type_name("M/S")
       ->check(finiteRange(sim::UgvSimConfig::kSpeedMin, sim::UgvSimConfig::kSpeedMax));
-  addConfigOption(c, opt, "YAML configuration (sections plant, mpc, sim, surface)");
+  addConfigOption(c, opt, "YAML configuration (sections plant, mpc, sim, surface; see --keys)");
   addPlantOption(cli, c, opt);
   addSeedOption(c, opt, "random seed");
+  c->add_flag("--keys", opt.keys, "list the configuration keys with defaults and ranges, and exit");
   addOut(c, opt.out, "write the CSV log, config.yaml and summary.json here [default: no files]");
   addSimOutputFlags(c, opt, "<path>_on_<surface>_tracking.png");
   addReplayFlag(
@@ -379,7 +382,8 @@ void addSimUgvCommand(Cli& cli, CLI::App& sim, SimUgvOptions& opt) {
       "Examples:\n"
       "  ommpc sim ugv -s hills -p figure-eight\n"
       "  ommpc sim ugv -s road -p s-curve --plant ideal -o out --plot\n"
-      "  ommpc sim ugv -s terrain.ply -p path.csv --speed 1.5");
+      "  ommpc sim ugv -s terrain.ply -p path.csv --speed 1.5\n"
+      "  ommpc sim ugv --keys");
 }
 
 void addSimPendulumCommand(Cli& cli, CLI::App& sim, SimPendulumOptions& opt) {

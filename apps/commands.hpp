@@ -32,6 +32,7 @@ struct SimQuadrotorOptions {
   bool replay = false;                   ///< write replay.html (3-D replay) into the output dir
   bool hdf5 = false;                     ///< also write each log as HDF5 (docs/logs.md)
   bool wide = false;  ///< --wide: every column of the table (default: fits 100 columns)
+  bool keys = false;  ///< --keys: list the configuration keys and exit
 };
 int runSimQuadrotor(const SimQuadrotorOptions& opt);
 
@@ -43,6 +44,7 @@ struct SimUgvOptions {
   bool replay = false;  ///< write replay.html (3-D replay) into the output dir
   bool hdf5 = false;    ///< also write the log as HDF5 (docs/logs.md)
   bool wide = false;    ///< --wide: every column of the table (default: fits 100 columns)
+  bool keys = false;    ///< --keys: list the configuration keys and exit
 };
 int runSimUgv(const SimUgvOptions& opt);
 

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "log_files.hpp"
 #include "ommpc/config/reader.hpp"
+#include "ommpc/config/schema.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/registry.hpp"
 #include "ommpc/sim/quadrotor_scenario.hpp"
@@ -149,6 +150,10 @@ int runSimQuadrotor(const SimQuadrotorOptions& opt) {
   requireHdf5(opt.hdf5);
   sim::QuadrotorSimConfig cfg =
       opt.config.empty() ? sim::QuadrotorSimConfig{} : sim::QuadrotorSimConfig::load(opt.config);
+  if (opt.keys) {
+    std::cout << sim::quadrotorSimSchema().describe(cfg);
+    return kExitOk;
+  }
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
   if (!opt.seed.empty()) cfg.seed = config::parseSeed(opt.seed, "--seed");
   if (opt.scenario == "recovery") {

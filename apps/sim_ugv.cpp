@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "log_files.hpp"
 #include "ommpc/config/reader.hpp"
+#include "ommpc/config/schema.hpp"
 #include "ommpc/errors.hpp"
 #include "ommpc/reference/path2d.hpp"
 #include "ommpc/sim/ugv_scenario.hpp"
@@ -49,6 +50,13 @@ int runSimUgv(const SimUgvOptions& opt) {
   requireHdf5(opt.hdf5);
   sim::UgvSimConfig cfg =
       opt.config.empty() ? sim::UgvSimConfig{} : sim::UgvSimConfig::load(opt.config);
+  if (opt.keys) {
+    std::cout << sim::ugvSimSchema().describe(cfg);
+    return kExitOk;
+  }
+  // -s and -p are not CLI11-required, so that --keys needs neither.
+  if (opt.surface.empty()) throw CommandLineError("--surface is required");
+  if (opt.path.empty()) throw CommandLineError("--path is required");
   if (!opt.plant.empty()) cfg.plant = sim::parsePlantMode(opt.plant);
   if (!opt.seed.empty()) cfg.seed = config::parseSeed(opt.seed, "--seed");
   if (opt.speed) cfg.speed = *opt.speed;  // range checked by the option (sim.speed's)

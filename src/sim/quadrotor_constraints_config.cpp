@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "ommpc/config/reader.hpp"
+#include "ommpc/config/schema.hpp"
 #include "ommpc/errors.hpp"
 
 namespace ommpc::sim {
@@ -54,11 +55,82 @@ Eigen::Vector4d QuadrotorConstraintConfig::rateLimit() const {
   return Eigen::Vector4d(thrustRateMax > 0.0 ? thrustRateMax : inf, w, w, w);
 }
 
+const config::Schema<QuadrotorConstraintConfig>& quadrotorConstraintSchema() {
+  using Q = QuadrotorConstraintConfig;
+  using Custom = config::Field<Q>::Custom;
+  // floor, the geofence and the obstacles are hand-written: they are optional (absent: none,
+  // and then not written back), the geofence takes both corners or none, and the obstacles are
+  // flat lists of groups of 3 or 4 numbers.
+  const Custom floorKey{
+      [](const config::Reader& s, const std::string& k, Q& c) {
+        if (s.get(k, c.floor, -1e6, 1e6)) c.hasFloor = true;
+      },
+      [](config::Writer& w, const std::string& k, const Q& c) {
+        if (c.hasFloor) w.set(k, c.floor);
+      },
+      [](const Q& c) { return c.hasFloor ? config::Writer::formatDouble(c.floor) : "none"; },
+      "[-1.0e+06, 1.0e+06]"};
+  // geofence_min reads both corners (they are checked together); geofence_max only writes.
+  const Custom fenceMin{
+      [](const config::Reader& s, const std::string&, Q& c) {
+        const bool lo = s.get("geofence_min", c.geofenceMin, -1e6, 1e6);
+        const bool hi = s.get("geofence_max", c.geofenceMax, -1e6, 1e6);
+        if (lo != hi)
+          s.fail(lo ? "geofence_min" : "geofence_max", "needs geofence_min and geofence_max");
+        c.hasGeofence = lo && hi;
+        if (c.hasGeofence && !(c.geofenceMin.array() < c.geofenceMax.array()).all())
+          s.fail("geofence_max", "must lie above geofence_min on every axis");
+      },
+      [](config::Writer& w, const std::string& k, const Q& c) {
+        if (c.hasGeofence) w.set(k, c.geofenceMin);
+      },
+      [](const Q& c) { return c.hasGeofence ? config::formatVector(c.geofenceMin) : "none"; },
+      "3 x [-1.0e+06, 1.0e+06]"};
+  const Custom fenceMax{
+      [](const config::Reader&, const std::string&, Q&) {},
+      [](config::Writer& w, const std::string& k, const Q& c) {
+        if (c.hasGeofence) w.set(k, c.geofenceMax);
+      },
+      [](const Q& c) { return c.hasGeofence ? config::formatVector(c.geofenceMax) : "none"; },
+      "3 x [-1.0e+06, 1.0e+06]"};
+  const Custom cylinderKey{
+      [](const config::Reader& s, const std::string& k, Q& c) { readGroups<3>(s, k, c.cylinders); },
+      [](config::Writer& w, const std::string& k, const Q& c) {
+        if (!c.cylinders.empty()) w.set(k, flatten<3>(c.cylinders));
+      },
+      [](const Q& c) {
+        return c.cylinders.empty() ? "none" : config::formatVector(flatten<3>(c.cylinders));
+      },
+      "x, y, radius, ..."};
+  const Custom sphereKey{
+      [](const config::Reader& s, const std::string& k, Q& c) { readGroups<4>(s, k, c.spheres); },
+      [](config::Writer& w, const std::string& k, const Q& c) {
+        if (!c.spheres.empty()) w.set(k, flatten<4>(c.spheres));
+      },
+      [](const Q& c) {
+        return c.spheres.empty() ? "none" : config::formatVector(flatten<4>(c.spheres));
+      },
+      "x, y, z, radius, ..."};
+  static const config::Schema<Q> schema{
+      {"", "tilt_max", &Q::tiltMaxDeg, 0.0, 89.9, "thrust axis from up, deg (0: none)"},
+      {"", "speed_max", &Q::speedMax, 0.0, 1000.0, "|v|, m/s (0: none)"},
+      {"", "floor", floorKey, "lowest altitude z, m (absent: none)"},
+      {"", "geofence_min", fenceMin, "box corner, m (with geofence_max; absent: none)"},
+      {"", "geofence_max", fenceMax, "box corner, m (with geofence_min)"},
+      {"", "cylinders", cylinderKey, "vertical keep-out cylinders, m"},
+      {"", "spheres", sphereKey, "keep-out spheres, m"},
+      {"", "margin", &Q::margin, 0.0, 100.0, "added to every keep-out radius in the MPC, m"},
+      {"", "soft_weight", &Q::softWeight, 0.0, 1e12, "L1 weight per row and stage (0: hard)"},
+      {"", "thrust_rate_max", &Q::thrustRateMax, 0.0, 1e6, "|d a_T/dt|, m/s^3 (0: none)"},
+      {"", "body_rate_rate_max", &Q::bodyRateRateMax, 0.0, 1e6,
+       "|dw/dt| per axis, rad/s^2 (0: none)"},
+  };
+  return schema;
+}
+
 void QuadrotorConstraintConfig::validate() const {
   const std::string at = "mpc.constraints.";
-  if (!(tiltMaxDeg >= 0.0 && tiltMaxDeg < 90.0))
-    throw ConfigError(at + "tilt_max must lie in [0, 90) deg (0: none)");
-  if (!(speedMax >= 0.0)) throw ConfigError(at + "speed_max must be >= 0 (0: none)");
+  quadrotorConstraintSchema().validate(*this, "QuadrotorConstraintConfig", at);
   if (hasGeofence && !(geofenceMin.array() < geofenceMax.array()).all())
     throw ConfigError(at + "geofence_min must lie below geofence_max on every axis");
   if (hasFloor && hasGeofence && !(floor < geofenceMax.z()))
@@ -70,11 +142,6 @@ void QuadrotorConstraintConfig::validate() const {
     if (!(c[2] > 0.0)) throw ConfigError(at + "cylinders: every radius must be positive");
   for (const auto& c : spheres)
     if (!(c[3] > 0.0)) throw ConfigError(at + "spheres: every radius must be positive");
-  if (!(margin >= 0.0)) throw ConfigError(at + "margin must be >= 0");
-  if (!(softWeight >= 0.0 && std::isfinite(softWeight)))
-    throw ConfigError(at + "soft_weight must be finite and >= 0 (0: hard)");
-  if (!(thrustRateMax >= 0.0 && bodyRateRateMax >= 0.0))
-    throw ConfigError(at + "thrust_rate_max and body_rate_rate_max must be >= 0 (0: none)");
 }
 
 void QuadrotorConstraintConfig::read(const config::Reader& s) {
@@ -82,39 +149,13 @@ void QuadrotorConstraintConfig::read(const config::Reader& s) {
     s.fail("linearize",
            "has moved to mpc.linearize (it chooses the linearization of the dynamics "
            "and the cost too)");
-  s.get("tilt_max", tiltMaxDeg, 0.0, 89.9);
-  s.get("speed_max", speedMax, 0.0, 1000.0);
-  if (s.get("floor", floor, -1e6, 1e6)) hasFloor = true;
-  const bool lo = s.get("geofence_min", geofenceMin, -1e6, 1e6);
-  const bool hi = s.get("geofence_max", geofenceMax, -1e6, 1e6);
-  if (lo != hi) s.fail(lo ? "geofence_min" : "geofence_max", "needs geofence_min and geofence_max");
-  hasGeofence = lo && hi;
-  if (hasGeofence && !(geofenceMin.array() < geofenceMax.array()).all())
-    s.fail("geofence_max", "must lie above geofence_min on every axis");
-  readGroups<3>(s, "cylinders", cylinders);
-  readGroups<4>(s, "spheres", spheres);
-  s.get("margin", margin, 0.0, 100.0);
-  s.get("soft_weight", softWeight, 0.0, 1e12);
-  s.get("thrust_rate_max", thrustRateMax, 0.0, 1e6);
-  s.get("body_rate_rate_max", bodyRateRateMax, 0.0, 1e6);
+  quadrotorConstraintSchema().read(s, *this);
   s.finish();
   validate();
 }
 
 void QuadrotorConstraintConfig::write(config::Writer& w) const {
-  w.set("tilt_max", tiltMaxDeg);
-  w.set("speed_max", speedMax);
-  if (hasFloor) w.set("floor", floor);
-  if (hasGeofence) {
-    w.set("geofence_min", geofenceMin);
-    w.set("geofence_max", geofenceMax);
-  }
-  if (!cylinders.empty()) w.set("cylinders", flatten<3>(cylinders));
-  if (!spheres.empty()) w.set("spheres", flatten<4>(spheres));
-  w.set("margin", margin);
-  w.set("soft_weight", softWeight);
-  w.set("thrust_rate_max", thrustRateMax);
-  w.set("body_rate_rate_max", bodyRateRateMax);
+  quadrotorConstraintSchema().write(w, *this);
 }
 
 template <System S>

@@ -16,6 +16,8 @@
 namespace ommpc::config {
 class Reader;
 class Writer;
+template <class C>
+class Schema;
 }  // namespace ommpc::config
 
 namespace ommpc::sim {
@@ -48,6 +50,8 @@ struct QuadrotorConstraintConfig {
   template <System S>
   std::vector<StageConstraintPtr<S>> build() const;
 };
+/// The key table of QuadrotorConstraintConfig (section mpc.constraints:).
+const config::Schema<QuadrotorConstraintConfig>& quadrotorConstraintSchema();
 
 /// The margins of one true state against the configured constraints (without `margin`).
 struct ConstraintMargins {

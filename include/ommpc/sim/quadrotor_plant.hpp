@@ -36,6 +36,8 @@
 namespace ommpc::config {
 class Reader;
 class Writer;
+template <class C>
+class Schema;
 }  // namespace ommpc::config
 
 namespace ommpc::sim {
@@ -129,6 +131,8 @@ struct QuadrotorPlantParams {
   /// Writes every parameter with the key names read() accepts.
   void write(config::Writer& plantSection) const;
 };
+/// The key table of QuadrotorPlantParams (section plant:): read, validate, write and --keys.
+const config::Schema<QuadrotorPlantParams>& quadrotorPlantSchema();
 
 struct PlantState {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();            ///< world position, m

@@ -27,6 +27,8 @@
 namespace ommpc::config {
 class Reader;
 class Writer;
+template <class C>
+class Schema;
 }  // namespace ommpc::config
 
 namespace ommpc::sim {
@@ -120,6 +122,10 @@ struct QuadrotorSimConfig {
   /// drag-aware reference needs d_x == d_y) and none on the ideal plant.
   Eigen::Vector3d modelDrag() const;
 };
+/// The key tables: of QuadrotorMpcConfig (section mpc:, with constraints:) and of everything
+/// (sim:, mpc:, plant:), which reads, writes and lists (`ommpc sim quadrotor --keys`) the file.
+const config::Schema<QuadrotorMpcConfig>& quadrotorMpcSchema();
+const config::Schema<QuadrotorSimConfig>& quadrotorSimSchema();
 
 /// One control period of the log (written as CSV by writeCsvLog).
 struct QuadrotorLogRow {

@@ -43,6 +43,8 @@
 namespace ommpc::config {
 class Reader;
 class Writer;
+template <class C>
+class Schema;
 }  // namespace ommpc::config
 
 namespace ommpc::sim {
@@ -110,6 +112,8 @@ struct UgvPlantParams {
   /// Writes every parameter with the key names read() accepts.
   void write(config::Writer& plantSection) const;
 };
+/// The key table of UgvPlantParams (section plant:): read, validate, write and --keys.
+const config::Schema<UgvPlantParams>& ugvPlantSchema();
 
 /// The vehicle left the surface's domain. The plant keeps its last state inside the domain.
 class LeftDomainError : public DomainError {

@@ -22,6 +22,8 @@
 namespace ommpc::config {
 class Reader;
 class Writer;
+template <class C>
+class Schema;
 }  // namespace ommpc::config
 
 namespace ommpc::sim {
@@ -74,6 +76,11 @@ struct UgvSimConfig {
   void read(const config::Reader& root);
   void write(std::ostream& os) const;
 };
+/// The key tables: of UgvMpcConfig (mpc:), SurfaceFileConfig (surface:) and of everything (sim:,
+/// mpc:, surface:, plant:), which reads, writes and lists (`ommpc sim ugv --keys`) the file.
+const config::Schema<UgvMpcConfig>& ugvMpcSchema();
+const config::Schema<SurfaceFileConfig>& surfaceFileSchema();
+const config::Schema<UgvSimConfig>& ugvSimSchema();
 
 struct UgvLogRow {
   double t = 0;
