@@ -46,9 +46,14 @@ int LoopResult::column(const std::string& name) const {
   return -1;
 }
 
-std::vector<double> LoopResult::series(const std::string& name) const {
+int LoopResult::require(const std::string& name) const {
   const int c = column(name);
   if (c < 0) throw ConfigError("LoopResult: no column '" + name + "'");
+  return c;
+}
+
+std::vector<double> LoopResult::series(const std::string& name) const {
+  const int c = require(name);
   std::vector<double> v(rows());
   for (std::size_t r = 0; r < v.size(); ++r) v[r] = at(r, c);
   return v;

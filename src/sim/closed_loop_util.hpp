@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "ommpc/io/columns.hpp"
 #include "ommpc/sim/closed_loop.hpp"
 
 namespace ommpc::sim::detail {
@@ -29,6 +30,17 @@ inline void writeTotals(nlohmann::ordered_json& o, const RunTotals& t) {
   if (t.diverged) o["diverge_reason"] = t.divergeReason;
   o["sim_time_s"] = t.simTime;
   o["wall_time_s"] = t.wallTime;
+}
+
+/// The last columns of every robot's log: solve_us, iterations, status (Row: stepUs,
+/// iterations, status).
+template <class Row>
+void addStepColumns(io::ColumnTable& tab, const std::vector<Row>& rows) {
+  tab.addFrom("solve_us", "us", rows, [](const Row& r) { return r.stepUs; });
+  tab.addFrom(
+      "iterations", "", rows, [](const Row& r) { return r.iterations; }, true);
+  tab.addFrom(
+      "status", "", rows, [](const Row& r) { return r.status; }, true);
 }
 
 }  // namespace ommpc::sim::detail

@@ -291,11 +291,7 @@ void summarize(const LoopResult& r, QuadrotorSummary& s) {
 void appendLog(const LoopResult& r, std::vector<std::vector<Eigen::Vector3d>>& predicted,
                std::vector<QuadrotorLogRow>& log) {
   using M = QuadrotorMetrics;
-  const auto col = [&](const char* name) {
-    const int c = r.column(name);
-    if (c < 0) throw Error(std::string("quadrotor log: no column ") + name);
-    return c;
-  };
+  const auto col = [&](const char* name) { return r.require(name); };
   const int t = col("t"), m0 = col("pos_err"), p0 = col("p0"), v0 = col("v0"), R0 = col("R0"),
             rp0 = col("ref_p0"), rv0 = col("ref_v0"), rR0 = col("ref_R0"), u0 = col("u0"),
             ru0 = col("ref_u0"), us = col("step_us"), it = col("iterations"), st = col("status");
@@ -397,10 +393,8 @@ QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
 
 io::ColumnTable quadrotorLogTable(const std::vector<QuadrotorLogRow>& rows) {
   io::ColumnTable tab;
-  const std::size_t n = rows.size();
-  const auto col = [&](const char* name, const char* unit, auto get, bool integer = false) {
-    io::Column& c = tab.add(name, unit, n, integer);
-    for (const auto& r : rows) c.values.push_back(static_cast<double>(get(r)));
+  const auto col = [&](const char* name, const char* unit, auto get) {
+    tab.addFrom(name, unit, rows, get);
   };
   const auto vec3 = [&](const std::string& name, const char* unit, auto get) {
     for (int i = 0; i < 3; ++i)
@@ -432,11 +426,7 @@ io::ColumnTable quadrotorLogTable(const std::vector<QuadrotorLogRow>& rows) {
   col("thrust_actual", "m/s^2", [](const QuadrotorLogRow& r) { return r.thrustActual; });
   col("pos_err", "m", [](const QuadrotorLogRow& r) { return r.posErr; });
   col("att_err_deg", "deg", [](const QuadrotorLogRow& r) { return r.attErrDeg; });
-  col("solve_us", "us", [](const QuadrotorLogRow& r) { return r.stepUs; });
-  col(
-      "iterations", "", [](const QuadrotorLogRow& r) { return r.iterations; }, true);
-  col(
-      "status", "", [](const QuadrotorLogRow& r) { return r.status; }, true);
+  detail::addStepColumns(tab, rows);
   return tab;
 }
 

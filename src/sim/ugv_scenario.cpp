@@ -111,11 +111,7 @@ static_assert(Plant<UgvPlant, models::GroundVehicle>);
 
 /// The generic log as the rows of writeUgvCsvLog (its columns and the figure are unchanged).
 void appendUgvLog(const LoopResult& r, std::vector<UgvLogRow>& log) {
-  const auto col = [&](const char* name) {
-    const int c = r.column(name);
-    if (c < 0) throw Error(std::string("ugv log: no column ") + name);
-    return c;
-  };
+  const auto col = [&](const char* name) { return r.require(name); };
   const int t = col("t"), p0 = col("p0"), rp0 = col("ref_p0"), R0 = col("R0"), R1 = col("R1"),
             rR0 = col("ref_R0"), rR1 = col("ref_R1"), sp = col("speed"), u0 = col("u0"),
             ru0 = col("ref_u0"), pe = col("pos_err"), ye = col("yaw_err_deg"),
@@ -242,10 +238,10 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
 
 io::ColumnTable ugvLogTable(const std::vector<UgvLogRow>& rows) {
   io::ColumnTable tab;
-  const auto col = [&](const char* name, const char* unit, auto get, bool integer = false) {
-    io::Column& c = tab.add(name, unit, rows.size(), integer);
-    for (const auto& r : rows) c.values.push_back(static_cast<double>(get(r)));
+  const auto col = [&](const char* name, const char* unit, auto get) {
+    tab.addFrom(name, unit, rows, get);
   };
+
   col("t", "s", [](const UgvLogRow& r) { return r.t; });
   for (int i = 0; i < 3; ++i)
     col((std::string("p.") + "xyz"[i]).c_str(), "m", [i](const UgvLogRow& r) { return r.p[i]; });
@@ -262,11 +258,7 @@ io::ColumnTable ugvLogTable(const std::vector<UgvLogRow>& rows) {
   col("pos_err", "m", [](const UgvLogRow& r) { return r.posErr; });
   col("yaw_err_deg", "deg", [](const UgvLogRow& r) { return r.yawErrDeg; });
   col("speed_err", "m/s", [](const UgvLogRow& r) { return r.speedErr; });
-  col("solve_us", "us", [](const UgvLogRow& r) { return r.stepUs; });
-  col(
-      "iterations", "", [](const UgvLogRow& r) { return r.iterations; }, true);
-  col(
-      "status", "", [](const UgvLogRow& r) { return r.status; }, true);
+  detail::addStepColumns(tab, rows);
   return tab;
 }
 

@@ -7,6 +7,7 @@
 #include <deque>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ommpc::io {
@@ -23,6 +24,14 @@ class ColumnTable {
   /// Appends an empty column and returns it (the reference stays valid as columns are added);
   /// `reserve` rows are reserved.
   Column& add(std::string name, std::string unit, std::size_t reserve = 0, bool integer = false);
+  /// Appends the column get(row) over `rows` (any sized range).
+  template <class Rows, class Get>
+  Column& addFrom(std::string name, std::string unit, const Rows& rows, Get get,
+                  bool integer = false) {
+    Column& c = add(std::move(name), std::move(unit), rows.size(), integer);
+    for (const auto& r : rows) c.values.push_back(static_cast<double>(get(r)));
+    return c;
+  }
   const std::deque<Column>& columns() const { return columns_; }
   /// The number of rows (0 without columns). ommpc::Error when the columns' lengths differ or
   /// two columns share a name.

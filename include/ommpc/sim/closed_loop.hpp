@@ -189,7 +189,8 @@ struct LoopResult : RunTotals {
   std::vector<std::pair<std::string, double>> extra;
 
   std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
-  int column(const std::string& name) const;  ///< index, −1 if absent
+  int column(const std::string& name) const;   ///< index, −1 if absent
+  int require(const std::string& name) const;  ///< index (ConfigError naming it when absent)
   double at(std::size_t row, int col) const { return values[row * columns.size() + col]; }
   /// The values of one column (throws ConfigError naming it when absent).
   std::vector<double> series(const std::string& name) const;
