@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "support/config_error.hpp"
+
 namespace ommpc::config {
 namespace {
 
@@ -28,20 +30,7 @@ int lineOf(const std::string& text, const std::string& needle) {
   return line;
 }
 
-// The message of the ConfigError that `f` throws ("" and a failure if it throws nothing).
-template <class F>
-std::string configError(F&& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "not a ConfigError: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "no exception";
-  return {};
-}
+using ommpc::testing_support::configError;
 
 // prefix + number (appended, not "literal" + std::string&&, on which GCC 12 warns falsely).
 std::string key(const char* prefix, std::size_t i) {

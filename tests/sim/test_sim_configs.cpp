@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/config_error.hpp"
+
 namespace ommpc::sim {
 namespace {
 
@@ -28,15 +30,7 @@ std::string written(const Config& c) {
   return os.str();
 }
 
-template <class F>
-std::string configError(F&& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using ommpc::testing_support::configError;
 
 TEST(QuadrotorSimConfigSchema, WriteReadRoundTripInEverySection) {
   QuadrotorSimConfig a;
