@@ -24,6 +24,10 @@ int loopSteps(const LoopOptions& opt) {
   if (n > kMaxRunSteps)
     throw ConfigError("runClosedLoop: the run would take " + std::to_string(n) +
                       " samples, more than the limit of 1000000 (sim::kMaxRunSteps)");
+  if (opt.duration / opt.period > 100.0 * kMaxRunSteps)
+    throw ConfigError("runClosedLoop: the run would take " +
+                      std::to_string(std::ceil(opt.duration / opt.period)) +
+                      " controller calls, more than the limit of 100 sim::kMaxRunSteps");
   return static_cast<int>(n);
 }
 
@@ -31,6 +35,12 @@ void stepTimes(LoopResult& r) {
   r.stepUsMedian = percentile(r.stepUs, 0.5);
   r.stepUsP99 = percentile(r.stepUs, 0.99);
   r.stepUsMax = percentile(r.stepUs, 1.0);
+}
+
+std::string atTime(const std::string& why, double t) {
+  std::ostringstream msg;
+  msg << why << " at t = " << t << " s";
+  return msg.str();
 }
 
 std::string failureText(double t, const std::string& why) {

@@ -60,7 +60,7 @@ struct RecordingPlant {
     const int n = 100;
     for (int i = 0; i < n; ++i) x += dt / n * applied(t + (i + 0.5) * dt / n);
     t += dt;
-    if (t > failAt) throw Error("the plant left its envelope");
+    if (t > failAt) throw DomainError("the plant left its envelope");  // no prefix: not the step
   }
   Point trueState() const { return pt(x); }
   Point estimate() { return pt(x); }
@@ -68,6 +68,13 @@ struct RecordingPlant {
   double latency() const { return latency_; }
 };
 static_assert(sim::Plant<RecordingPlant, Integrator>);
+
+/// The same plant with the optional hook: the command it applies now.
+struct HookedPlant : RecordingPlant {
+  Input appliedCommand() const { return in(applied(t)); }
+  Input actualInput() const { return in(7.0); }  // a measurement that is not the command
+};
+static_assert(sim::PlantWithAppliedCommand<HookedPlant, Integrator>);
 
 struct Zero final : sim::Reference<Integrator> {
   void sample(double, Point& x, Input& u) const override {
@@ -86,10 +93,12 @@ struct Stub final : sim::Controller<Integrator> {
   std::vector<double> times, states;
   std::function<double(std::size_t)> law = [](std::size_t) { return 1.0; };
   std::function<bool(std::size_t)> fails = [](std::size_t) { return false; };
+  std::size_t throwAt = 1u << 30;
   std::string name() const override { return "stub"; }
   sim::ControlOutput<Integrator> step(const Point& x, double t,
                                       const sim::Reference<Integrator>&) override {
     const std::size_t k = times.size();
+    if (k == throwAt) throw DomainError("outside the map");
     times.push_back(t);
     states.push_back(x[0]);
     sim::ControlOutput<Integrator> o;
@@ -129,8 +138,11 @@ TEST(GenericLoop, SeveralControlCallsPerSample) {
   ASSERT_EQ(r.rows(), 10u);
   EXPECT_EQ(r.stepUs.size(), 40u);
   ASSERT_EQ(ctrl.times.size(), 40u);
-  for (std::size_t k = 0; k < ctrl.times.size(); ++k)
+  for (std::size_t k = 0; k < ctrl.times.size(); ++k) {
     EXPECT_NEAR(ctrl.times[k], 0.0025 * static_cast<double>(k), 1e-12);
+    // the plant was advanced to each call: ẋ = 1 from the first command on
+    EXPECT_NEAR(ctrl.states[k], 0.0025 * static_cast<double>(k), 1e-9);
+  }
   for (std::size_t k = 0; k < r.rows(); ++k)
     EXPECT_NEAR(r.at(k, r.column("t")), 0.01 * static_cast<double>(k), 1e-12);
   double total = 0.0;
@@ -169,6 +181,16 @@ TEST(GenericLoop, LatencyIsPredictedForOrdinaryControllersOnly) {
       // and [0.03, 0.04] with the t = 0.01 command (1): 0.03.
       EXPECT_NEAR(ctrl.states[2], 0.03, 1e-9);
     }
+  }
+  {  // the predictor starts from the command the plant applies (the hook), not its measurement
+    HookedPlant plant;
+    plant.latency_ = 0.02;
+    plant.reset(pt(0.0), in(0.5));
+    Stub ctrl;
+    sim::LoopOptions lo;
+    lo.duration = 0.02;
+    sim::runClosedLoop(sys, plant, ctrl, Zero{}, Position{}, lo);
+    EXPECT_NEAR(ctrl.states[0], 0.01, 1e-12);  // 0.5 over 0.02 s, not 7
   }
   // Without compensation the own-latency controller is told 0.
   RecordingPlant plant;
@@ -217,8 +239,7 @@ TEST(GenericLoop, HowARunEnds) {
     const sim::LoopResult r =
         sim::runClosedLoop(sys, plant, ctrl, Zero{}, Position{.limit = 0.1049}, lo);
     EXPECT_TRUE(r.diverged);
-    EXPECT_NE(r.divergeReason.find("x above the limit at t = 0.11"), std::string::npos)
-        << r.divergeReason;
+    EXPECT_EQ(r.divergeReason, "x above the limit at t = 0.11 s");
     EXPECT_EQ(r.rows(), 11u);
     ASSERT_EQ(r.endMetrics.size(), 1u);
     EXPECT_NEAR(r.endMetrics[0], 0.11, 1e-9);
@@ -235,9 +256,25 @@ TEST(GenericLoop, HowARunEnds) {
     EXPECT_TRUE(r.endMetrics.empty());
     EXPECT_NEAR(r.simTime, 0.05, 1e-12);
   }
+  {  // the controller throws: the domain is named, the sample's row is logged with status -1
+    RecordingPlant plant;
+    plant.reset(pt(0.0), in(0.0));
+    Stub ctrl;
+    ctrl.throwAt = 3;
+    const sim::LoopResult r = sim::runClosedLoop(sys, plant, ctrl, Zero{}, Position{}, lo);
+    EXPECT_TRUE(r.diverged);
+    EXPECT_EQ(r.divergeReason, "left the domain: outside the map");
+    ASSERT_EQ(r.rows(), 4u);
+    EXPECT_EQ(r.at(3, r.require("status")), -1.0);
+    EXPECT_EQ(r.at(2, r.require("status")), 0.0);
+    EXPECT_TRUE(r.endMetrics.empty());
+  }
   lo.samplePeriod = -1.0;
   RecordingPlant plant;
   Stub ctrl;
+  EXPECT_THROW(sim::runClosedLoop(sys, plant, ctrl, Zero{}, Position{}, lo), ConfigError);
+  lo.samplePeriod = 1.0;  // few samples, but 1e9 controller calls
+  lo.period = 1e-9;
   EXPECT_THROW(sim::runClosedLoop(sys, plant, ctrl, Zero{}, Position{}, lo), ConfigError);
 }
 

@@ -17,8 +17,10 @@
 /// command acts (a controller that compensates the latency itself gets the estimate and t, see
 /// Controller::compensatesLatency); the plant then advances to t + T_s and the sample is logged.
 /// An ommpc::Error from the controller's step or the plant's advance ends the run cleanly as
-/// diverged, with the error's message as the reason.
+/// diverged, with the error's message as the reason. The runner calls the controller's reset()
+/// before the first step (a warm start set beforehand is forgotten).
 #include <Eigen/Core>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <concepts>
@@ -246,12 +248,15 @@ class ProgressThrottle {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-/// Checks the options and returns the number of samples (ConfigError on bad values).
+/// Checks the options and returns the number of samples (ConfigError on bad values, and on
+/// more than kMaxRunSteps samples or 100 kMaxRunSteps controller calls).
 int loopSteps(const LoopOptions& opt);
 /// Fills the step-time statistics of r from r.stepUs.
 void stepTimes(LoopResult& r);
 /// "t = <t> s: <why>".
 std::string failureText(double t, const std::string& why);
+/// "<why> at t = <t> s".
+std::string atTime(const std::string& why, double t);
 }  // namespace detail
 
 /// Runs the loop from the plant's current state (reset it first); see the file comment.
@@ -295,7 +300,7 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
   res.columns.push_back("status");
   const std::size_t width = res.columns.size(), nm = res.metricColumns.size();
   res.values.reserve(width * static_cast<std::size_t>(samples));
-  res.stepUs.reserve(static_cast<std::size_t>(samples * (Ts / Tc) + 2));
+  res.stepUs.reserve(static_cast<std::size_t>(std::min(samples * (Ts / Tc) + 2, 1e7)));
   std::vector<double> row(width);
   const auto sampleMetrics = [&](double t, const Point& xt, Point& xr, Input& ur) {
     ref.sample(t, xr, ur);
@@ -312,7 +317,7 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
   double lastUs = 0.0, tPlant = 0.0, lastCommandTime = 0.0;
   long long calls = 0;
   detail::ProgressThrottle tick(opt.progress);
-  bool threw = false;
+  bool threw = false, stepping = false;
   for (int k = 0; k < samples; ++k) {
     const double t = k * Ts, tEnd = (k + 1) * Ts;
     const Point xt = plant.trueState();
@@ -321,7 +326,7 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
     if (std::string why = metrics.diverged(std::span<const double>(row.data() + 1, nm));
         !why.empty()) {
       res.diverged = true;
-      res.divergeReason = why + " at t = " + std::to_string(t) + " s";
+      res.divergeReason = detail::atTime(why, t);
       res.endMetrics.assign(row.begin() + 1, row.begin() + 1 + static_cast<std::ptrdiff_t>(nm));
       break;
     }
@@ -332,10 +337,12 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
           tPlant += tc - tPlant;
         }
         const auto c0 = Clock::now();
+        stepping = true;
         Point xh = plant.estimate();
         if (predict) xh = predictor.predict(model, xh, tc);
         const Input uPrev = out.u;
         out = ctrl.step(xh, tc + (predict ? latency : 0.0), ref);
+        stepping = false;
         lastUs = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
         res.stepUs.push_back(lastUs);
         if (!out.solved && res.solverFailures++ == 0)
@@ -356,12 +363,14 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
         plant.advance(tEnd - tPlant);
         tPlant += tEnd - tPlant;
       }
-    } catch (const DomainError& e) {  // e.g. a vehicle at the edge of its surface
+    } catch (const Error& e) {
+      // The controller (e.g. a vehicle's prediction at the edge of its surface) or the plant
+      // (left its envelope, non-finite state) cannot go on; the sample's row is still logged,
+      // with status -1 when the controller's step threw.
       res.diverged = threw = true;
-      res.divergeReason = std::string("left the domain: ") + e.what();
-    } catch (const Error& e) {  // the plant cannot go on (left its envelope, non-finite state)
-      res.diverged = threw = true;
-      res.divergeReason = e.what();
+      const bool domain = dynamic_cast<const DomainError*>(&e) != nullptr;
+      res.divergeReason = (stepping && domain ? "left the domain: " : "") + std::string(e.what());
+      if (stepping) out.status = -1;
     }
 
     std::size_t c = 1 + nm;
@@ -389,7 +398,7 @@ LoopResult runClosedLoop(const S& model, P& plant, Controller<S>& ctrl, const Re
   return res;
 }
 
-/// The log as CSV: a header of the column names, one row per control step.
+/// The log as CSV: a header of the column names, one row per sample.
 void writeLoopCsv(std::ostream& os, const LoopResult& r);
 /// The summary as JSON: robot, reference, controller, plant; <metric>_mean and <metric>_max per
 /// metric column; steps; step_us_median/p99/max, solver_failures, diverged, diverge_reason,

@@ -188,10 +188,12 @@ control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cf
                                                     const std::string& trajectory,
                                                     const std::string& name = "ommpc");
 
-/// Any controller flying the plant of `cfg` along `ref`.  The estimate handed to the controller
-/// is predicted over the plant's command latency when cfg.mpc.latencyCompensation is set (for
-/// every controller alike), and the controller is asked for time t + latency. The plant starts
-/// on the reference at rest, or in `start` (QuadrotorPlant::reset(state, hover)).
+/// Any controller flying the plant of `cfg` along `ref`, through the generic loop
+/// (sim::runClosedLoop: metrics and log every kMetricPeriod, the controller at its period).
+/// With cfg.mpc.latencyCompensation the estimate is predicted over the plant's command latency
+/// and the controller is asked for time t + latency, except a controller that
+/// compensatesLatency(): it is told the latency and gets the estimate at t. The plant starts on
+/// the reference at rest, or in `start` (QuadrotorPlant::reset(state, hover)).
 QuadrotorSummary runQuadrotorClosedLoop(const QuadrotorSimConfig& cfg,
                                         const reference::QuadrotorReference& ref,
                                         control::QuadrotorController& controller,
@@ -205,7 +207,7 @@ QuadrotorSummary runQuadrotorSimulation(const QuadrotorSimConfig& cfg,
                                         std::vector<QuadrotorLogRow>* log = nullptr,
                                         const std::function<void(double)>& progress = {});
 
-/// The CSV log: one header line, one row per control period.
+/// The CSV log: one header line, one row per 10-ms sample (kMetricPeriod).
 void writeCsvLog(std::ostream& os, const std::vector<QuadrotorLogRow>& rows);
 /// The log's columns with their units (docs/logs.md): what writeCsvLog writes, and the HDF5 log.
 io::ColumnTable quadrotorLogTable(const std::vector<QuadrotorLogRow>& rows);
