@@ -7,11 +7,23 @@
 #include <sstream>
 
 #include "closed_loop_util.hpp"
+#include "ommpc/config/reader.hpp"
 #include "ommpc/sim/quadrotor_plant.hpp"  // kMaxRunSteps
 
 namespace ommpc::sim {
 
 namespace detail {
+int runSamples(double duration, double period, const std::string& what, const std::string& hint) {
+  const double n = std::ceil(duration / period - 1e-9);
+  if (!(n >= 1.0)) throw ConfigError(what + ": the run has no control step");
+  if (n > kMaxRunSteps)
+    throw ConfigError(what + ": the run would take " + config::Writer::formatDouble(n) +
+                      " samples of " + config::Writer::formatDouble(period) +
+                      " s, more than the limit of 1000000 (sim::kMaxRunSteps)" +
+                      (hint.empty() ? "" : "; " + hint));
+  return static_cast<int>(n);
+}
+
 int loopSteps(const LoopOptions& opt) {
   if (!(std::isfinite(opt.period) && opt.period > 0.0))
     throw ConfigError("runClosedLoop: the control period must be positive and finite");
@@ -19,16 +31,13 @@ int loopSteps(const LoopOptions& opt) {
     throw ConfigError("runClosedLoop: the duration must be positive and finite");
   if (!(std::isfinite(opt.samplePeriod) && opt.samplePeriod >= 0.0))
     throw ConfigError("runClosedLoop: the sample period must be finite and >= 0 (0: the period)");
-  const double Ts = opt.samplePeriod > 0.0 ? opt.samplePeriod : opt.period;
-  const double n = std::ceil(opt.duration / Ts - 1e-9);
-  if (n > kMaxRunSteps)
-    throw ConfigError("runClosedLoop: the run would take " + std::to_string(n) +
-                      " samples, more than the limit of 1000000 (sim::kMaxRunSteps)");
+  const int n = runSamples(opt.duration, opt.samplePeriod > 0.0 ? opt.samplePeriod : opt.period,
+                           "runClosedLoop");
   if (opt.duration / opt.period > 100.0 * kMaxRunSteps)
     throw ConfigError("runClosedLoop: the run would take " +
                       std::to_string(std::ceil(opt.duration / opt.period)) +
                       " controller calls, more than the limit of 100 sim::kMaxRunSteps");
-  return static_cast<int>(n);
+  return n;
 }
 
 void stepTimes(LoopResult& r) {

@@ -2,6 +2,7 @@
 // Internal helpers shared by the closed loops of src/sim/ (not installed).
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "ommpc/io/columns.hpp"
@@ -18,6 +19,12 @@ inline double percentile(std::vector<double> v, double p) {
   const double f = pos - static_cast<double>(i);
   return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
 }
+
+/// The samples of period `period` in a run of `duration` s. ConfigError, starting with `what`
+/// (the run's subject), when there is none or more than kMaxRunSteps; past the limit the message
+/// ends with `hint` (how to shorten the run), when given.
+int runSamples(double duration, double period, const std::string& what,
+               const std::string& hint = {});
 
 /// The totals as the last keys of a summary: step_us_median/p99/max, solver_failures, diverged,
 /// diverge_reason (when diverged), sim_time_s, wall_time_s.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <type_traits>
 
 #include "ommpc/config/reader.hpp"
 #include "ommpc/config/schema.hpp"
@@ -111,20 +112,38 @@ const config::Schema<QuadrotorConstraintConfig>& quadrotorConstraintSchema() {
         return c.spheres.empty() ? "none" : config::formatVector(flatten<4>(c.spheres));
       },
       "x, y, z, radius, ..."};
-  static const config::Schema<Q> schema{
-      {"", "tilt_max", &Q::tiltMaxDeg, 0.0, 89.9, "thrust axis from up, deg (0: none)"},
-      {"", "speed_max", &Q::speedMax, 0.0, 1000.0, "|v|, m/s (0: none)"},
-      {"", "floor", floorKey, "lowest altitude z, m (absent: none)"},
-      {"", "geofence_min", fenceMin, "box corner, m (with geofence_max; absent: none)"},
-      {"", "geofence_max", fenceMax, "box corner, m (with geofence_min)"},
-      {"", "cylinders", cylinderKey, "vertical keep-out cylinders, m"},
-      {"", "spheres", sphereKey, "keep-out spheres, m"},
-      {"", "margin", &Q::margin, 0.0, 100.0, "added to every keep-out radius in the MPC, m"},
-      {"", "soft_weight", &Q::softWeight, 0.0, 1e12, "L1 weight per row and stage (0: hard)"},
-      {"", "thrust_rate_max", &Q::thrustRateMax, 0.0, 1e6, "|d a_T/dt|, m/s^3 (0: none)"},
-      {"", "body_rate_rate_max", &Q::bodyRateRateMax, 0.0, 1e6,
-       "|dw/dt| per axis, rad/s^2 (0: none)"},
-  };
+  static const config::Schema<Q> schema = [&] {
+    config::Schema<Q> s{
+        {"", "tilt_max", &Q::tiltMaxDeg, 0.0, 89.9, "thrust axis from up, deg (0: none)"},
+        {"", "speed_max", &Q::speedMax, 0.0, 1000.0, "|v|, m/s (0: none)"},
+        {"", "floor", floorKey, "lowest altitude z, m (absent: none)"},
+        {"", "geofence_min", fenceMin, "box corner, m (with geofence_max; absent: none)"},
+        {"", "geofence_max", fenceMax, "box corner, m (with geofence_min)"},
+        {"", "cylinders", cylinderKey, "vertical keep-out cylinders, m"},
+        {"", "spheres", sphereKey, "keep-out spheres, m"},
+        {"", "margin", &Q::margin, 0.0, 100.0, "added to every keep-out radius in the MPC, m"},
+        {"", "soft_weight", &Q::softWeight, 0.0, 1e12, "L1 weight per row and stage (0: hard)"},
+        {"", "thrust_rate_max", &Q::thrustRateMax, 0.0, 1e6, "|d a_T/dt|, m/s^3 (0: none)"},
+        {"", "body_rate_rate_max", &Q::bodyRateRateMax, 0.0, 1e6,
+         "|dw/dt| per axis, rad/s^2 (0: none)"},
+        {"", "motor_thrust", &Q::motorThrust,
+         "motor thrusts inside [motor.thrust_min, motor.thrust_max] (rate-loop model)"},
+    };
+    using M = models::MotorThrustParams;
+    s.nest("motor", &Q::motor,
+           config::Schema<M>{
+               {"", "thrust_min", &M::thrustMin, 0.0, 1e4, "per motor, N"},
+               {"", "thrust_max", &M::thrustMax, 1e-3, 1e4, "per motor, N"},
+               {"", "arm_length", &M::armLength, 1e-3, 10.0, "centre to motor axis, m"},
+               {"", "mass", &M::mass, 0.05, 100.0, "kg"},
+               {"", "inertia", &M::inertia, 1e-7, 100.0, "J_xx, J_yy, J_zz, kg m^2"},
+               {"", "torque_gain", &M::torqueGain, 1e-3, 100.0,
+                "k in the torque k J T_w^-1 (w_c - w)"},
+               {"", "gyroscopic", &M::gyroscopic, "add w x J w to the torque"},
+               {"", "margin", &M::margin, 0.0, 1e3, "N off both ends of the thrust range"},
+           });
+    return s;
+  }();
   return schema;
 }
 
@@ -142,6 +161,11 @@ void QuadrotorConstraintConfig::validate() const {
     if (!(c[2] > 0.0)) throw ConfigError(at + "cylinders: every radius must be positive");
   for (const auto& c : spheres)
     if (!(c[3] > 0.0)) throw ConfigError(at + "spheres: every radius must be positive");
+  if (!(motor.thrustMin + 2.0 * motor.margin < motor.thrustMax))
+    throw ConfigError(
+        at + "motor: thrust_min + 2 margin = " +
+        config::Writer::formatDouble(motor.thrustMin + 2.0 * motor.margin) +
+        " N must lie below thrust_max = " + config::Writer::formatDouble(motor.thrustMax) + " N");
 }
 
 void QuadrotorConstraintConfig::read(const config::Reader& s) {
@@ -183,6 +207,13 @@ std::vector<StageConstraintPtr<S>> QuadrotorConstraintConfig::build() const {
     const auto& c = spheres[i];
     out.push_back(std::make_shared<models::KeepOutConstraint<S>>(
         c.head<3>(), c[3] + margin, false, frame, "sphere " + std::to_string(i + 1)));
+  }
+  if (motorThrust) {
+    if constexpr (std::is_same_v<S, models::QuadrotorRateLoop>)
+      out.push_back(std::make_shared<models::MotorThrustConstraint<S>>(motor));
+    else
+      throw ConfigError(
+          "mpc.constraints.motor_thrust needs the rate-loop model (mpc.model: rate-loop)");
   }
   for (auto& c : out) c->l1 = softWeight;
   return {out.begin(), out.end()};

@@ -105,21 +105,13 @@ control::QuadrotorControllerPtr makeOmmpcController(const QuadrotorSimConfig& cf
 
 namespace {
 
-// The metric samples of a run of `duration` + `settle` seconds; ConfigError when there is none or
-// more than kMaxRunSteps (checked before anything is allocated).
+// The metric samples of a run of `duration` + `settle` seconds (checked before anything is
+// allocated).
 int metricTicks(const std::string& name, double duration, double settle) {
-  const double n = std::ceil((duration + settle) / kMetricPeriod - 1e-9);
-  if (!(n >= 1.0))
-    throw ConfigError("the run has no control step: trajectory '" + name + "' lasts " +
-                      config::Writer::formatDouble(duration) + " s and sim.settle is " +
-                      config::Writer::formatDouble(settle) + " s");
-  if (n > kMaxRunSteps)
-    throw ConfigError("trajectory '" + name + "': a run of " +
-                      config::Writer::formatDouble(duration + settle) +
-                      " s is longer than the limit of " +
-                      config::Writer::formatDouble(kMaxRunSteps * kMetricPeriod) +
-                      " s (sim::kMaxRunSteps samples of 10 ms); shorten the trajectory");
-  return static_cast<int>(n);
+  return detail::runSamples(duration + settle, kMetricPeriod,
+                            "trajectory '" + name + "' (" + config::Writer::formatDouble(duration) +
+                                " s, sim.settle " + config::Writer::formatDouble(settle) + " s)",
+                            "shorten the trajectory");
 }
 
 }  // namespace

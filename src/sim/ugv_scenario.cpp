@@ -197,23 +197,18 @@ UgvSummary runUgvSimulation(const UgvSimConfig& cfg,
 
   const double dt = cfg.mpc.dt;
   const double T = ref.duration() + cfg.settle;
-  const double stepsNeeded = std::ceil(T / dt - 1e-9);
-  if (!(stepsNeeded >= 1.0))
-    throw ConfigError("the run has no control step: path '" + path->name() + "' at sim.speed " +
-                      config::Writer::formatDouble(cfg.speed) + " m/s lasts " +
-                      config::Writer::formatDouble(ref.duration()) + " s and sim.settle is " +
-                      config::Writer::formatDouble(cfg.settle) + " s");
-  if (stepsNeeded > kMaxRunSteps)
-    throw ConfigError("the run would take " + config::Writer::formatDouble(stepsNeeded) +
-                      " control steps, more than the limit of " +
-                      config::Writer::formatDouble(kMaxRunSteps) +
-                      " (sim::kMaxRunSteps): shorten the path, raise sim.speed or lower sim.loops");
+  const int steps = detail::runSamples(
+      T, dt,
+      "path '" + path->name() + "' at sim.speed " + config::Writer::formatDouble(cfg.speed) +
+          " m/s (" + config::Writer::formatDouble(ref.duration()) + " s, sim.settle " +
+          config::Writer::formatDouble(cfg.settle) + " s)",
+      "shorten the path, raise sim.speed or lower sim.loops");
 
   // The generic closed loop (closed_loop.hpp) with this robot's reference and metrics.
   const UgvReference gref(ref, path->name());
   LoopOptions lo;
   lo.period = dt;
-  lo.duration = static_cast<double>(stepsNeeded) * dt;
+  lo.duration = static_cast<double>(steps) * dt;
   lo.latencyCompensation = cfg.mpc.latencyCompensation;
   lo.progress = progress;
   const LoopResult r = runClosedLoop(model, plant, ctrl, gref, UgvMetrics{cfg.divergeDistance}, lo);

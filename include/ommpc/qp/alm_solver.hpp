@@ -43,10 +43,10 @@ class AugmentedLagrangianSolver {
   using MatUU = typename Qp::MatUU;
 
   SolverSettings settings;
-  int maxOuterIterations = 60;  ///< multiplier updates
-  int maxInnerIterations = 50;  ///< semismooth Newton steps per multiplier update
-  double initialPenalty = 1e3;  ///< rho_j = initialPenalty * h_k / |a_j|^2 (h_k: stage scale)
-  double maxPenalty = 1e8;      ///< the same scaling (higher costs digits in the Riccati)
+  int maxOuterIterations = 60;   ///< multiplier updates
+  int maxInnerIterations = 200;  ///< semismooth Newton steps per multiplier update
+  double initialPenalty = 1e3;   ///< rho_j = initialPenalty * h_k / |a_j|^2 (h_k: stage scale)
+  double maxPenalty = 1e8;       ///< the same scaling (higher costs digits in the Riccati)
 
   AugmentedLagrangianSolver() = default;
   explicit AugmentedLagrangianSolver(int N, int ngMax = 0) { setup(N, ngMax); }

@@ -11,6 +11,7 @@
 #include "ommpc/models/instances.hpp"
 #include "ommpc/models/quadrotor.hpp"
 #include "ommpc/models/quadrotor_constraints.hpp"
+#include "ommpc/models/quadrotor_motor_constraint.hpp"
 #include "ommpc/models/quadrotor_rate_loop.hpp"
 
 namespace ommpc::config {
@@ -35,6 +36,11 @@ struct QuadrotorConstraintConfig {
   double softWeight = 1e4;     ///< L1 weight per row and stage (0: hard constraints)
   double thrustRateMax = 0;    ///< |d a_T/dt| of the command, m/s³ (0: none)
   double bodyRateRateMax = 0;  ///< |dω/dt| of the command per axis, rad/s² (0: none)
+  /// Key `motor_thrust`: the four motor thrusts of the X mixer inside [thrust_min, thrust_max]
+  /// at every stage (rate-loop model only; models/quadrotor_motor_constraint.hpp), with the
+  /// vehicle of section `motor` (defaults: the realistic plant's).
+  bool motorThrust = false;
+  models::MotorThrustParams motor;
 
   /// Any state constraint (tilt, speed, floor, geofence, obstacles).
   bool anyState() const;
