@@ -44,6 +44,17 @@ mpc:
     soft_weight: 10000.0   # L1 weight of a violation per row and stage (0: hard constraints)
     thrust_rate_max: 0.0   # m/s^3: |d a_T/dt| of the command (0: none)
     body_rate_rate_max: 0.0  # rad/s^2: |d omega/dt| of the command per axis (0: none)
+    motor_thrust: false    # true: the X mixer's motor thrusts inside [motor.thrust_min,
+                           # motor.thrust_max] at every stage (rate-loop model only)
+    motor:                 # the vehicle of those rows (defaults: the realistic plant's)
+      thrust_min: 0.3      # N per motor
+      thrust_max: 12.1     # N per motor
+      arm_length: 0.17     # m, centre to motor axis
+      mass: 1.1            # kg
+      inertia: [0.01, 0.01, 0.018]  # J_x, J_y, J_z, kg m^2
+      torque_gain: 1.0     # k in the torque k J T_w^-1 (w_c - w)
+      gyroscopic: true     # add w x J w to the torque
+      margin: 0.0          # N taken off both ends of the thrust range
 
 sim:
   plant: realistic         # ideal (the MPC's own model) | realistic (below)

@@ -19,8 +19,8 @@ int runSamples(double duration, double period, const std::string& what, const st
   if (n > kMaxRunSteps)
     throw ConfigError(what + ": the run would take " + config::Writer::formatDouble(n) +
                       " samples of " + config::Writer::formatDouble(period) +
-                      " s, more than the limit of 1000000 (sim::kMaxRunSteps)" +
-                      (hint.empty() ? "" : "; " + hint));
+                      " s, more than the limit of " + config::Writer::formatDouble(kMaxRunSteps) +
+                      " (sim::kMaxRunSteps)" + (hint.empty() ? "" : "; " + hint));
   return static_cast<int>(n);
 }
 

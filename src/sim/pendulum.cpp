@@ -56,9 +56,7 @@ const config::Schema<PendulumConfig>& pendulumSchema() {
 }
 
 PendulumConfig PendulumConfig::load(const std::string& path) {
-  PendulumConfig c;
-  c.read(config::Reader::loadFile(path));
-  return c;
+  return config::loadFile<PendulumConfig>(path);
 }
 
 void PendulumConfig::read(const config::Reader& root) {

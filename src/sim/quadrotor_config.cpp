@@ -188,9 +188,7 @@ void QuadrotorMpcConfig::write(config::Writer& w) const {
 }
 
 QuadrotorSimConfig QuadrotorSimConfig::load(const std::string& path) {
-  QuadrotorSimConfig c;
-  c.read(config::Reader::loadFile(path));
-  return c;
+  return config::loadFile<QuadrotorSimConfig>(path);
 }
 
 void QuadrotorSimConfig::read(const config::Reader& root) {

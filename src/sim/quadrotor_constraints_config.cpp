@@ -47,7 +47,7 @@ Eigen::VectorXd flatten(const std::vector<Eigen::Matrix<double, W, 1>>& groups) 
 
 bool QuadrotorConstraintConfig::anyState() const {
   return tiltMaxDeg > 0.0 || speedMax > 0.0 || hasFloor || hasGeofence || !cylinders.empty() ||
-         !spheres.empty();
+         !spheres.empty() || motorThrust;
 }
 
 Eigen::Vector4d QuadrotorConstraintConfig::rateLimit() const {

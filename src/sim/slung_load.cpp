@@ -152,9 +152,7 @@ const config::Schema<SlungLoadConfig>& slungLoadSchema() {
 }
 
 SlungLoadConfig SlungLoadConfig::load(const std::string& path) {
-  SlungLoadConfig c;
-  c.read(config::Reader::loadFile(path));
-  return c;
+  return config::loadFile<SlungLoadConfig>(path);
 }
 
 void SlungLoadConfig::read(const config::Reader& root) {

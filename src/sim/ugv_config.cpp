@@ -92,9 +92,7 @@ void SurfaceFileConfig::write(config::Writer& w) const {
 }
 
 UgvSimConfig UgvSimConfig::load(const std::string& path) {
-  UgvSimConfig c;
-  c.read(config::Reader::loadFile(path));
-  return c;
+  return config::loadFile<UgvSimConfig>(path);
 }
 
 void UgvSimConfig::read(const config::Reader& root) {

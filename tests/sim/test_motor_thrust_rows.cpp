@@ -14,6 +14,8 @@
 #include <random>
 #include <sstream>
 
+#include "support/config_error.hpp"
+
 namespace ommpc {
 namespace {
 
@@ -118,6 +120,54 @@ TEST(MotorThrustRows, RowsAreTheMixersUnsaturatedMotorThrusts) {
   EXPECT_GT(checked, 50);
 }
 
+TEST(MotorThrustRows, TorqueIsTheLagsTorquePlusTheGyroscopicTerm) {
+  const Model sys = lagged();
+  const Eigen::Vector3d tc = sys.lag().rateTimeConstants();
+  models::MotorThrustParams p;
+  p.inertia = Eigen::Vector3d(0.011, 0.009, 0.018);
+  p.torqueGain = 1.5;
+  const Eigen::Vector3d w(1.0, -2.0, 3.0), wc(0.5, 4.0, -1.0);
+  const Eigen::Matrix3d J = p.inertia.asDiagonal();
+  // without the gyroscopic term: k J T_w^-1 (wc - w) exactly
+  p.gyroscopic = false;
+  const Eigen::Vector3d lag = p.torqueGain * J * (wc - w).cwiseQuotient(tc);
+  EXPECT_LT((Rows(p).torque(sys, w, wc) - lag.head<2>()).norm(), 1e-12);
+  // with it: at wc = w only w x J w is left (Euler: J dw/dt = tau - w x J w)
+  p.gyroscopic = true;
+  EXPECT_LT((Rows(p).torque(sys, w, w) - w.cross(J * w).head<2>()).norm(), 1e-12);
+  EXPECT_LT((Rows(p).torque(sys, w, wc) - (lag + w.cross(J * w)).head<2>()).norm(), 1e-12);
+}
+
+TEST(MotorThrustRows, MarginNarrowsTheRangeOnBothSides) {
+  const Model sys = lagged();
+  models::MotorThrustParams p;
+  const Rows plain(p);
+  p.margin = 0.7;
+  const Rows narrowed(p);
+  auto x = sys.manifold().identity();
+  x.get<"w">() = Eigen::Vector3d(0.5, -0.3, 0.2);
+  Model::Input u;
+  u << 12.0, 1.0, -2.0, 0.5;
+  const C::Stage st{0, 0.0, &x, &u};
+  C::RowX Hx;
+  C::RowU Hu;
+  for (int j = 0; j < 8; ++j)  // h <= 0 is tighter by the margin: h grows by it
+    EXPECT_NEAR(narrowed.evaluate(j, sys, x, u, st, Hx, Hu),
+                plain.evaluate(j, sys, x, u, st, Hx, Hu) + 0.7, 1e-12)
+        << j;
+}
+
+TEST(MotorThrustRows, DefaultsAreTheRealisticPlants) {
+  const sim::QuadrotorPlantParams pp;
+  const models::MotorThrustParams p;
+  EXPECT_DOUBLE_EQ(p.thrustMin, pp.motor.thrustMin);
+  EXPECT_DOUBLE_EQ(p.thrustMax, pp.motor.thrustMax);
+  EXPECT_DOUBLE_EQ(p.armLength, pp.mixer.armLength);
+  EXPECT_DOUBLE_EQ(p.mass, pp.mass);
+  EXPECT_EQ(p.inertia, pp.inertia);
+  EXPECT_EQ(p.margin, 0.0);
+}
+
 TEST(MotorThrustRows, ConfigurationBuildsAndValidatesThem) {
   const std::string text =
       "mpc:\n  model: rate-loop\n  constraints:\n    floor: 0.0\n    motor_thrust: true\n"
@@ -149,22 +199,20 @@ TEST(MotorThrustRows, ConfigurationBuildsAndValidatesThem) {
   EXPECT_FALSE(none.mpc.constraints.motorThrust);  // off by default
   EXPECT_TRUE(none.mpc.constraints.build<Model>().empty());
 
-  const auto error = [](const std::string& body) {
-    try {
-      sim::QuadrotorSimConfig x;
-      x.read(config::Reader::loadString(
-          "mpc:\n  constraints:\n    motor_thrust: true\n    motor:\n" + body, "bad.yaml"));
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+  const auto read = [](const std::string& body) {
+    sim::QuadrotorSimConfig x;
+    x.read(config::Reader::loadString(
+        "mpc:\n  constraints:\n    motor_thrust: true\n    motor:\n" + body, "bad.yaml"));
+  };
+  const auto error = [&](const std::string& body) {
+    return testing_support::configError([&] { read(body); });
   };
   EXPECT_NE(error("      thrust_min: 5\n      thrust_max: 4\n").find("thrust_max"),
             std::string::npos);
   EXPECT_NE(error("      margin: 6\n").find("margin"), std::string::npos);
   EXPECT_NE(error("      mass: -1\n").find("mass"), std::string::npos);
   EXPECT_NE(error("      torque_gian: 2\n").find("torque_gian"), std::string::npos);
-  EXPECT_EQ(error("      torque_gain: 2\n"), "no error");
+  EXPECT_NO_THROW(read("      torque_gain: 2\n"));
 }
 
 }  // namespace

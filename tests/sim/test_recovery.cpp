@@ -93,7 +93,8 @@ TEST(Recovery, OptionsAndPlantAreValidated) {
   EXPECT_THROW(runRecoveryStudy(cfg, {"pid"}, o), ConfigError);
 }
 
-// config/recovery.yaml: a 1 s horizon and weights that right the vehicle before they move it.
+// The horizon and weights of config/recovery.yaml: a 1 s horizon and weights that right the
+// vehicle before they move it (motorRowsConfig adds the rest of the file).
 QuadrotorSimConfig recoveryConfig() {
   QuadrotorSimConfig cfg;  // realistic plant
   cfg.mpc.horizon = 40;
@@ -124,6 +125,36 @@ TEST(Recovery, SqpRecoversAnExactlyInvertedStartAboveTheFloor) {
   double zMin = 1e9;
   for (const auto& row : log) zMin = std::min(zMin, row.p.z());
   EXPECT_NEAR(r.altitudeLost, std::max(0.0, o.altitude - zMin), 1e-12);
+}
+
+// config/recovery.yaml whole: the rate-loop time constants, the motor-thrust rows and the
+// collective and rate bounds they allow.
+QuadrotorSimConfig motorRowsConfig() {
+  QuadrotorSimConfig cfg = recoveryConfig();
+  cfg.mpc.tauRate = 0.045;
+  cfg.mpc.tauYaw = 3.0;
+  cfg.mpc.thrustMax = 43.0;
+  cfg.mpc.rateMax = 20.0;
+  cfg.mpc.constraints.motorThrust = true;
+  return cfg;
+}
+
+// With the motor rows the MPC plans the flip within what the motors can give; without them, at
+// the same bounds, it plans one the mixer cannot fly and falls through the floor.
+TEST(Recovery, MotorRowsRecoverAnInvertedStartThatFailsWithoutThem) {
+  const RecoveryOptions o;
+  const int trial = 110;  // exactly inverted, falling at 4.2 m/s
+  QuadrotorSimConfig cfg = motorRowsConfig();
+  const RecoveryTrial with = runRecoveryTrial(cfg, "ommpc", o, trial);
+  cfg.mpc.constraints.motorThrust = false;
+  const RecoveryTrial without = runRecoveryTrial(cfg, "ommpc", o, trial);
+  ASSERT_TRUE(with.inverted);
+  EXPECT_TRUE(with.success) << with.reason;
+  EXPECT_FALSE(with.floorViolated);
+  EXPECT_LE(with.solverFailures, 20);  // of its 2000 steps (each flies the safe command)
+  EXPECT_FALSE(without.success);
+  EXPECT_TRUE(without.floorViolated);
+  EXPECT_LT(with.altitudeLost, without.altitudeLost - 1.0);
 }
 
 TEST(Recovery, StudyIsTheSameOnOneThreadAndOnTwo) {

@@ -160,4 +160,12 @@ class Writer {
 /// seed in [0, 18446744073709551615], got '<text>'", the text quoted, escaped and truncated.
 std::uint64_t parseSeed(std::string_view text, const std::string& where);
 
+/// A configuration C (defaults, then C::read of the file's root) from the YAML file at `path`.
+template <class C>
+C loadFile(const std::string& path) {
+  C c;
+  c.read(Reader::loadFile(path));
+  return c;
+}
+
 }  // namespace ommpc::config

@@ -9,8 +9,11 @@
 /// flight controller demand nor the motors it shares with the collective. These rows model them
 /// to first order. The roll/pitch torque the model's closed rate loop implies is
 ///     τ = k J T_ω⁻¹ (ω_c − ω)  (+ γ ω × J ω),   J = diag(J_x, J_y, J_z),
-/// k a torque gain (the plant's rate PID demands J K_p e, K_p = 50/s, where the model's lag
-/// implies J e / τ_ω: k ≈ K_p τ_ω accounts for that), γ ∈ {0, 1} the gyroscopic term. The
+/// T_ω = diag(t_x, t_y, t_z) the lag's time constants (RateLoopParams), k a torque gain and
+/// γ ∈ {0, 1} the gyroscopic term. k = 1 is the torque of the model's own first-order lag; the
+/// plant's rate PID demands J K_p e (K_p = 50/s) on a rate error e, about K_p t_x ≈ 2.25 times
+/// that at the recovery's t_x = 45 ms, but on the 26 hardest recovery starts k = 2.25 recovered 5
+/// and k = 1 14 (the rows then cut the commands the vehicle needs), so 1 is the default. The
 /// mixer's unsaturated motor thrusts (sim::QuadrotorPlant::mix, arm factor a = arm/√2, sign
 /// patterns s_x = (−1, 1, 1, −1), s_y = (−1, 1, −1, 1)) for the collective m a_c are
 ///     T_i = m a_c / 4 + (s_x,i τ_x + s_y,i τ_y) / (4 a).
@@ -19,10 +22,10 @@
 /// Rows (8, using the input, stages k = 0..N−1): j = 0..3: T_j − (T_max − margin) ≤ 0;
 /// j = 4..7: (T_min + margin) − T_{j−4} ≤ 0. Jacobians (local coordinates of the rate-loop
 /// model; ω lives in R³, so the ω block is the plain derivative):
-///     ∂T_i/∂a_c = m/4,  ∂T_i/∂ω_c = (s_x,i k J_x/τ_x, s_y,i k J_y/τ_y, 0)/(4a),
+///     ∂T_i/∂a_c = m/4,  ∂T_i/∂ω_c = (s_x,i k J_x/t_x, s_y,i k J_y/t_y, 0)/(4a),
 ///     ∂T_i/∂ω = (s_x,i ∂τ_x/∂ω + s_y,i ∂τ_y/∂ω)/(4a), with
-///     ∂τ_x/∂ω = (−k J_x/τ_x, γ(J_z−J_y)ω_z, γ(J_z−J_y)ω_y),
-///     ∂τ_y/∂ω = (γ(J_x−J_z)ω_z, −k J_y/τ_y, γ(J_x−J_z)ω_x).
+///     ∂τ_x/∂ω = (−k J_x/t_x, γ(J_z−J_y)ω_z, γ(J_z−J_y)ω_y),
+///     ∂τ_y/∂ω = (γ(J_x−J_z)ω_z, −k J_y/t_y, γ(J_x−J_z)ω_x).
 /// Real time: evaluate() does not allocate.
 #include <Eigen/Core>
 #include <cmath>

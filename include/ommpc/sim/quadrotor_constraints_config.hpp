@@ -42,7 +42,8 @@ struct QuadrotorConstraintConfig {
   bool motorThrust = false;
   models::MotorThrustParams motor;
 
-  /// Any state constraint (tilt, speed, floor, geofence, obstacles).
+  /// Any state constraint (tilt, speed, floor, geofence, obstacles, the motor rows: they
+  /// depend on the body rate).
   bool anyState() const;
   bool anyRateLimit() const { return thrustRateMax > 0.0 || bodyRateRateMax > 0.0; }
   /// uRateMax of the MPC (+inf where there is no limit).
