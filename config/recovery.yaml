@@ -9,12 +9,12 @@
 # slower than in tracking (45 ms), yaw hardly responding (3 s: its torque is what roll, pitch and
 # thrust leave). `ommpc identify` on recovery logs gives 72.5-75.5 ms and 2.8-2.9 s (75 ms
 # recovered fewer starts than 45); the tracking values (30 ms for every axis) recover 95.9 % of
-# the study's starts, these 97.4 % (docs/large-errors.md).
+# the study's starts, these 97.4 % (without the motor rows below; docs/large-errors.md).
 # The motors: a flip at full torque takes one side of the motors to their maximum and the other
 # to their minimum, and the mixer serves roll and pitch before thrust. The motor-thrust rows
 # (mpc.constraints.motor_thrust, the realistic plant's motors) let the MPC plan within that, and
 # with them the collective and body-rate bounds go up to what the vehicle has (43 of 44 m/s^2,
-# 20 rad/s).
+# 20 rad/s): 99.1 % for ommpc-sqp (docs/large-errors.md).
 mpc:
   horizon: 40
   dt: 0.025

@@ -12,10 +12,12 @@
 /// T_ω = diag(t_x, t_y, t_z) the lag's time constants (RateLoopParams), k a torque gain and
 /// γ ∈ {0, 1} the gyroscopic term. k = 1 is the torque of the model's own first-order lag; the
 /// plant's rate PID demands J K_p e (K_p = 50/s) on a rate error e, about K_p t_x ≈ 2.25 times
-/// that at the recovery's t_x = 45 ms, but on the 26 hardest recovery starts k = 2.25 recovered 5
-/// and k = 1 14 (the rows then cut the commands the vehicle needs), so 1 is the default. The
-/// mixer's unsaturated motor thrusts (sim::QuadrotorPlant::mix, arm factor a = arm/√2, sign
-/// patterns s_x = (−1, 1, 1, −1), s_y = (−1, 1, −1, 1)) for the collective m a_c are
+/// that at the recovery's t_x = 45 ms, but on the 26 hardest recovery starts (with the MPC's
+/// earlier bounds, 39 m/s² and 12 rad/s, and the solver's earlier subproblem cap) k = 2.25
+/// recovered 5 and k = 1 14: the larger torque makes the rows cut the commands the vehicle
+/// needs. So 1 is the default. The mixer's unsaturated motor thrusts (sim::QuadrotorPlant::mix, arm
+/// factor a = arm/√2, sign patterns s_x = (−1, 1, 1, −1), s_y = (−1, 1, −1, 1)) for the collective
+/// m a_c are
 ///     T_i = m a_c / 4 + (s_x,i τ_x + s_y,i τ_y) / (4 a).
 /// Yaw is left out: the mixer gives it only the headroom roll, pitch and thrust leave (last in
 /// its priority), so it does not cut the collective.
