@@ -14,7 +14,8 @@
 # to their minimum, and the mixer serves roll and pitch before thrust. The motor-thrust rows
 # (mpc.constraints.motor_thrust, the realistic plant's motors) let the MPC plan within that, and
 # with them the collective and body-rate bounds go up to what the vehicle has (43 of 44 m/s^2,
-# 20 rad/s): 99.1 % for ommpc-sqp (docs/large-errors.md).
+# 20 rad/s): 99.1 % for ommpc-sqp, measured with the solver's subproblem cap at 300
+# (docs/large-errors.md).
 mpc:
   horizon: 40
   dt: 0.025
