@@ -139,22 +139,19 @@ QuadrotorSimConfig motorRowsConfig() {
   return cfg;
 }
 
-// With the motor rows the MPC plans the flip within what the motors can give; without them, at
-// the same bounds, it plans one the mixer cannot fly and falls through the floor.
-TEST(Recovery, MotorRowsRecoverAnInvertedStartThatFailsWithoutThem) {
+// With the motor rows the MPC plans the flip within what the motors can give. Without them, at the
+// same bounds, this start goes below the floor in the Release build (5.5 m lost) but not in the
+// sanitizer build (1.4 m): near the floor the outcome is chaotic in the floating-point rounding,
+// so only the run with the rows is asserted (it recovers in both builds).
+TEST(Recovery, MotorRowsRecoverAHardInvertedStart) {
   const RecoveryOptions o;
   const int trial = 110;  // exactly inverted, falling at 4.2 m/s
-  QuadrotorSimConfig cfg = motorRowsConfig();
-  const RecoveryTrial with = runRecoveryTrial(cfg, "ommpc", o, trial);
-  cfg.mpc.constraints.motorThrust = false;
-  const RecoveryTrial without = runRecoveryTrial(cfg, "ommpc", o, trial);
+  const RecoveryTrial with = runRecoveryTrial(motorRowsConfig(), "ommpc", o, trial);
   ASSERT_TRUE(with.inverted);
   EXPECT_TRUE(with.success) << with.reason;
   EXPECT_FALSE(with.floorViolated);
+  EXPECT_LT(with.altitudeLost, o.altitude);
   EXPECT_LE(with.solverFailures, 20);  // of its 2000 steps (each flies the safe command)
-  EXPECT_FALSE(without.success);
-  EXPECT_TRUE(without.floorViolated);
-  EXPECT_LT(with.altitudeLost, without.altitudeLost - 1.0);
 }
 
 TEST(Recovery, StudyIsTheSameOnOneThreadAndOnTwo) {
